@@ -1,0 +1,2 @@
+add_library(forcechain_analysis INTERFACE)
+target_link_libraries(forcechain_analysis INTERFACE forcechain_core)

@@ -1,0 +1,28 @@
+#pragma once
+// The error kinds that map to the command's exit codes (design.md): bad input → 2,
+// numerical failure → 3, anything else → 1.
+#include <stdexcept>
+#include <string>
+
+namespace forcechain {
+
+/// Bad input: usage, scene, packing file, parameter out of range. The message names what
+/// (entry or file), the value found and what was expected.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Numerical failure: no convergence, NaN/Inf, singular system. The message carries the
+/// figures that show it.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws InputError(message) unless condition holds: for user input.
+inline void require_input(bool condition, const std::string& message) {
+  if (!condition) throw InputError(message);
+}
+
+}  // namespace forcechain

@@ -1,0 +1,1 @@
+#include "core/packing_generation.h"

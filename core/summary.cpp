@@ -1,0 +1,70 @@
+#include "core/summary.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace forcechain {
+
+struct Summary::Impl {
+  nlohmann::json root = nlohmann::json::object();
+
+  nlohmann::json& at_path(const std::string& key) {
+    nlohmann::json* node = &root;
+    std::stringstream parts(key);
+    std::string part;
+    while (std::getline(parts, part, '.')) {
+      if (!node->is_object()) *node = nlohmann::json::object();
+      node = &(*node)[part];
+    }
+    return *node;
+  }
+  const nlohmann::json* find(const std::string& key) const {
+    const nlohmann::json* node = &root;
+    std::stringstream parts(key);
+    std::string part;
+    while (std::getline(parts, part, '.')) {
+      if (!node->is_object() || !node->contains(part)) return nullptr;
+      node = &(*node)[part];
+    }
+    return node;
+  }
+};
+
+Summary::Summary() : impl_(std::make_unique<Impl>()) {}
+Summary::~Summary() = default;
+Summary::Summary(Summary&&) noexcept = default;
+Summary& Summary::operator=(Summary&&) noexcept = default;
+
+void Summary::set(const std::string& key, double value) {
+  impl_->at_path(key) = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+void Summary::set(const std::string& key, long long value) { impl_->at_path(key) = value; }
+void Summary::set(const std::string& key, bool value) { impl_->at_path(key) = value; }
+void Summary::set(const std::string& key, const std::string& value) { impl_->at_path(key) = value; }
+void Summary::set(const std::string& key, const std::vector<double>& values) {
+  auto array = nlohmann::json::array();
+  for (double v : values) array.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+  impl_->at_path(key) = array;
+}
+void Summary::set(const std::string& key, const std::vector<std::string>& values) {
+  impl_->at_path(key) = values;
+}
+
+bool Summary::contains(const std::string& key) const { return impl_->find(key) != nullptr; }
+
+double Summary::number(const std::string& key) const {
+  const auto* node = impl_->find(key);
+  if (!node || !node->is_number()) throw std::out_of_range("summary has no number at " + key);
+  return node->get<double>();
+}
+
+std::string Summary::to_json() const { return impl_->root.dump(2) + "\n"; }
+
+Summary Summary::from_json(const std::string& text) {
+  Summary s;
+  s.impl_->root = nlohmann::json::parse(text);
+  return s;
+}
+
+}  // namespace forcechain

@@ -1,0 +1,40 @@
+#pragma once
+// The machine-readable figures of a run (summary.json). Keys are dotted paths
+// ("lem.reaction_force.top"); each level becomes a JSON object.
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace forcechain {
+
+class Summary {
+ public:
+  Summary();
+  ~Summary();
+  Summary(Summary&&) noexcept;
+  Summary& operator=(Summary&&) noexcept;
+
+  void set(const std::string& key, double value);
+  void set(const std::string& key, long long value);
+  void set(const std::string& key, int value) { set(key, static_cast<long long>(value)); }
+  void set(const std::string& key, std::size_t value) { set(key, static_cast<long long>(value)); }
+  void set(const std::string& key, bool value);
+  void set(const std::string& key, const std::string& value);
+  void set(const std::string& key, const char* value) { set(key, std::string(value)); }
+  void set(const std::string& key, const std::vector<double>& values);
+  void set(const std::string& key, const std::vector<std::string>& values);
+
+  bool contains(const std::string& key) const;
+  /// Numeric value at key (throws std::out_of_range if absent or not a number).
+  double number(const std::string& key) const;
+
+  /// Pretty-printed JSON; non-finite numbers become null (JSON has no NaN).
+  std::string to_json() const;
+  static Summary from_json(const std::string& text);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace forcechain

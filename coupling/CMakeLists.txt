@@ -1,0 +1,2 @@
+add_library(forcechain_coupling INTERFACE)
+target_link_libraries(forcechain_coupling INTERFACE forcechain_core)

@@ -1,0 +1,2 @@
+add_library(forcechain_dem INTERFACE)
+target_link_libraries(forcechain_dem INTERFACE forcechain_core)

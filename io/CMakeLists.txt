@@ -1,0 +1,2 @@
+add_library(forcechain_io INTERFACE)
+target_link_libraries(forcechain_io INTERFACE forcechain_core)

@@ -1,0 +1,1 @@
+#include "lattice/bond_stiffness.h"

@@ -1,0 +1,49 @@
+#pragma once
+// The LEM's constitutive choices and loads (physics.md §2), as read from a scene.
+#include <string>
+#include <vector>
+
+namespace forcechain::lattice {
+
+enum class BondElement { euler_bernoulli_beam, timoshenko_beam, facet_spring };
+
+/// Elastic properties of one phase's bonds.
+struct PhaseProperties {
+  double youngs_modulus = 1e9;  // E [Pa]
+  double poisson_ratio = 0.25;  // ν of the bond material: only the Timoshenko shear modulus uses it
+  double strength = 0;          // normal-force threshold [N]; 0: none (no overstress check)
+};
+
+struct LemModel {
+  BondElement element = BondElement::euler_bernoulli_beam;
+  PhaseProperties particle;   // bonds inside a particle (k^p)
+  PhaseProperties matrix;     // bonds inside the matrix (k^m)
+  PhaseProperties interface;  // particle–matrix and particle–particle contact bonds
+  // Beams: section height h = beam_height_ratio · L, or the Voronoi facet width if 0.
+  double beam_height_ratio = 0;
+  // Facet springs: shear stiffness α·E·A/L.
+  double shear_ratio = 1;  // α
+  double thickness = 1;    // t [m] (2D)
+};
+
+enum class LoadKind { displacement, force };
+
+/// One prescribed component on a named boundary set: displacement value [m or rad] of each node,
+/// or total force [N or N·m] shared equally among the set's nodes.
+struct BoundaryCondition {
+  std::string set;   // "bottom", "top", "left", "right", or "corner" (the bottom-left-most node)
+  int component = 0; // 0 = x, 1 = y, (2 = z in 3D), then rotations
+  LoadKind kind = LoadKind::displacement;
+  double value = 0;
+};
+
+struct SolverParameters {
+  std::string solver = "cg";            // "cg" (Belos) or "direct" (Amesos2)
+  std::string preconditioner = "muelu"; // "muelu", "jacobi" or "none"
+  double tolerance = 1e-8;              // relative residual target
+  int max_iterations = 2000;
+  std::string xml_file;                 // optional Teuchos XML with MueLu (and Belos) parameters
+  bool allow_unconverged = false;       // report instead of exit 3
+};
+
+}  // namespace forcechain::lattice

@@ -1,0 +1,51 @@
+#pragma once
+// The lattice as the LEM sees it: nodes with phases and Voronoi volumes, bonds with lengths
+// and Voronoi facets (physics.md §2). Plain data, no CGAL: every module can include it.
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace forcechain {
+
+enum class NodePhase : int { void_space = 0, particle = 1, matrix = 2 };
+enum class BondKind : int { particle = 1, matrix = 2, interface = 3 };
+
+template <int dim>
+struct LatticeGeometry {
+  Box<dim> box;
+  double thickness = 1;  // out-of-plane thickness t in 2D [m]; 1 in 3D
+
+  // Nodes.
+  std::vector<Vec<dim>> node_position;
+  std::vector<NodePhase> node_phase;
+  std::vector<int> node_particle;   // particle index, or −1
+  std::vector<double> node_volume;  // Voronoi cell clipped to the box [m^dim]; ×t in 2D → area only
+  // Voronoi cell of each node as a polygon (2D, counter-clockwise); empty in 3D for now.
+  std::vector<std::vector<Vec<dim>>> node_cell;
+
+  // Bonds (Delaunay edges or regular-lattice neighbours).
+  std::vector<std::array<int, 2>> bond_nodes;
+  std::vector<BondKind> bond_kind;
+  std::vector<bool> bond_is_contact;      // interface bond joining two different particles
+  std::vector<double> bond_length;        // |x_b − x_a| [m]
+  std::vector<double> bond_area;          // Voronoi facet: length × t in 2D, polygon area in 3D [m²]
+  std::vector<Vec<dim>> bond_facet_center;  // centroid of the Voronoi facet [m]
+  std::vector<double> bond_facet_inertia;   // facet second moment about its centroid: 2D t·ℓ³/12 [m^4]
+
+  // Cementing bridges (physics.md §2): the particle pairs they join, the common width factor w,
+  // and for each matrix node the bridge it belongs to (index into bridge_pairs, or −1).
+  std::vector<std::array<int, 2>> bridge_pairs;
+  std::vector<int> node_bridge;
+  double bridge_width_factor = 0;
+
+  // Named sets of contour nodes: "bottom", "top", "left", "right" (and "front", "back" in 3D).
+  std::map<std::string, std::vector<int>> boundary_nodes;
+
+  std::size_t nodes() const { return node_position.size(); }
+  std::size_t bonds() const { return bond_nodes.size(); }
+};
+
+}  // namespace forcechain
