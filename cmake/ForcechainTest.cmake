@@ -1,9 +1,18 @@
-# forcechain_test(NAME SOURCES ... LIBS ... LABEL unit|verification|mpi [NP n])
-# One GoogleTest executable per call, registered with ctest under its label.
-function(forcechain_test name)
-  cmake_parse_arguments(T "" "LABEL;NP" "SOURCES;LIBS" ${ARGN})
+# forcechain_test(NAME name SOURCES ... LIBS ... LABEL unit|verification|mpi [NP n] [NO_GTEST_MAIN])
+# (the name may also come first without NAME). One GoogleTest executable per call, registered
+# with ctest under its label. NO_GTEST_MAIN: the test brings its own main (MPI, Trilinos).
+function(forcechain_test)
+  cmake_parse_arguments(T "NO_GTEST_MAIN" "NAME;LABEL;NP" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_NAME)
+    list(POP_FRONT T_UNPARSED_ARGUMENTS T_NAME)
+  endif()
+  set(name ${T_NAME})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  if(T_NO_GTEST_MAIN)
+    target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest)
+  else()
+    target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   if(NOT T_LABEL)
     set(T_LABEL unit)

@@ -34,13 +34,17 @@ double Packing<dim>::max_radius() const {
 
 namespace {
 
-// Uniform cell grid over the box with cells at least as large as the largest interaction
-// distance, so each pair is found in the 3^dim neighbourhood of a cell.
+// Uniform cell grid with cells at least as large as the largest interaction distance, so
+// each pair is found in the 3^dim neighbourhood of a cell. Non-periodic axes span the
+// centres' range; periodic axes tile the box and wrap, and the gap there is that of the
+// nearest image (the pair's branch vector is the nearest-image c_j − c_i; with a periodic
+// extent below 2·(2 r_max + max_gap) only the nearest image of a pair is reported).
 template <int dim>
 struct CellGrid {
   Vec<dim> origin;
-  double cell;
+  Vec<dim> width;
   std::array<long, dim> n;
+  std::array<bool, dim> periodic{};
   std::unordered_map<long, std::vector<int>> cells;
 
   long key(const std::array<long, dim>& c) const {
@@ -50,9 +54,22 @@ struct CellGrid {
   }
   std::array<long, dim> coords(const Vec<dim>& x) const {
     std::array<long, dim> c;
-    for (int d = 0; d < dim; ++d)
-      c[d] = std::clamp<long>(static_cast<long>(std::floor((x[d] - origin[d]) / cell)), 0, n[d] - 1);
+    for (int d = 0; d < dim; ++d) {
+      const long k = static_cast<long>(std::floor((x[d] - origin[d]) / width[d]));
+      c[d] = periodic[d] ? ((k % n[d]) + n[d]) % n[d] : std::clamp<long>(k, 0, n[d] - 1);
+    }
     return c;
+  }
+  // The distinct neighbour coordinates of c along axis d (fewer than 3 when a periodic
+  // axis has fewer than 3 cells).
+  std::vector<long> neighbours(const std::array<long, dim>& c, int d) const {
+    std::vector<long> out;
+    for (long o = -1; o <= 1; ++o) {
+      long k = c[d] + o;
+      if (periodic[d]) k = ((k % n[d]) + n[d]) % n[d];
+      if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+    }
+    return out;
   }
 };
 
@@ -69,30 +86,43 @@ std::vector<ParticlePair> near_pairs(const Packing<dim>& packing, double max_gap
     hi = hi.cwiseMax(c);
   }
   CellGrid<dim> grid;
-  grid.origin = lo;
-  grid.cell = std::max(2 * packing.max_radius() + std::max(max_gap, 0.0), 1e-300);
-  for (int d = 0; d < dim; ++d)
-    grid.n[d] = std::max<long>(1, static_cast<long>(std::ceil((hi[d] - lo[d]) / grid.cell)) + 1);
+  const double cell = std::max(2 * packing.max_radius() + std::max(max_gap, 0.0), 1e-300);
+  const Vec<dim> length = packing.box.extent();
+  for (int d = 0; d < dim; ++d) {
+    grid.periodic[d] = packing.box.periodic[d];
+    if (grid.periodic[d]) {
+      grid.origin[d] = packing.box.min[d];
+      grid.n[d] = std::max<long>(1, static_cast<long>(std::floor(length[d] / cell)));
+      grid.width[d] = length[d] / grid.n[d];
+    } else {
+      grid.origin[d] = lo[d];
+      grid.width[d] = cell;
+      grid.n[d] = std::max<long>(1, static_cast<long>(std::ceil((hi[d] - lo[d]) / cell)) + 1);
+    }
+  }
   for (std::size_t i = 0; i < np; ++i) grid.cells[grid.key(grid.coords(packing.center[i]))].push_back(int(i));
 
   for (std::size_t i = 0; i < np; ++i) {
     const auto ci = grid.coords(packing.center[i]);
-    std::array<long, dim> offset;
-    offset.fill(-1);
+    std::array<std::vector<long>, dim> around;
+    for (int d = 0; d < dim; ++d) around[d] = grid.neighbours(ci, d);
+    std::array<std::size_t, dim> offset{};
     while (true) {
       std::array<long, dim> c;
-      for (int d = 0; d < dim; ++d) c[d] = ci[d] + offset[d];
+      for (int d = 0; d < dim; ++d) c[d] = around[d][offset[d]];
       auto it = grid.cells.find(grid.key(c));
       if (it != grid.cells.end()) {
         for (int j : it->second) {
           if (j <= int(i)) continue;
-          const double gap = (packing.center[j] - packing.center[i]).norm() - packing.radius[i] -
-                             packing.radius[j];
+          Vec<dim> dx = packing.center[j] - packing.center[i];
+          for (int d = 0; d < dim; ++d)
+            if (grid.periodic[d]) dx[d] -= length[d] * std::round(dx[d] / length[d]);  // nearest image
+          const double gap = dx.norm() - packing.radius[i] - packing.radius[j];
           if (gap <= max_gap) pairs.push_back({int(i), j, gap});
         }
       }
       int d = 0;
-      while (d < dim && ++offset[d] > 1) offset[d++] = -1;
+      while (d < dim && ++offset[d] >= around[d].size()) offset[d++] = 0;
       if (d == dim) break;
     }
   }
@@ -122,6 +152,12 @@ void validate_packing(const Packing<dim>& packing, const std::string& source) {
   require_input(packing.size() > 0, source + ": the packing has no particles");
   require_input(packing.center.size() == packing.radius.size(),
                 source + ": centre and radius counts differ");
+  require_input(packing.id.empty() || packing.id.size() == packing.size(),
+                source + ": " + std::to_string(packing.id.size()) + " ids for " +
+                    std::to_string(packing.size()) + " particles");
+  require_input(packing.label.empty() || packing.label.size() == packing.size(),
+                source + ": " + std::to_string(packing.label.size()) + " labels for " +
+                    std::to_string(packing.size()) + " particles");
   for (std::size_t i = 0; i < packing.size(); ++i) {
     std::ostringstream where;
     where << source << ": particle " << i;

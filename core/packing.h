@@ -35,7 +35,9 @@ struct ParticlePair {
 };
 
 /// All pairs with gap ≤ max_gap, found with a uniform cell grid (O(N) for bounded size
-/// ratio; the cell size follows the largest particle). Pairs are i < j, sorted.
+/// ratio; the cell size follows the largest particle). Pairs are i < j, sorted. On periodic
+/// axes the gap is that of the nearest periodic copy: a caller that needs the branch vector
+/// must take the nearest copy too.
 template <int dim>
 std::vector<ParticlePair> near_pairs(const Packing<dim>& packing, double max_gap);
 

@@ -51,6 +51,12 @@ void Summary::set(const std::string& key, const std::vector<std::string>& values
   impl_->at_path(key) = values;
 }
 
+void Summary::set_in(const std::string& object_key, const std::string& literal_key, double value) {
+  auto& object = impl_->at_path(object_key);
+  if (!object.is_object()) object = nlohmann::json::object();
+  object[literal_key] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
 bool Summary::contains(const std::string& key) const { return impl_->find(key) != nullptr; }
 
 double Summary::number(const std::string& key) const {

@@ -24,6 +24,10 @@ class Summary {
   void set(const std::string& key, const std::vector<double>& values);
   void set(const std::string& key, const std::vector<std::string>& values);
 
+  /// Sets object_key.{literal_key} where literal_key is kept whole even if it holds dots
+  /// (timings: {"lem.assemble": 0.3}).
+  void set_in(const std::string& object_key, const std::string& literal_key, double value);
+
   bool contains(const std::string& key) const;
   /// Numeric value at key (throws std::out_of_range if absent or not a number).
   double number(const std::string& key) const;
