@@ -1,0 +1,283 @@
+#include "io/results_file.h"
+
+#include <stdexcept>
+
+#include "core/errors.h"
+
+namespace forcechain::io {
+
+namespace {
+
+// Units as written in the `units` attribute: SI symbols, "1" for dimensionless values,
+// indices and codes.
+constexpr const char* metre = "m";
+constexpr const char* newton = "N";
+constexpr const char* newton_metre = "N*m";
+constexpr const char* pascal = "Pa";
+constexpr const char* radian = "rad";
+constexpr const char* one = "1";
+
+template <class Vector>
+std::vector<double> flatten(const std::vector<Vector>& vectors) {
+  std::vector<double> flat;
+  flat.reserve(vectors.size() * Vector::SizeAtCompileTime);
+  for (const auto& v : vectors)
+    for (int k = 0; k < Vector::SizeAtCompileTime; ++k) flat.push_back(v[k]);
+  return flat;
+}
+
+template <int dim>
+std::vector<double> flatten_tensors(const std::vector<Mat<dim>>& tensors) {
+  std::vector<double> flat;
+  flat.reserve(tensors.size() * dim * dim);
+  for (const auto& t : tensors)
+    for (int r = 0; r < dim; ++r)
+      for (int c = 0; c < dim; ++c) flat.push_back(t(r, c));  // row-major
+  return flat;
+}
+
+template <class Enum>
+std::vector<int> codes(const std::vector<Enum>& values) {
+  std::vector<int> out;
+  out.reserve(values.size());
+  for (auto v : values) out.push_back(static_cast<int>(v));
+  return out;
+}
+
+std::vector<int> flatten_pairs(const std::vector<std::array<int, 2>>& pairs) {
+  std::vector<int> out;
+  out.reserve(2 * pairs.size());
+  for (const auto& p : pairs) {
+    out.push_back(p[0]);
+    out.push_back(p[1]);
+  }
+  return out;
+}
+
+template <int dim>
+std::vector<double> to_std(const Vec<dim>& v) {
+  return std::vector<double>(v.data(), v.data() + dim);
+}
+
+std::string volume_units(int dim) { return dim == 2 ? "m^2" : "m^3"; }
+
+template <int dim>
+std::vector<Vec<dim>> unflatten(const Array<double>& a) {
+  std::vector<Vec<dim>> out(a.rows());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (int k = 0; k < dim; ++k) out[i][k] = a.values[i * dim + k];
+  return out;
+}
+
+/// Checks a dataset's shape is rows × cols (cols == 1: 1-D), naming the file and the dataset.
+template <class T>
+void require_shape(const H5File& file, const std::string& dataset, const Array<T>& a,
+                   std::size_t rows, std::size_t cols) {
+  const bool ok = cols == 1 ? (a.shape.size() == 1 && a.shape[0] == rows)
+                            : (a.shape.size() == 2 && a.shape[0] == rows && a.shape[1] == cols);
+  if (ok) return;
+  std::string found;
+  for (std::size_t k = 0; k < a.shape.size(); ++k) found += (k ? "×" : "") + std::to_string(a.shape[k]);
+  throw InputError(file.path() + ": dataset " + dataset + " has shape " + found + ", expected " +
+                   std::to_string(rows) + (cols == 1 ? "" : "×" + std::to_string(cols)));
+}
+
+}  // namespace
+
+template <int dim>
+void write_packing(H5File& file, const Packing<dim>& packing, const std::string& group) {
+  const std::size_t n = packing.size();
+  file.create_group(group);
+  file.write(group + "/center", flatten(packing.center), n, dim, metre);
+  file.write(group + "/radius", packing.radius, n, 1, metre);
+  if (!packing.id.empty()) file.write(group + "/id", packing.id, packing.id.size(), 1, one);
+  if (!packing.label.empty()) file.write(group + "/label", packing.label, packing.label.size(), 1, one);
+  file.write_attribute(group, "box_min", to_std<dim>(packing.box.min));
+  file.write_attribute(group, "box_max", to_std<dim>(packing.box.max));
+  file.write_attribute(group, "periodic",
+                       std::vector<bool>(packing.box.periodic.begin(), packing.box.periodic.end()));
+}
+
+template <int dim>
+void write_lattice(H5File& file, const LatticeGeometry<dim>& lattice, const std::string& group) {
+  const std::size_t m = lattice.nodes(), b = lattice.bonds();
+  file.create_group(group);
+  file.write(group + "/node_position", flatten(lattice.node_position), m, dim, metre);
+  file.write(group + "/node_phase", codes(lattice.node_phase), m, 1, one);
+  file.write(group + "/node_particle", lattice.node_particle, m, 1, one);
+  file.write(group + "/node_volume", lattice.node_volume, m, 1, volume_units(dim));
+  file.write(group + "/bond_nodes", flatten_pairs(lattice.bond_nodes), b, 2, one);
+  file.write(group + "/bond_kind", codes(lattice.bond_kind), b, 1, one);
+  file.write(group + "/bond_length", lattice.bond_length, b, 1, metre);
+  file.write(group + "/bond_area", lattice.bond_area, b, 1, "m^2");
+  file.write_attribute(group, "thickness", lattice.thickness);
+  file.write_attribute(group, "box_min", to_std<dim>(lattice.box.min));
+  file.write_attribute(group, "box_max", to_std<dim>(lattice.box.max));
+}
+
+template <int dim>
+void write_lem(H5File& file, const LatticeSolution<dim>& solution, const std::string& group) {
+  constexpr int rot = LatticeSolution<dim>::rotations;
+  file.create_group(group);
+  file.write(group + "/displacement", flatten(solution.displacement), solution.displacement.size(),
+             dim, metre);
+  // M×1 in 2D is written 2-D (not 1-D) as the schema says: the rotation is a vector.
+  file.write(group + "/rotation", flatten(solution.rotation),
+             std::vector<std::size_t>{solution.rotation.size(), std::size_t{rot}}, radian);
+  file.write(group + "/bond_force", flatten(solution.bond_force), solution.bond_force.size(), dim,
+             newton);
+  file.write(group + "/bond_moment", flatten(solution.bond_moment),
+             std::vector<std::size_t>{solution.bond_moment.size(), std::size_t{rot}}, newton_metre);
+  file.write(group + "/node_stress", flatten_tensors<dim>(solution.node_stress),
+             std::vector<std::size_t>{solution.node_stress.size(), dim, dim}, pascal);
+  file.write_attribute(group, "iterations", static_cast<long long>(solution.iterations));
+  file.write_attribute(group, "relative_residual", solution.relative_residual);
+  file.write_attribute(group, "converged", solution.converged);
+  file.write_attribute(group, "elastic_energy", solution.elastic_energy);
+  file.write_attribute(group, "mean_stress", flatten_tensors<dim>({solution.mean_stress}));
+}
+
+template <int dim>
+void write_contacts(H5File& file, const ContactNetwork<dim>& network, const std::string& group) {
+  const std::size_t c = network.size();
+  file.create_group(group);
+  file.write(group + "/pairs", flatten_pairs(network.pairs), c, 2, one);
+  file.write(group + "/point", flatten(network.point), c, dim, metre);
+  file.write(group + "/normal", flatten(network.normal), c, dim, one);
+  file.write(group + "/branch", flatten(network.branch), c, dim, metre);
+  file.write(group + "/normal_force", network.normal_force, c, 1, newton);
+  file.write(group + "/tangential_force", flatten(network.tangential_force), c, dim, newton);
+  file.write(group + "/kind", codes(network.kind), c, 1, one);
+}
+
+template <int dim>
+void write_results(const std::string& path, const ResultsView<dim>& view) {
+  if (view.solution && !view.lattice)
+    throw std::invalid_argument("write_results(" + path + "): an LEM solution needs its lattice");
+  if (view.solution) {
+    const auto& s = *view.solution;
+    const std::size_t m = view.lattice->nodes(), b = view.lattice->bonds();
+    if (s.displacement.size() != m || s.rotation.size() != m || s.node_stress.size() != m ||
+        s.bond_force.size() != b || s.bond_moment.size() != b)
+      throw std::invalid_argument("write_results(" + path + "): the LEM solution's sizes (" +
+                                  std::to_string(s.displacement.size()) + " nodes, " +
+                                  std::to_string(s.bond_force.size()) + " bonds) differ from the lattice's (" +
+                                  std::to_string(m) + ", " + std::to_string(b) + ")");
+  }
+  H5File file = H5File::create(path);
+  file.write_attribute("/", "dim", static_cast<long long>(dim));
+  if (view.packing) write_packing(file, *view.packing);
+  if (view.lattice) write_lattice(file, *view.lattice);
+  if (view.solution) write_lem(file, *view.solution);
+  for (const auto& [method, network] : view.contacts)
+    if (network) write_contacts(file, *network, "/contacts/" + method);
+  for (const auto& extra : view.write_extra)
+    if (extra) extra(file);
+  file.commit();
+}
+
+template <int dim>
+Packing<dim> read_packing(const H5File& file, const std::string& group) {
+  const std::string source = file.path();
+  require_input(file.exists(group), source + ": group " + group +
+                                        " is missing (expected a packing written by forcechain)");
+  const std::string center_name = group + "/center";
+  const auto center = file.read<double>(center_name);
+  require_input(center.shape.size() == 2 && center.shape[1] == static_cast<std::size_t>(dim),
+                source + ": dataset " + center_name + " has " +
+                    (center.shape.size() == 2 ? std::to_string(center.shape[1]) + " columns"
+                                              : "rank " + std::to_string(center.shape.size())) +
+                    ", expected a " + std::to_string(dim) + "D packing (N×" + std::to_string(dim) + ")");
+  const std::size_t n = center.rows();
+  const auto radius = file.read<double>(group + "/radius");
+  require_shape(file, group + "/radius", radius, n, 1);
+
+  Packing<dim> packing;
+  packing.center = unflatten<dim>(center);
+  packing.radius = radius.values;
+  if (file.exists(group + "/id")) {
+    auto id = file.read<int>(group + "/id");
+    require_shape(file, group + "/id", id, n, 1);
+    packing.id = id.values;
+  }
+  if (file.exists(group + "/label")) {
+    auto label = file.read<int>(group + "/label");
+    require_shape(file, group + "/label", label, n, 1);
+    packing.label = label.values;
+  }
+  const auto box_min = file.read_double_attribute(group, "box_min");
+  const auto box_max = file.read_double_attribute(group, "box_max");
+  require_input(box_min.size() == dim && box_max.size() == dim,
+                source + ": attributes box_min/box_max of " + group + " have " +
+                    std::to_string(box_min.size()) + " components, expected " + std::to_string(dim));
+  for (int k = 0; k < dim; ++k) {
+    packing.box.min[k] = box_min[k];
+    packing.box.max[k] = box_max[k];
+  }
+  if (file.has_attribute(group, "periodic")) {
+    const auto periodic = file.read_bool_attribute(group, "periodic");
+    require_input(periodic.size() == dim, source + ": attribute periodic of " + group + " has " +
+                                              std::to_string(periodic.size()) + " components, expected " +
+                                              std::to_string(dim));
+    for (int k = 0; k < dim; ++k) packing.box.periodic[k] = periodic[k];
+  }
+  validate_packing(packing, source);
+  return packing;
+}
+
+template <int dim>
+Packing<dim> read_packing_h5(const std::string& path) {
+  const H5File file = H5File::open_read(path);
+  return read_packing<dim>(file, "/packing");
+}
+
+template <int dim>
+ContactNetwork<dim> read_contacts_h5(const std::string& path, const std::string& method) {
+  const H5File file = H5File::open_read(path);
+  const std::string group = "/contacts/" + method;
+  require_input(file.exists(group), path + ": group " + group + " is missing");
+  const auto pairs = file.read<int>(group + "/pairs");
+  const std::size_t c = pairs.rows();
+  require_shape(file, group + "/pairs", pairs, c, 2);
+  const auto point = file.read<double>(group + "/point");
+  const auto normal = file.read<double>(group + "/normal");
+  const auto branch = file.read<double>(group + "/branch");
+  const auto normal_force = file.read<double>(group + "/normal_force");
+  const auto tangential = file.read<double>(group + "/tangential_force");
+  const auto kind = file.read<int>(group + "/kind");
+  require_shape(file, group + "/point", point, c, dim);
+  require_shape(file, group + "/normal", normal, c, dim);
+  require_shape(file, group + "/branch", branch, c, dim);
+  require_shape(file, group + "/normal_force", normal_force, c, 1);
+  require_shape(file, group + "/tangential_force", tangential, c, dim);
+  require_shape(file, group + "/kind", kind, c, 1);
+  ContactNetwork<dim> network;
+  network.method = method;
+  for (std::size_t k = 0; k < c; ++k) network.pairs.push_back({pairs.values[2 * k], pairs.values[2 * k + 1]});
+  network.point = unflatten<dim>(point);
+  network.normal = unflatten<dim>(normal);
+  network.branch = unflatten<dim>(branch);
+  network.normal_force = normal_force.values;
+  network.tangential_force = unflatten<dim>(tangential);
+  for (int k : kind.values) {
+    require_input(k >= 0 && k <= 3, path + ": dataset " + group + "/kind has the value " +
+                                        std::to_string(k) + ", expected 0..3");
+    network.kind.push_back(static_cast<ContactKind>(k));
+  }
+  return network;
+}
+
+#define FORCECHAIN_IO_INSTANTIATE(D)                                                        \
+  template void write_results<D>(const std::string&, const ResultsView<D>&);                \
+  template void write_packing<D>(H5File&, const Packing<D>&, const std::string&);           \
+  template void write_lattice<D>(H5File&, const LatticeGeometry<D>&, const std::string&);   \
+  template void write_lem<D>(H5File&, const LatticeSolution<D>&, const std::string&);       \
+  template void write_contacts<D>(H5File&, const ContactNetwork<D>&, const std::string&);   \
+  template Packing<D> read_packing_h5<D>(const std::string&);                               \
+  template Packing<D> read_packing<D>(const H5File&, const std::string&);                   \
+  template ContactNetwork<D> read_contacts_h5<D>(const std::string&, const std::string&);
+FORCECHAIN_IO_INSTANTIATE(2)
+FORCECHAIN_IO_INSTANTIATE(3)
+#undef FORCECHAIN_IO_INSTANTIATE
+
+}  // namespace forcechain::io

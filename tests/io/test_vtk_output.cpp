@@ -1,0 +1,245 @@
+#include "io/vtk_output.h"
+
+#include <gtest/gtest.h>
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "test_util.h"
+
+namespace forcechain::io {
+namespace {
+
+using VtkOutputTest = testing::ScratchDir;
+
+/// Two unit squares side by side, nodes at their centres, one bond between them.
+LatticeGeometry<2> two_cells() {
+  LatticeGeometry<2> g;
+  g.box.max = Vec<2>(2, 1);
+  g.node_position = {Vec<2>(0.5, 0.5), Vec<2>(1.5, 0.5)};
+  g.node_phase = {NodePhase::particle, NodePhase::matrix};
+  g.node_particle = {4, -1};
+  g.node_volume = {1, 1};
+  g.node_cell = {{Vec<2>(0, 0), Vec<2>(1, 0), Vec<2>(1, 1), Vec<2>(0, 1)},
+                 {Vec<2>(1, 0), Vec<2>(2, 0), Vec<2>(2, 1), Vec<2>(1, 1)}};
+  g.bond_nodes = {{0, 1}};
+  g.bond_kind = {BondKind::interface};
+  g.bond_length = {1};
+  g.bond_area = {1};
+  return g;
+}
+
+LatticeSolution<2> two_cells_solution() {
+  LatticeSolution<2> s;
+  s.displacement = {Vec<2>(0, 0), Vec<2>(-0.01, 0.002)};
+  s.rotation = {LatticeSolution<2>::Rot::Constant(0), LatticeSolution<2>::Rot::Constant(0.1)};
+  // Node 1 pushes node 0 in −x: compression of 7 N along the bond axis, plus 3 N shear.
+  s.bond_force = {Vec<2>(-7, 3)};
+  s.bond_moment = {LatticeSolution<2>::Rot::Constant(0)};
+  Mat<2> a, b;
+  a << -2, 1, 1, -4;
+  b << -6, 0, 0, 0;
+  s.node_stress = {a, b};
+  return s;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const std::string& path) {
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  return reader->GetOutput();
+}
+
+vtkSmartPointer<vtkPolyData> read_vtp(const std::string& path) {
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  return reader->GetOutput();
+}
+
+vtkDataArray* array(vtkFieldData* data, const char* name) {
+  auto* a = vtkDataArray::SafeDownCast(data->GetAbstractArray(name));
+  EXPECT_NE(a, nullptr) << "no array " << name;
+  return a;
+}
+
+TEST_F(VtkOutputTest, LatticeBondsAndNodes) {
+  const std::string path = file("lattice.vtu");
+  const auto g = two_cells();
+  const auto s = two_cells_solution();
+  write_lattice_vtu(path, g, &s);
+  EXPECT_FALSE(exists(partial_path(path)));
+  const auto grid = read_vtu(path);
+  ASSERT_EQ(grid->GetNumberOfPoints(), 2);
+  ASSERT_EQ(grid->GetNumberOfCells(), 1);
+  EXPECT_EQ(grid->GetCellType(0), VTK_LINE);
+  double x[3];
+  grid->GetPoint(1, x);
+  EXPECT_EQ(x[0], 1.5);
+  EXPECT_EQ(x[2], 0.0);  // 2D: z = 0
+
+  auto* cells = grid->GetCellData();
+  EXPECT_EQ(array(cells, "bond_kind")->GetTuple1(0), 3);
+  EXPECT_EQ(array(cells, "bond_length")->GetTuple1(0), 1);
+  auto* force = array(cells, "bond_force");
+  ASSERT_EQ(force->GetNumberOfComponents(), 3);
+  EXPECT_EQ(force->GetComponent(0, 0), -7);
+  EXPECT_EQ(force->GetComponent(0, 1), 3);
+  EXPECT_EQ(force->GetComponent(0, 2), 0);
+  EXPECT_NEAR(array(cells, "normal_force")->GetTuple1(0), 7, 1e-12);  // compression > 0
+
+  auto* points = grid->GetPointData();
+  EXPECT_EQ(array(points, "node_phase")->GetTuple1(1), 2);
+  EXPECT_EQ(array(points, "node_particle")->GetTuple1(0), 4);
+  auto* u = array(points, "displacement");
+  ASSERT_EQ(u->GetNumberOfComponents(), 3);
+  EXPECT_EQ(u->GetComponent(1, 0), -0.01);
+  auto* sigma = array(points, "node_stress");
+  ASSERT_EQ(sigma->GetNumberOfComponents(), 9);
+  EXPECT_EQ(sigma->GetComponent(0, 0), -2);  // xx
+  EXPECT_EQ(sigma->GetComponent(0, 1), 1);   // xy
+  EXPECT_EQ(sigma->GetComponent(0, 4), -4);  // yy
+  EXPECT_EQ(sigma->GetComponent(0, 8), 0);   // zz padded
+  EXPECT_EQ(grid->GetPointData()->GetTensors(), sigma);
+
+  // Without a solution: geometry only.
+  write_lattice_vtu(file("geometry.vtu"), g);
+  const auto bare = read_vtu(file("geometry.vtu"));
+  EXPECT_EQ(bare->GetNumberOfCells(), 1);
+  EXPECT_EQ(bare->GetCellData()->GetAbstractArray("bond_force"), nullptr);
+}
+
+TEST_F(VtkOutputTest, CellsAreTheVoronoiPolygonsWithStress) {
+  const std::string path = file("cells.vtu");
+  const auto g = two_cells();
+  const auto s = two_cells_solution();
+  write_cells_vtu(path, g, &s);
+  const auto grid = read_vtu(path);
+  ASSERT_EQ(grid->GetNumberOfCells(), 2);
+  EXPECT_EQ(grid->GetNumberOfPoints(), 8);
+  EXPECT_EQ(grid->GetCellType(1), VTK_POLYGON);
+  EXPECT_EQ(grid->GetCell(1)->GetNumberOfPoints(), 4);
+  // The polygon's area is the cell's (shoelace on the points read back).
+  double area = 0;
+  vtkCell* cell = grid->GetCell(1);
+  for (int k = 0; k < 4; ++k) {
+    double p[3], q[3];
+    grid->GetPoint(cell->GetPointId(k), p);
+    grid->GetPoint(cell->GetPointId((k + 1) % 4), q);
+    area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+  }
+  EXPECT_NEAR(area, 1.0, 1e-14);
+  auto* data = grid->GetCellData();
+  EXPECT_EQ(array(data, "node_index")->GetTuple1(1), 1);
+  EXPECT_EQ(array(data, "node_phase")->GetTuple1(0), 1);
+  EXPECT_EQ(array(data, "node_particle")->GetTuple1(0), 4);
+  EXPECT_EQ(array(data, "node_stress")->GetNumberOfComponents(), 9);
+  EXPECT_EQ(array(data, "stress_yy")->GetTuple1(0), -4);
+  EXPECT_EQ(array(data, "pressure")->GetTuple1(0), 3);  // −(−2 − 4)/2
+  EXPECT_EQ(array(data, "pressure")->GetTuple1(1), 3);  // −(−6 + 0)/2
+}
+
+TEST_F(VtkOutputTest, CellsIn3DAreVertices) {
+  LatticeGeometry<3> g;
+  g.node_position = {Vec<3>(0.1, 0.2, 0.3), Vec<3>(0.4, 0.5, 0.6)};
+  g.node_phase = {NodePhase::matrix, NodePhase::void_space};
+  g.node_particle = {-1, -1};
+  write_cells_vtu(file("cells3.vtu"), g);
+  const auto grid = read_vtu(file("cells3.vtu"));
+  ASSERT_EQ(grid->GetNumberOfCells(), 2);
+  EXPECT_EQ(grid->GetCellType(0), VTK_VERTEX);
+  double x[3];
+  grid->GetPoint(1, x);
+  EXPECT_EQ(x[2], 0.6);
+}
+
+TEST_F(VtkOutputTest, ParticlesWithRadiusAndArrays) {
+  const std::string path = file("particles.vtp");
+  Packing<3> p;
+  p.box.max = Vec<3>(3, 3, 3);
+  p.add(Vec<3>(1, 1, 1), 0.5);
+  p.add(Vec<3>(2, 2, 2), 0.25);
+  p.add(Vec<3>(2, 1, 1), 0.125);
+  write_particles_vtp<3>(path, p, {{"pressure", {10, 20, 30}}},
+                         {{"velocity", {Vec<3>(1, 0, 0), Vec<3>(0, 1, 0), Vec<3>(0, 0, 1)}}});
+  const auto poly = read_vtp(path);
+  ASSERT_EQ(poly->GetNumberOfPoints(), 3);
+  EXPECT_EQ(poly->GetNumberOfVerts(), 3);
+  double x[3];
+  poly->GetPoint(2, x);
+  EXPECT_EQ(x[0], 2);
+  EXPECT_EQ(array(poly->GetPointData(), "radius")->GetTuple1(1), 0.25);
+  EXPECT_EQ(array(poly->GetPointData(), "pressure")->GetTuple1(2), 30);
+  EXPECT_EQ(array(poly->GetPointData(), "velocity")->GetComponent(2, 2), 1);
+
+  EXPECT_THROW(write_particles_vtp<3>(file("bad.vtp"), p, {{"pressure", {1}}}), std::invalid_argument);
+  EXPECT_FALSE(exists(file("bad.vtp")));
+}
+
+TEST_F(VtkOutputTest, ContactsAsBranchSegments) {
+  const std::string path = file("contacts.vtp");
+  Packing<2> p;
+  p.box.max = Vec<2>(4, 2);
+  p.add(Vec<2>(1, 1), 1);
+  p.add(Vec<2>(3, 1), 1);
+  ContactNetwork<2> c;
+  c.add(0, 1, Vec<2>(2, 1), Vec<2>(1, 0), Vec<2>(2, 0), Vec<2>(-5, 1), ContactKind::cementing_bridge);
+  write_contacts_vtp(path, p, c);
+  const auto poly = read_vtp(path);
+  ASSERT_EQ(poly->GetNumberOfLines(), 1);
+  ASSERT_EQ(poly->GetNumberOfPoints(), 2);
+  double a[3], b[3];
+  poly->GetPoint(0, a);
+  poly->GetPoint(1, b);
+  EXPECT_EQ(a[0], 1);
+  EXPECT_EQ(b[0], 3);
+  EXPECT_EQ(b[2], 0);
+  auto* data = poly->GetCellData();
+  EXPECT_EQ(array(data, "normal_force")->GetTuple1(0), 5);
+  EXPECT_EQ(array(data, "tangential_force")->GetNumberOfComponents(), 3);
+  EXPECT_EQ(array(data, "tangential_force")->GetComponent(0, 1), 1);
+  EXPECT_EQ(array(data, "kind")->GetTuple1(0), 3);
+  EXPECT_EQ(array(data, "particle_j")->GetTuple1(0), 1);
+}
+
+TEST_F(VtkOutputTest, PvdListsTheFiles) {
+  const std::string path = file("series.pvd");
+  write_pvd(path, {{0.0, "step0/lattice.vtu"}, {0.5, "step1/lattice.vtu"}, {0.5, "step1/cells.vtu", 1}});
+  EXPECT_FALSE(exists(partial_path(path)));
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  EXPECT_NE(s.find("type=\"Collection\""), std::string::npos);
+  EXPECT_NE(s.find("timestep=\"0.5\" group=\"\" part=\"1\" file=\"step1/cells.vtu\""), std::string::npos) << s;
+}
+
+TEST_F(VtkOutputTest, AFailedWriteLeavesNoFile) {
+  const auto g = two_cells();
+  const std::string path = file("no/such/dir/lattice.vtu");
+  EXPECT_THROW(write_lattice_vtu(path, g), InputError);
+  EXPECT_FALSE(exists(path));
+  EXPECT_FALSE(exists(partial_path(path)));
+  EXPECT_THROW(write_pvd(file("no/such/dir/a.pvd"), {}), InputError);
+  // Inconsistent input is refused before anything is written.
+  auto s = two_cells_solution();
+  s.node_stress.pop_back();
+  EXPECT_THROW(write_cells_vtu(file("cells.vtu"), g, &s), std::invalid_argument);
+  EXPECT_FALSE(exists(file("cells.vtu")));
+  EXPECT_FALSE(exists(partial_path(file("cells.vtu"))));
+}
+
+}  // namespace
+}  // namespace forcechain::io
