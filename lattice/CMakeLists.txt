@@ -1,3 +1,14 @@
 # The lattice module sees the mesh types (header-only) but not the mesh library.
-add_library(forcechain_lattice bond_stiffness.cpp)
+# Trilinos stays private and inside trilinos_solve.cpp (design.md: no heavy headers in public ones).
+find_package(Trilinos 13.2 REQUIRED COMPONENTS Tpetra Belos MueLu Amesos2 Teuchos)
+
+add_library(forcechain_lattice lem_solver.cpp trilinos_solve.cpp)
+# Element and post-processing sources (a colleague's), added once they exist.
+foreach(source bond_stiffness.cpp frame_beam.cpp facet_spring.cpp postprocess.cpp contact_forces.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+    target_sources(forcechain_lattice PRIVATE ${source})
+  endif()
+endforeach()
 target_link_libraries(forcechain_lattice PUBLIC forcechain_core MPI::MPI_CXX)
+target_include_directories(forcechain_lattice SYSTEM PRIVATE ${Trilinos_INCLUDE_DIRS} ${Trilinos_TPL_INCLUDE_DIRS})
+target_link_libraries(forcechain_lattice PRIVATE ${Trilinos_LIBRARIES} ${Trilinos_TPL_LIBRARIES})

@@ -1,0 +1,296 @@
+// Assembly of the LEM system by contiguous node blocks, boundary conditions, rigid-body
+// near-nullspace, and the checks after the solve (physics.md §2, design.md "Numerical rules").
+// Plain C++ and MPI: the Trilinos part is lattice/trilinos_solve.cpp.
+#include "lattice/lem_solver.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "core/errors.h"
+#include "lattice/postprocess.h"
+
+namespace forcechain::lattice {
+namespace {
+
+struct NodeBlock {
+  long long first = 0, count = 0;
+};
+
+// Rank r owns nodes [r·N/P + min(r, N%P), ...): the same split as Tpetra's contiguous map
+// built from these local counts.
+NodeBlock node_block(long long nodes, int rank, int size) {
+  const long long base = nodes / size, extra = nodes % size;
+  NodeBlock block;
+  block.count = base + (rank < extra ? 1 : 0);
+  block.first = rank * base + std::min<long long>(rank, extra);
+  return block;
+}
+
+std::string known_sets(const std::map<std::string, std::vector<int>>& sets) {
+  std::string names;
+  for (const auto& [name, nodes] : sets) names += (names.empty() ? "" : ", ") + name;
+  if (sets.find("corner") == sets.end()) names += (names.empty() ? "" : ", ") + std::string("corner");
+  return names;
+}
+
+template <int dim>
+std::vector<int> boundary_set(const LatticeGeometry<dim>& lattice, const std::string& name) {
+  auto it = lattice.boundary_nodes.find(name);
+  if (it != lattice.boundary_nodes.end()) return it->second;
+  if (name == "corner") {
+    // lem_model.h: "corner" is the bottom-left-most node; derived when the mesh gave none.
+    auto bottom = lattice.boundary_nodes.find("bottom");
+    if (bottom != lattice.boundary_nodes.end() && !bottom->second.empty()) {
+      int best = bottom->second.front();
+      for (int n : bottom->second)
+        if (lattice.node_position[n][0] < lattice.node_position[best][0]) best = n;
+      return {best};
+    }
+  }
+  throw InputError("lem: boundary condition on set \"" + name +
+                   "\": no such node set in the lattice (known: " + known_sets(lattice.boundary_nodes) + ")");
+}
+
+std::string format(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+template <int dim>
+LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice,
+                                             const BondStiffnessFunction<dim>& stiffness,
+                                             const std::vector<BoundaryCondition>& conditions,
+                                             const SolverParameters& parameters, MPI_Comm comm,
+                                             Timings& timings, const Reporter& reporter) {
+  constexpr int dpn = dofs_per_node<dim>;
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const long long nodes = static_cast<long long>(lattice.nodes());
+  const long long dofs = nodes * dpn;
+  require_input(nodes > 0, "lem: the lattice has no nodes");
+
+  detail::DistributedSystem system;
+  {
+    ScopedTimer timer(timings, "lem.assemble");
+
+    // Boundary conditions, replicated (every rank checks the same input and agrees).
+    std::vector<char> fixed(dofs, 0);
+    std::vector<double> prescribed(dofs, 0.0), load(dofs, 0.0);
+    for (const auto& bc : conditions) {
+      require_input(bc.component >= 0 && bc.component < dpn,
+                    "lem: boundary condition on set \"" + bc.set + "\": component " +
+                        std::to_string(bc.component) + " is out of range (expected 0.." +
+                        std::to_string(dpn - 1) + ": " + (dim == 2 ? "u_x, u_y, θ" : "u_x, u_y, u_z, θ_x, θ_y, θ_z") + ")");
+      require_input(std::isfinite(bc.value), "lem: boundary condition on set \"" + bc.set +
+                                                 "\": value " + format(bc.value) + " is not finite");
+      const std::vector<int> set = boundary_set(lattice, bc.set);
+      require_input(!set.empty(), "lem: boundary condition on set \"" + bc.set + "\": the set is empty");
+      for (int n : set) {
+        require_input(n >= 0 && n < nodes, "lem: set \"" + bc.set + "\" names node " + std::to_string(n) +
+                                               " of a lattice of " + std::to_string(nodes) + " nodes");
+        const long long dof = static_cast<long long>(n) * dpn + bc.component;
+        if (bc.kind == LoadKind::displacement) {
+          require_input(!fixed[dof] || prescribed[dof] == bc.value,
+                        "lem: node " + std::to_string(n) + " component " + std::to_string(bc.component) +
+                            " is prescribed twice with different values (" + format(prescribed[dof]) +
+                            " and " + format(bc.value) + ", the second from set \"" + bc.set + "\")");
+          fixed[dof] = 1;
+          prescribed[dof] = bc.value;
+        } else {
+          load[dof] += bc.value / static_cast<double>(set.size());
+        }
+      }
+    }
+
+    // Bonds of each owned node; each rank assembles its own rows only (no off-rank insertion),
+    // so a bond between two ranks' nodes is evaluated by both.
+    const NodeBlock block = node_block(nodes, rank, size);
+    auto owned = [&](long long n) { return n >= block.first && n < block.first + block.count; };
+    std::vector<std::vector<int>> neighbours(block.count);
+    std::vector<std::size_t> touching;  // bonds with at least one owned node
+    for (std::size_t b = 0; b < lattice.bonds(); ++b) {
+      const auto [na, nb] = lattice.bond_nodes[b];
+      require_input(na >= 0 && na < nodes && nb >= 0 && nb < nodes && na != nb,
+                    "lem: bond " + std::to_string(b) + " joins nodes " + std::to_string(na) + " and " +
+                        std::to_string(nb) + " (lattice of " + std::to_string(nodes) + " nodes)");
+      if (owned(na)) neighbours[na - block.first].push_back(nb);
+      if (owned(nb)) neighbours[nb - block.first].push_back(na);
+      if (owned(na) || owned(nb)) touching.push_back(b);
+    }
+    for (long long i = 0; i < block.count; ++i) {
+      auto& list = neighbours[i];
+      list.push_back(static_cast<int>(block.first + i));
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+    }
+
+    // CSR of the owned rows: node row a has the DOFs of every node in neighbours[a], ascending.
+    const std::size_t rows = static_cast<std::size_t>(block.count) * dpn;
+    std::vector<std::size_t> start(rows + 1, 0);
+    for (long long i = 0; i < block.count; ++i)
+      for (int k = 0; k < dpn; ++k) start[i * dpn + k + 1] = neighbours[i].size() * dpn;
+    for (std::size_t r = 0; r < rows; ++r) start[r + 1] += start[r];
+    std::vector<double> value(start.back(), 0.0);
+    for (std::size_t b : touching) {
+      const BondMatrix<dim> k = stiffness(b);
+      const std::array<int, 2> ends = lattice.bond_nodes[b];
+      for (int e = 0; e < 2; ++e) {
+        if (!owned(ends[e])) continue;
+        const auto& list = neighbours[ends[e] - block.first];
+        for (int f = 0; f < 2; ++f) {
+          const std::size_t slot = std::lower_bound(list.begin(), list.end(), ends[f]) - list.begin();
+          for (int i = 0; i < dpn; ++i) {
+            const std::size_t row = (ends[e] - block.first) * dpn + i;
+            for (int j = 0; j < dpn; ++j) value[start[row] + slot * dpn + j] += k(e * dpn + i, f * dpn + j);
+          }
+        }
+      }
+    }
+
+    // Dirichlet by symmetric elimination: K_ij g_j moves to the right-hand side and constrained
+    // rows and columns leave the matrix, except the diagonal. That diagonal keeps K_ii (so the
+    // unscaled rows stay of one magnitude and the Jacobi-scaled row becomes exactly 1), with
+    // b_i = K_ii g_i.
+    system.global_rows = dofs;
+    system.first_row = block.first * dpn;
+    system.dofs_per_node = dpn;
+    system.row_start.assign(1, 0);
+    system.rhs.assign(rows, 0.0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const long long grow = system.first_row + static_cast<long long>(r);
+      const long long node = grow / dpn;
+      const auto& list = neighbours[node - block.first];
+      double diagonal = 0, rhs = load[grow];
+      for (std::size_t e = start[r]; e < start[r + 1]; ++e) {
+        const long long gcol = static_cast<long long>(list[(e - start[r]) / dpn]) * dpn + (e - start[r]) % dpn;
+        if (gcol == grow) diagonal = value[e];
+        else if (fixed[gcol]) rhs -= value[e] * prescribed[gcol];
+      }
+      if (!(diagonal > 0) || !std::isfinite(diagonal))
+        throw NumericalError("lem: node " + std::to_string(node) + " component " + std::to_string(grow % dpn) +
+                             ": stiffness diagonal " + format(diagonal) +
+                             " (a node without bonds or a non-positive bond stiffness): the system is singular");
+      if (fixed[grow]) {
+        system.column.push_back(grow);
+        system.value.push_back(diagonal);
+        system.rhs[r] = diagonal * prescribed[grow];
+      } else {
+        for (std::size_t e = start[r]; e < start[r + 1]; ++e) {
+          const long long gcol = static_cast<long long>(list[(e - start[r]) / dpn]) * dpn + (e - start[r]) % dpn;
+          if (fixed[gcol] || value[e] == 0.0) continue;
+          system.column.push_back(gcol);
+          system.value.push_back(value[e]);
+        }
+        system.rhs[r] = rhs;
+      }
+      system.row_start.push_back(system.column.size());
+    }
+
+    // Rigid-body modes about the lattice centroid (near-nullspace for MueLu's aggregation):
+    // dim translations, then the rotations (1 in 2D, 3 in 3D) with their rotational DOF.
+    Vec<dim> centroid = Vec<dim>::Zero();
+    for (const auto& x : lattice.node_position) centroid += x;
+    centroid /= static_cast<double>(nodes);
+    constexpr int rotations = dim == 2 ? 1 : 3;
+    system.near_nullspace.assign(dim + rotations, std::vector<double>(rows, 0.0));
+    for (long long i = 0; i < block.count; ++i) {
+      const Vec<dim> r = lattice.node_position[block.first + i] - centroid;
+      for (int d = 0; d < dim; ++d) system.near_nullspace[d][i * dpn + d] = 1;
+      if constexpr (dim == 2) {
+        system.near_nullspace[2][i * dpn + 0] = -r[1];
+        system.near_nullspace[2][i * dpn + 1] = r[0];
+        system.near_nullspace[2][i * dpn + 2] = 1;
+      } else {
+        for (int axis = 0; axis < 3; ++axis) {
+          Vec<3> e = Vec<3>::Zero();
+          e[axis] = 1;
+          const Vec<3> u = e.cross(Vec<3>(r[0], r[1], r[2]));
+          auto& mode = system.near_nullspace[3 + axis];
+          for (int d = 0; d < 3; ++d) mode[i * dpn + d] = u[d];
+          mode[i * dpn + 3 + axis] = 1;
+        }
+      }
+    }
+  }
+
+  detail::LinearSolveResult result = detail::solve_distributed(system, parameters, comm, timings, reporter);
+
+  LatticeSolution<dim> solution;
+  {
+    ScopedTimer timer(timings, "lem.postprocess");
+    // Replicate the solution: every rank holds the whole lattice.
+    std::vector<int> counts(size), offsets(size, 0);
+    for (int r = 0; r < size; ++r) counts[r] = static_cast<int>(node_block(nodes, r, size).count * dpn);
+    for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+    std::vector<double> u(dofs);
+    MPI_Allgatherv(result.x.data(), static_cast<int>(result.x.size()), MPI_DOUBLE, u.data(), counts.data(),
+                   offsets.data(), MPI_DOUBLE, comm);
+
+    for (long long i = 0; i < dofs; ++i)
+      if (!std::isfinite(u[i]))
+        throw NumericalError("lem: the solution is not finite at node " + std::to_string(i / dpn) +
+                             " (component " + std::to_string(i % dpn) + ", value " + format(u[i]) + ") after " +
+                             std::to_string(result.iterations) + " iterations of " + result.description);
+
+    solution.displacement.resize(nodes);
+    solution.rotation.resize(nodes);
+    for (long long n = 0; n < nodes; ++n) {
+      for (int d = 0; d < dim; ++d) solution.displacement[n][d] = u[n * dpn + d];
+      for (int d = 0; d < LatticeSolution<dim>::rotations; ++d) solution.rotation[n][d] = u[n * dpn + dim + d];
+    }
+  }
+  solution.iterations = result.iterations;
+  solution.relative_residual = result.relative_residual;
+  solution.converged = result.relative_residual <= parameters.tolerance;
+  solution.solver_description = result.description;
+
+  std::ostringstream figures;
+  figures << result.iterations << " iterations, true relative residual " << result.relative_residual
+          << (solution.converged ? " (converged)" : " (NOT converged: tolerance " + format(parameters.tolerance) + ")");
+  reporter.message("lem", figures.str());
+  if (!solution.converged && !parameters.allow_unconverged)
+    throw NumericalError("lem: no convergence: true relative residual " + format(result.relative_residual) +
+                         " after " + std::to_string(result.iterations) + " iterations (tolerance " +
+                         format(parameters.tolerance) + ", " + result.description +
+                         "); a scene may allow this explicitly (allow_unconverged)");
+  return solution;
+}
+
+template LatticeSolution<2> solve_lem_displacements<2>(const LatticeGeometry<2>&, const BondStiffnessFunction<2>&,
+                                                       const std::vector<BoundaryCondition>&,
+                                                       const SolverParameters&, MPI_Comm, Timings&, const Reporter&);
+template LatticeSolution<3> solve_lem_displacements<3>(const LatticeGeometry<3>&, const BondStiffnessFunction<3>&,
+                                                       const std::vector<BoundaryCondition>&,
+                                                       const SolverParameters&, MPI_Comm, Timings&, const Reporter&);
+
+template <int dim>
+LatticeSolution<dim> solve_lem(const LatticeGeometry<dim>& lattice, const LemModel& model,
+                               const std::vector<BoundaryCondition>& conditions,
+                               const SolverParameters& parameters, MPI_Comm comm, Timings& timings,
+                               const Reporter& reporter) {
+  const BondStiffnessFunction<dim> stiffness = [&](std::size_t bond) {
+    return bond_stiffness(lattice, bond, model);
+  };
+  LatticeSolution<dim> solution =
+      solve_lem_displacements(lattice, stiffness, conditions, parameters, comm, timings, reporter);
+  ScopedTimer timer(timings, "lem.postprocess");
+  postprocess(lattice, model, solution);
+  return solution;
+}
+
+template LatticeSolution<2> solve_lem<2>(const LatticeGeometry<2>&, const LemModel&,
+                                         const std::vector<BoundaryCondition>&, const SolverParameters&,
+                                         MPI_Comm, Timings&, const Reporter&);
+template LatticeSolution<3> solve_lem<3>(const LatticeGeometry<3>&, const LemModel&,
+                                         const std::vector<BoundaryCondition>&, const SolverParameters&,
+                                         MPI_Comm, Timings&, const Reporter&);
+
+}  // namespace forcechain::lattice

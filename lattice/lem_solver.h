@@ -1,0 +1,103 @@
+#pragma once
+// Assembly and solution of the LEM system K u = f (physics.md §2) on Tpetra, distributed by
+// contiguous blocks of nodes; Belos CG + MueLu, or Amesos2 (KLU2). No Trilinos type appears
+// here (design.md): the Trilinos code lives in lattice/trilinos_solve.cpp.
+#include <mpi.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/progress.h"
+#include "core/timings.h"
+#include "lattice/bond_stiffness.h"
+#include "lattice/lattice_solution.h"
+#include "lattice/lem_model.h"
+#include "mesh/lattice_geometry.h"
+
+namespace forcechain::lattice {
+
+/// Kokkos and Tpetra for the life of the object. Construct it after MPI_Init and destroy it
+/// before MPI_Finalize (one per program, in main). If Tpetra is already initialised (by
+/// deal.II, say), it does nothing.
+class TrilinosScope {
+ public:
+  explicit TrilinosScope(MPI_Comm comm = MPI_COMM_WORLD);
+  /// Passes the command line to Kokkos (--kokkos-... options).
+  TrilinosScope(int* argc, char*** argv, MPI_Comm comm = MPI_COMM_WORLD);
+  ~TrilinosScope();
+  TrilinosScope(const TrilinosScope&) = delete;
+  TrilinosScope& operator=(const TrilinosScope&) = delete;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Solves the elastic lattice under `conditions` and post-processes the solution (bond forces,
+/// node stresses, reactions: lattice/postprocess.h). Every rank holds the whole (replicated)
+/// lattice and gets the whole solution; each rank assembles only the rows of its own block
+/// of nodes. Steps are timed as lem.assemble, lem.setup, lem.solve, lem.postprocess.
+///
+/// Boundary conditions: a displacement condition fixes one component of every node of the set
+/// (eliminated symmetrically); a force condition shares its total equally among the set's
+/// nodes. Where both act on one DOF, the displacement wins (the force is then a reaction).
+/// Sets are looked up in lattice.boundary_nodes; "corner", if absent there, is the node of
+/// "bottom" with the smallest x.
+///
+/// Throws InputError (unknown set, component out of range, bad solver parameters, unreadable
+/// XML file) and NumericalError (NaN/Inf, singular row, no convergence unless
+/// parameters.allow_unconverged), on every rank alike.
+template <int dim>
+LatticeSolution<dim> solve_lem(const LatticeGeometry<dim>& lattice, const LemModel& model,
+                               const std::vector<BoundaryCondition>& conditions,
+                               const SolverParameters& parameters, MPI_Comm comm, Timings& timings,
+                               const Reporter& reporter);
+
+/// The stiffness of one bond (global frame, DOF order of lattice/bond_stiffness.h).
+template <int dim>
+using BondStiffnessFunction = std::function<BondMatrix<dim>(std::size_t bond)>;
+
+/// As solve_lem, with any bond element (calibration, tests), and without post-processing:
+/// fills displacement, rotation and the solver figures only.
+template <int dim>
+LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice,
+                                             const BondStiffnessFunction<dim>& stiffness,
+                                             const std::vector<BoundaryCondition>& conditions,
+                                             const SolverParameters& parameters, MPI_Comm comm,
+                                             Timings& timings, const Reporter& reporter);
+
+namespace detail {
+
+/// A symmetric positive definite system distributed by contiguous rows: this rank's rows
+/// [first_row, first_row + rhs.size()) in CSR form with global column indices.
+struct DistributedSystem {
+  long long global_rows = 0;
+  long long first_row = 0;
+  int dofs_per_node = 1;                 // MueLu "number of equations"
+  std::vector<std::size_t> row_start;    // size local rows + 1
+  std::vector<long long> column;         // global column of each entry
+  std::vector<double> value;
+  std::vector<double> rhs;               // this rank's rows
+  std::vector<std::vector<double>> near_nullspace;  // this rank's rows of each mode (unscaled)
+  std::string label = "lem";             // prefix of the timer names (label.setup, label.solve)
+};
+
+struct LinearSolveResult {
+  std::vector<double> x;  // this rank's rows
+  int iterations = 0;
+  double relative_residual = 0;  // true ‖b − A x‖/‖b‖ of the system as given (0 if b = 0)
+  bool solver_converged = false; // the iterative solver's own verdict (or direct solve done)
+  std::string description;       // solver, preconditioner and key parameters
+};
+
+/// Symmetric Jacobi scaling, then Belos CG (MueLu / none) or Amesos2 KLU2 (with several
+/// ranks the system is gathered to rank 0: the platform's Amesos2 is wrong in parallel).
+/// Collective over comm; does not throw on non-convergence (the caller decides).
+LinearSolveResult solve_distributed(const DistributedSystem& system,
+                                    const SolverParameters& parameters, MPI_Comm comm,
+                                    Timings& timings, const Reporter& reporter);
+
+}  // namespace detail
+}  // namespace forcechain::lattice

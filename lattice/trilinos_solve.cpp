@@ -1,0 +1,417 @@
+// The Trilinos side of the LEM solve: Tpetra matrix from the distributed CSR rows, symmetric
+// Jacobi scaling, Belos CG with MueLu smoothed aggregation (or Amesos2 KLU2), the true residual.
+// The only translation unit of the lattice module that includes Trilinos (compile time).
+#include <Amesos2.hpp>
+#include <BelosLinearProblem.hpp>
+#include <BelosPseudoBlockCGSolMgr.hpp>
+#include <BelosTpetraAdapter.hpp>
+#include <MueLu_CreateTpetraPreconditioner.hpp>
+#include <Teuchos_DefaultMpiComm.hpp>
+#include <Teuchos_XMLParameterListHelpers.hpp>
+#include <Tpetra_Core.hpp>
+#include <Tpetra_CrsMatrix.hpp>
+#include <Tpetra_Map.hpp>
+#include <Tpetra_MultiVector.hpp>
+#include <Tpetra_Vector.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+#include "lattice/lem_solver.h"
+
+namespace forcechain::lattice {
+
+struct TrilinosScope::Impl {
+  std::unique_ptr<Tpetra::ScopeGuard> guard;
+};
+
+TrilinosScope::TrilinosScope(MPI_Comm comm) : impl_(std::make_unique<Impl>()) {
+  if (!Tpetra::isInitialized()) {
+    // Tpetra initialises Kokkos too, and leaves MPI alone since it is already initialised.
+    static char program[] = "forcechain";
+    static char* arguments[] = {program, nullptr};
+    int argc = 1;
+    char** argv = arguments;
+    impl_->guard = std::make_unique<Tpetra::ScopeGuard>(&argc, &argv, comm);
+  }
+}
+
+TrilinosScope::TrilinosScope(int* argc, char*** argv, MPI_Comm comm) : impl_(std::make_unique<Impl>()) {
+  if (!Tpetra::isInitialized()) impl_->guard = std::make_unique<Tpetra::ScopeGuard>(argc, argv, comm);
+}
+
+TrilinosScope::~TrilinosScope() = default;
+
+namespace detail {
+namespace {
+
+using Scalar = double;
+using Map = Tpetra::Map<>;
+using LO = Map::local_ordinal_type;   // int on this platform (design.md pitfalls)
+using GO = Map::global_ordinal_type;  // long long
+using Matrix = Tpetra::CrsMatrix<Scalar, LO, GO>;
+using Vector = Tpetra::Vector<Scalar, LO, GO>;
+using MV = Tpetra::MultiVector<Scalar, LO, GO>;
+using OP = Tpetra::Operator<Scalar, LO, GO>;
+using Teuchos::RCP;
+using Teuchos::rcp;
+
+std::string format(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+Teuchos::RCP<Matrix> build_matrix(const DistributedSystem& system, const RCP<const Map>& map) {
+  const std::size_t rows = system.rhs.size();
+  std::vector<std::size_t> counts(rows);
+  for (std::size_t r = 0; r < rows; ++r) counts[r] = system.row_start[r + 1] - system.row_start[r];
+  auto A = rcp(new Matrix(map, Teuchos::ArrayView<const std::size_t>(counts.data(), rows)));
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t s = system.row_start[r];
+    A->insertGlobalValues(static_cast<GO>(system.first_row + r), static_cast<LO>(counts[r]),
+                          system.value.data() + s, reinterpret_cast<const GO*>(system.column.data() + s));
+  }
+  A->fillComplete();
+  return A;
+}
+
+RCP<MV> to_vector(const std::vector<double>& values, const RCP<const Map>& map) {
+  auto v = rcp(new MV(map, 1));
+  auto data = v->getDataNonConst(0);
+  for (std::size_t i = 0; i < values.size(); ++i) data[i] = values[i];
+  return v;
+}
+
+/// The lattice defaults (see the report in solve_distributed), then the XML "MueLu" sublist.
+Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, const Teuchos::ParameterList* xml) {
+  Teuchos::ParameterList p;
+  p.set("verbosity", "none");
+  p.set("number of equations", dofs_per_node);
+  p.set("multigrid algorithm", "sa");
+  p.set("aggregation: type", "uncoupled");
+  p.set("aggregation: drop tol", 0.0);
+  p.set("transpose: use implicit", true);
+  // Chebyshev: symmetric and the same on any number of ranks (unlike Gauss–Seidel, which is
+  // processor-local in parallel). Its λ_max comes from power iterations on D⁻¹A: with Ifpack2's
+  // default 10 the estimate fell short on a 50 × 50 beam lattice, the polynomial turned
+  // negative on the top of the spectrum and CG broke down (p·Ap ≤ 0); 30 iterations and a 1.2
+  // boost keep it positive definite, at a few matrix-vector products of setup.
+  p.set("smoother: type", "CHEBYSHEV");
+  p.sublist("smoother: params").set("chebyshev: degree", 2);
+  p.sublist("smoother: params").set("chebyshev: eigenvalue max iterations", 30);
+  p.sublist("smoother: params").set("chebyshev: boost factor", 1.2);
+  p.set("repartition: enable", false);
+  if (ranks > 1) {
+    // design.md pitfalls: Amesos2 (hence MueLu's default direct coarse solve) is wrong with
+    // several ranks on this platform; an iterative coarse level on a small coarse problem is
+    // right and converges in about the serial iteration count.
+    p.set("coarse: type", "RELAXATION");
+    p.sublist("coarse: params").set("relaxation: type", "Symmetric Gauss-Seidel");
+    p.sublist("coarse: params").set("relaxation: sweeps", 4);
+    p.set("coarse: max size", 200);
+  } else {
+    p.set("coarse: type", "KLU2");
+    p.set("coarse: max size", 2000);
+  }
+  if (xml) {
+    // A smoother or coarse solver chosen in the XML file comes with its own parameters (or
+    // Ifpack2's defaults), not with those of the default one.
+    for (const char* kind : {"smoother", "coarse"}) {
+      const std::string type = std::string(kind) + ": type", params = std::string(kind) + ": params";
+      if (xml->isParameter(type) && xml->get<std::string>(type) != p.get<std::string>(type)) p.remove(params, false);
+    }
+    p.setParameters(*xml);
+  }
+  return p;
+}
+
+std::string describe_muelu(const Teuchos::ParameterList& p) {
+  std::ostringstream s;
+  auto get = [&](const std::string& name) -> std::string {
+    if (!p.isParameter(name)) return "default";
+    std::ostringstream v;
+    v << p.getEntry(name).getAny(false);
+    return v.str();
+  };
+  s << "MueLu " << get("multigrid algorithm") << " (" << get("number of equations")
+    << " equations per node, rigid-body near-nullspace, smoother " << get("smoother: type")
+    << " degree " << (p.isSublist("smoother: params") && p.sublist("smoother: params").isParameter("chebyshev: degree")
+                         ? std::to_string(p.sublist("smoother: params").get<int>("chebyshev: degree")) : std::string("-"))
+    << ", drop tol " << get("aggregation: drop tol") << ", coarse " << get("coarse: type") << " <= "
+    << get("coarse: max size") << " rows)";
+  return s.str();
+}
+
+/// Gathers the rows to rank 0 (plain MPI: the system is CSR in std::vectors).
+DistributedSystem gather_to_root(const DistributedSystem& system, MPI_Comm comm) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const int rows = static_cast<int>(system.rhs.size());
+  const int entries = static_cast<int>(system.value.size());
+  std::vector<int> row_counts(size), entry_counts(size), row_offsets(size, 0), entry_offsets(size, 0);
+  MPI_Gather(&rows, 1, MPI_INT, row_counts.data(), 1, MPI_INT, 0, comm);
+  MPI_Gather(&entries, 1, MPI_INT, entry_counts.data(), 1, MPI_INT, 0, comm);
+  for (int r = 1; r < size; ++r) {
+    row_offsets[r] = row_offsets[r - 1] + row_counts[r - 1];
+    entry_offsets[r] = entry_offsets[r - 1] + entry_counts[r - 1];
+  }
+  DistributedSystem root;
+  root.global_rows = system.global_rows;
+  root.dofs_per_node = system.dofs_per_node;
+  root.label = system.label;
+  std::vector<long long> lengths(rows);
+  for (int r = 0; r < rows; ++r) lengths[r] = static_cast<long long>(system.row_start[r + 1] - system.row_start[r]);
+  std::vector<long long> all_lengths;
+  if (rank == 0) {
+    all_lengths.resize(system.global_rows);
+    root.rhs.resize(system.global_rows);
+    root.column.resize(entry_offsets[size - 1] + entry_counts[size - 1]);
+    root.value.resize(root.column.size());
+  }
+  MPI_Gatherv(lengths.data(), rows, MPI_LONG_LONG, all_lengths.data(), row_counts.data(), row_offsets.data(),
+              MPI_LONG_LONG, 0, comm);
+  MPI_Gatherv(system.rhs.data(), rows, MPI_DOUBLE, root.rhs.data(), row_counts.data(), row_offsets.data(),
+              MPI_DOUBLE, 0, comm);
+  MPI_Gatherv(system.column.data(), entries, MPI_LONG_LONG, root.column.data(), entry_counts.data(),
+              entry_offsets.data(), MPI_LONG_LONG, 0, comm);
+  MPI_Gatherv(system.value.data(), entries, MPI_DOUBLE, root.value.data(), entry_counts.data(),
+              entry_offsets.data(), MPI_DOUBLE, 0, comm);
+  if (rank == 0) {
+    root.row_start.assign(1, 0);
+    for (long long length : all_lengths) root.row_start.push_back(root.row_start.back() + length);
+  }
+  return root;
+}
+
+}  // namespace
+
+LinearSolveResult solve_distributed(const DistributedSystem& system, const SolverParameters& parameters,
+                                    MPI_Comm mpi_comm, Timings& timings, const Reporter& reporter) {
+  require_input(parameters.solver == "cg" || parameters.solver == "direct",
+                "lem: \"Solver\" = \"" + parameters.solver + "\" is not known (expected cg or direct)");
+  require_input(parameters.preconditioner == "muelu" || parameters.preconditioner == "jacobi" ||
+                    parameters.preconditioner == "none",
+                "lem: \"Preconditioner\" = \"" + parameters.preconditioner +
+                    "\" is not known (expected muelu, jacobi or none)");
+  require_input(parameters.tolerance > 0 && parameters.tolerance < 1,
+                "lem: \"Tolerance\" = " + format(parameters.tolerance) + " (expected in (0, 1))");
+  require_input(parameters.max_iterations > 0,
+                "lem: \"Max iterations\" = " + std::to_string(parameters.max_iterations) + " (expected > 0)");
+
+  int rank = 0, size = 1;
+  MPI_Comm_rank(mpi_comm, &rank);
+  MPI_Comm_size(mpi_comm, &size);
+
+  // Optional XML: sublists "MueLu" and "Belos" override or extend the defaults.
+  Teuchos::ParameterList xml_muelu, xml_belos;
+  bool has_xml_muelu = false;
+  if (!parameters.xml_file.empty()) {
+    require_input(std::ifstream(parameters.xml_file).good(),
+                  "lem: \"Solver XML file\" = \"" + parameters.xml_file + "\" cannot be read");
+    RCP<Teuchos::ParameterList> xml;
+    try {
+      xml = Teuchos::getParametersFromXmlFile(parameters.xml_file);
+    } catch (const std::exception& e) {
+      throw InputError("lem: \"Solver XML file\" = \"" + parameters.xml_file + "\" is not a Teuchos XML parameter list: " + e.what());
+    }
+    for (auto it = xml->begin(); it != xml->end(); ++it) {
+      const std::string& name = xml->name(it);
+      require_input((name == "MueLu" || name == "Belos") && xml->isSublist(name),
+                    "lem: \"Solver XML file\" = \"" + parameters.xml_file + "\": entry \"" + name +
+                        "\" is not known (expected the sublists MueLu and Belos)");
+    }
+    if (xml->isSublist("MueLu")) {
+      xml_muelu = xml->sublist("MueLu");
+      has_xml_muelu = true;
+    }
+    if (xml->isSublist("Belos")) xml_belos = xml->sublist("Belos");
+  }
+
+  LinearSolveResult result;
+  ScopedTimer setup_timer(timings, system.label + ".setup");
+  RCP<const Teuchos::Comm<int>> comm = rcp(new Teuchos::MpiComm<int>(mpi_comm));
+  RCP<const Map> map = rcp(new Map(static_cast<Tpetra::global_size_t>(system.global_rows),
+                                   static_cast<std::size_t>(system.rhs.size()), GO(0), comm));
+  RCP<Matrix> A = build_matrix(system, map);  // unscaled: for the true residual
+  RCP<MV> b = to_vector(system.rhs, map);
+  std::vector<double> b_norm(1);
+  b->norm2(Teuchos::ArrayView<double>(b_norm));
+  auto x = rcp(new MV(map, 1));  // zero
+
+  if (b_norm[0] == 0) {
+    // Zero load: the solution is zero, exactly; nothing to divide by.
+    result.x.assign(system.rhs.size(), 0.0);
+    result.solver_converged = true;
+    result.description = "none (zero load: u = 0)";
+    reporter.message("lem", "zero load: the solution is zero, no solve");
+    return result;
+  }
+
+  if (parameters.solver == "direct" && size > 1) {
+    // design.md pitfalls: Amesos2 KLU2 gives wrong solutions with several ranks here, so the
+    // system goes to rank 0 and is factorised there alone.
+    setup_timer.stop();
+    DistributedSystem root = gather_to_root(system, mpi_comm);
+    std::vector<double> x_root;
+    std::string description;
+    if (rank == 0) {
+      LinearSolveResult r = solve_distributed(root, parameters, MPI_COMM_SELF, timings, Reporter(true, false));
+      x_root = std::move(r.x);
+      description = r.description + ", gathered to rank 0 of " + std::to_string(size);
+    }
+    ScopedTimer solve_timer(timings, system.label + ".solve");
+    std::vector<int> counts(size), offsets(size, 0);
+    const int rows = static_cast<int>(system.rhs.size());
+    MPI_Gather(&rows, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, mpi_comm);
+    for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+    result.x.resize(rows);
+    MPI_Scatterv(x_root.data(), counts.data(), offsets.data(), MPI_DOUBLE, result.x.data(), rows, MPI_DOUBLE, 0,
+                 mpi_comm);
+    int length = static_cast<int>(description.size());
+    MPI_Bcast(&length, 1, MPI_INT, 0, mpi_comm);
+    description.resize(length);
+    MPI_Bcast(description.data(), length, MPI_CHAR, 0, mpi_comm);
+    result.description = description;
+    result.solver_converged = true;
+    x = to_vector(result.x, map);
+    reporter.message("lem", "solver: " + result.description);
+  } else {
+    // Symmetric Jacobi scaling Ã = D^{-1/2} A D^{-1/2}, ỹ = D^{1/2} x, b̃ = D^{-1/2} b: the
+    // translations [m] and rotations [rad] have stiffnesses of different units (N/m against
+    // N·m/rad) and, across phases, of magnitudes 10^6 apart. Scaling makes the diagonal 1, so
+    // the CG tolerance, MueLu's strength-of-connection drop test and its smoothers see
+    // comparable numbers; it keeps the matrix symmetric (row scaling alone would not).
+    RCP<Matrix> As = build_matrix(system, map);
+    Vector diagonal(map);
+    As->getLocalDiagCopy(diagonal);
+    Vector scale(map);
+    {
+      auto d = diagonal.getData();
+      auto s = scale.getDataNonConst();
+      for (std::size_t i = 0; i < system.rhs.size(); ++i) s[i] = d[i] > 0 ? 1.0 / std::sqrt(d[i]) : 1.0;
+    }
+    As->leftScale(scale);
+    As->rightScale(scale);
+    auto bs = rcp(new MV(map, 1));
+    bs->elementWiseMultiply(1.0, scale, *b, 0.0);
+    auto y = rcp(new MV(map, 1));
+    auto s = scale.getData();
+    auto unscale = [&]() {  // x = D^{-1/2} ỹ
+      x->elementWiseMultiply(1.0, scale, *y, 0.0);
+    };
+
+    if (parameters.solver == "direct") {
+      RCP<Amesos2::Solver<Matrix, MV>> direct;
+      try {
+        direct = Amesos2::create<Matrix, MV>("KLU2", As, y, bs);
+        direct->symbolicFactorization();
+        direct->numericFactorization();
+      } catch (const std::exception& e) {
+        throw NumericalError(std::string("lem: Amesos2 KLU2 factorisation failed (singular system?): ") + e.what());
+      }
+      result.description = "Amesos2 KLU2 direct on the Jacobi-scaled system";
+      reporter.message("lem", "solver: " + result.description);
+      setup_timer.stop();
+      ScopedTimer solve_timer(timings, system.label + ".solve");
+      direct->solve();
+      unscale();
+      result.solver_converged = true;
+    } else {
+      RCP<OP> preconditioner;
+      std::string preconditioner_text;
+      if (parameters.preconditioner == "muelu") {
+        Teuchos::ParameterList muelu = muelu_parameters(system.dofs_per_node, size, has_xml_muelu ? &xml_muelu : nullptr);
+        // Rigid-body modes of the scaled operator: Ã (D^{1/2} z) = D^{-1/2} A z ≈ 0.
+        const std::size_t modes = system.near_nullspace.size();
+        if (modes > 0) {
+          auto nullspace = rcp(new MV(map, modes));
+          for (std::size_t m = 0; m < modes; ++m) {
+            auto data = nullspace->getDataNonConst(m);
+            for (std::size_t i = 0; i < system.rhs.size(); ++i) data[i] = system.near_nullspace[m][i] / s[i];
+          }
+          muelu.sublist("user data").set("Nullspace", nullspace);
+        }
+        preconditioner_text = describe_muelu(muelu);
+        try {
+          preconditioner = MueLu::CreateTpetraPreconditioner<Scalar, LO, GO, Tpetra::Map<>::node_type>(
+              Teuchos::rcp_static_cast<OP>(As), muelu);
+        } catch (const Teuchos::Exceptions::InvalidParameter& e) {
+          throw InputError(std::string("lem: MueLu parameters (defaults and XML \"MueLu\" sublist): ") + e.what());
+        }
+      } else {
+        preconditioner_text = "none beyond the symmetric Jacobi scaling (CG on D^-1/2 K D^-1/2 = Jacobi-PCG)";
+      }
+
+      Teuchos::ParameterList belos;
+      belos.set("Convergence Tolerance", parameters.tolerance);
+      belos.set("Maximum Iterations", parameters.max_iterations);
+      belos.set("Implicit Residual Scaling", "Norm of RHS");
+      belos.set("Verbosity", Belos::Errors + Belos::Warnings);
+      belos.setParameters(xml_belos);
+      const double belos_tolerance_requested = belos.get<double>("Convergence Tolerance");
+      const int max_iterations = belos.get<int>("Maximum Iterations");
+
+      std::ostringstream text;
+      text << "Belos pseudo-block CG (tolerance " << parameters.tolerance << " on the true residual, at most "
+           << max_iterations << " iterations), preconditioner " << preconditioner_text;
+      result.description = text.str();
+      reporter.message("lem", "solver: " + result.description);
+      setup_timer.stop();
+
+      ScopedTimer solve_timer(timings, system.label + ".solve");
+      auto problem = rcp(new Belos::LinearProblem<Scalar, MV, OP>(As, y, bs));
+      if (preconditioner) problem->setLeftPrec(preconditioner);
+      // CG's own test runs on the scaled system; the target is the true residual of the
+      // unscaled one. If they disagree, continue from the current iterate with a tighter
+      // internal tolerance (a few passes at most).
+      double belos_tolerance = belos_tolerance_requested;
+      for (int pass = 0; pass < 4; ++pass) {
+        problem->setProblem();
+        auto pass_parameters = rcp(new Teuchos::ParameterList(belos));
+        pass_parameters->set("Convergence Tolerance", belos_tolerance);
+        pass_parameters->set("Maximum Iterations", max_iterations - result.iterations);
+        Belos::PseudoBlockCGSolMgr<Scalar, MV, OP> cg(problem, pass_parameters);
+        Belos::ReturnType outcome;
+        try {
+          outcome = cg.solve();
+        } catch (const std::exception& e) {
+          throw NumericalError(std::string("lem: Belos CG failed after ") + std::to_string(result.iterations) +
+                               " iterations: " + e.what());
+        }
+        result.iterations += cg.getNumIters();
+        result.solver_converged = outcome == Belos::Converged;
+        unscale();
+        MV r(map, 1);
+        A->apply(*x, r);
+        r.update(1.0, *b, -1.0);
+        std::vector<double> r_norm(1);
+        r.norm2(Teuchos::ArrayView<double>(r_norm));
+        const double residual = r_norm[0] / b_norm[0];
+        if (!(residual > parameters.tolerance) || !result.solver_converged || result.iterations >= max_iterations ||
+            !std::isfinite(residual))
+          break;
+        belos_tolerance *= std::max(1e-3, 0.5 * parameters.tolerance / residual);
+      }
+    }
+  }
+
+  // The true relative residual of the system as given (unscaled): design.md pitfalls.
+  MV r(map, 1);
+  A->apply(*x, r);
+  r.update(1.0, *b, -1.0);
+  std::vector<double> r_norm(1);
+  r.norm2(Teuchos::ArrayView<double>(r_norm));
+  result.relative_residual = r_norm[0] / b_norm[0];
+  if (result.x.empty()) {
+    auto data = x->getData(0);
+    result.x.assign(data.begin(), data.end());
+  }
+  return result;
+}
+
+}  // namespace detail
+}  // namespace forcechain::lattice
