@@ -3,9 +3,9 @@
 namespace forcechain {
 
 template <int dim>
-void ContactNetwork<dim>::add(int i, int j, const Vec<dim>& contact_point, const Vec<dim>& unit_normal,
-                              const Vec<dim>& branch_vector, const Vec<dim>& force_on_i,
-                              ContactKind contact_kind) {
+void ContactNetwork<dim>::add(int i, int j, const Vec<dim>& contact_point,
+                              const Vec<dim>& unit_normal, const Vec<dim>& branch_vector,
+                              const Vec<dim>& force_on_i, ContactKind contact_kind) {
   pairs.push_back({i, j});
   point.push_back(contact_point);
   normal.push_back(unit_normal);

@@ -8,16 +8,21 @@
 
 namespace forcechain {
 
-enum class ContactKind : int { contact = 0, cohesive_bond = 1, capillary_bridge = 2, cementing_bridge = 3 };
+enum class ContactKind : int {
+  contact = 0,
+  cohesive_bond = 1,
+  capillary_bridge = 2,
+  cementing_bridge = 3
+};
 
 template <int dim>
 struct ContactNetwork {
-  std::string method;                 // "lem", "md" or "cd"
-  std::vector<std::array<int, 2>> pairs;  // particle indices i, j
-  std::vector<Vec<dim>> point;        // contact point [m]
-  std::vector<Vec<dim>> normal;       // unit normal from i to j
-  std::vector<Vec<dim>> branch;       // c_j − c_i [m]
-  std::vector<double> normal_force;   // [N] (per unit thickness in 2D), compressive > 0
+  std::string method;                      // "lem", "md" or "cd"
+  std::vector<std::array<int, 2>> pairs;   // particle indices i, j
+  std::vector<Vec<dim>> point;             // contact point [m]
+  std::vector<Vec<dim>> normal;            // unit normal from i to j
+  std::vector<Vec<dim>> branch;            // c_j − c_i [m]
+  std::vector<double> normal_force;        // [N] (per unit thickness in 2D), compressive > 0
   std::vector<Vec<dim>> tangential_force;  // [N], force of j on i, orthogonal to normal
   std::vector<ContactKind> kind;
 

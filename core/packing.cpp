@@ -100,7 +100,8 @@ std::vector<ParticlePair> near_pairs(const Packing<dim>& packing, double max_gap
       grid.n[d] = std::max<long>(1, static_cast<long>(std::ceil((hi[d] - lo[d]) / cell)) + 1);
     }
   }
-  for (std::size_t i = 0; i < np; ++i) grid.cells[grid.key(grid.coords(packing.center[i]))].push_back(int(i));
+  for (std::size_t i = 0; i < np; ++i)
+    grid.cells[grid.key(grid.coords(packing.center[i]))].push_back(int(i));
 
   for (std::size_t i = 0; i < np; ++i) {
     const auto ci = grid.coords(packing.center[i]);
@@ -116,7 +117,8 @@ std::vector<ParticlePair> near_pairs(const Packing<dim>& packing, double max_gap
           if (j <= int(i)) continue;
           Vec<dim> dx = packing.center[j] - packing.center[i];
           for (int d = 0; d < dim; ++d)
-            if (grid.periodic[d]) dx[d] -= length[d] * std::round(dx[d] / length[d]);  // nearest image
+            if (grid.periodic[d])
+              dx[d] -= length[d] * std::round(dx[d] / length[d]);  // nearest image
           const double gap = dx.norm() - packing.radius[i] - packing.radius[j];
           if (gap <= max_gap) pairs.push_back({int(i), j, gap});
         }
@@ -126,8 +128,9 @@ std::vector<ParticlePair> near_pairs(const Packing<dim>& packing, double max_gap
       if (d == dim) break;
     }
   }
-  std::sort(pairs.begin(), pairs.end(),
-            [](const ParticlePair& a, const ParticlePair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  std::sort(pairs.begin(), pairs.end(), [](const ParticlePair& a, const ParticlePair& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
   return pairs;
 }
 

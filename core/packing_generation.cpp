@@ -20,8 +20,8 @@ namespace {
 void check_sizes(const SizeDistribution& sizes, const std::string& who) {
   require_input(std::isfinite(sizes.d_min) && std::isfinite(sizes.d_max) && sizes.d_min > 0 &&
                     sizes.d_max >= sizes.d_min,
-                who + ": size distribution d_min = " + std::to_string(sizes.d_min) + ", d_max = " +
-                    std::to_string(sizes.d_max) + ", expected 0 < d_min ≤ d_max");
+                who + ": size distribution d_min = " + std::to_string(sizes.d_min) +
+                    ", d_max = " + std::to_string(sizes.d_max) + ", expected 0 < d_min ≤ d_max");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -154,7 +154,8 @@ class LevelGrid {
 }  // namespace
 
 template <int dim>
-Packing<dim> random_sequential_addition(const Box<dim>& box, const RandomSequentialAdditionParameters& p,
+Packing<dim> random_sequential_addition(const Box<dim>& box,
+                                        const RandomSequentialAdditionParameters& p,
                                         RandomStream& random, const Reporter& reporter) {
   const std::string who = "random sequential addition";
   check_sizes(p.sizes, who);
@@ -163,20 +164,22 @@ Packing<dim> random_sequential_addition(const Box<dim>& box, const RandomSequent
                     ", expected a value in [0, 1)");
   require_input(p.target_solid_fraction > 0 || p.max_particles > 0,
                 who + ": neither a target solid fraction nor a particle count is given");
-  require_input(p.max_consecutive_failures > 0, who + ": max consecutive failures must be positive");
+  require_input(p.max_consecutive_failures > 0,
+                who + ": max consecutive failures must be positive");
   for (int d = 0; d < dim; ++d) {
     const double extent = box.extent()[d];
     require_input(std::isfinite(extent) && extent > 0,
-                  who + ": box extent " + std::to_string(extent) + " along axis " + std::to_string(d) +
-                      ", expected a positive number");
+                  who + ": box extent " + std::to_string(extent) + " along axis " +
+                      std::to_string(d) + ", expected a positive number");
     if (box.periodic[d])
       require_input(extent >= 2 * p.sizes.d_max,
-                    who + ": periodic extent " + std::to_string(extent) + " along axis " + std::to_string(d) +
+                    who + ": periodic extent " + std::to_string(extent) + " along axis " +
+                        std::to_string(d) +
                         " is below 2·d_max = " + std::to_string(2 * p.sizes.d_max));
     else
       require_input(extent >= p.sizes.d_max,
-                    who + ": box extent " + std::to_string(extent) + " along axis " + std::to_string(d) +
-                        " is below d_max = " + std::to_string(p.sizes.d_max));
+                    who + ": box extent " + std::to_string(extent) + " along axis " +
+                        std::to_string(d) + " is below d_max = " + std::to_string(p.sizes.d_max));
   }
 
   // Draw the sizes first, then place them largest first.
@@ -218,8 +221,8 @@ Packing<dim> random_sequential_addition(const Box<dim>& box, const RandomSequent
   text << "random sequential addition: " << packing.size() << " particles, solid fraction "
        << packing.solid_fraction();
   if (packing.size() < radii.size())
-    text << " (stopped after " << p.max_consecutive_failures << " consecutive failures; " << radii.size()
-         << " drawn, target " << p.target_solid_fraction << ")";
+    text << " (stopped after " << p.max_consecutive_failures << " consecutive failures; "
+         << radii.size() << " drawn, target " << p.target_solid_fraction << ")";
   reporter.message("packing", text.str());
   return packing;
 }
@@ -276,11 +279,16 @@ class Heap {
   // Normal at the disk's centre p from support s (pointing from the support to the disk).
   V2 normal(const V2& p, const Support& s) const {
     switch (s.kind) {
-      case SupportKind::disk: return (p - center[s.disk]).normalized();
-      case SupportKind::floor: return V2(0, 1);
-      case SupportKind::left_wall: return V2(1, 0);
-      case SupportKind::right_wall: return V2(-1, 0);
-      default: return V2::Zero();
+      case SupportKind::disk:
+        return (p - center[s.disk]).normalized();
+      case SupportKind::floor:
+        return V2(0, 1);
+      case SupportKind::left_wall:
+        return V2(1, 0);
+      case SupportKind::right_wall:
+        return V2(-1, 0);
+      default:
+        return V2::Zero();
     }
   }
 
@@ -307,7 +315,8 @@ class Heap {
           if (std::abs(dx) >= contact) continue;
           const double y = center[k].y() + std::sqrt(contact * contact - dx * dx);
           if (y > y_from + 1e-12 * contact || y <= best.y) continue;
-          if (std::find(exclude.begin(), exclude.end(), Support{SupportKind::disk, k}) != exclude.end())
+          if (std::find(exclude.begin(), exclude.end(), Support{SupportKind::disk, k}) !=
+              exclude.end())
             continue;
           best = {y, {SupportKind::disk, k}};
         }
@@ -330,10 +339,12 @@ class Heap {
     const V2 c = center[a];
     const double R = r + radius[a];
     auto angle_of = [&](const V2& q) { return std::atan2(s * (q.x() - c.x()), q.y() - c.y()); };
-    auto position_at = [&](double alpha) { return V2(c.x() + s * R * std::sin(alpha), c.y() + R * std::cos(alpha)); };
+    auto position_at = [&](double alpha) {
+      return V2(c.x() + s * R * std::sin(alpha), c.y() + R * std::cos(alpha));
+    };
     const double alpha0 = angle_of(p);
     const V2 tangent(s * std::cos(alpha0), -std::sin(alpha0));  // direction of motion at p
-    constexpr double at_start = 1e-12;                        // [rad]
+    constexpr double at_start = 1e-12;                          // [rad]
 
     double best = 0.5 * M_PI;
     RollEvent event{false, position_at(best), {}};
@@ -352,14 +363,16 @@ class Heap {
       const double alpha = std::asin(std::max(-1.0, sin_wall));
       if (alpha > alpha0 - at_start && alpha <= best) {
         best = std::max(alpha, alpha0);
-        event = {true, V2(s > 0 ? width_ - r : r, c.y() + R * std::cos(best)),
+        event = {true,
+                 V2(s > 0 ? width_ - r : r, c.y() + R * std::cos(best)),
                  {s > 0 ? SupportKind::right_wall : SupportKind::left_wall, -1}};
       }
     }
     // Disks: the arc (centre c, radius R) meets the circle (c_k, r + r_k).
     const double reach = R + r + r_max_;
     const long c0 = col_of(c.x() - reach), c1 = col_of(c.x() + reach);
-    const long r0 = std::max<long>(0, row_of(c.y() - reach)), r1 = std::min<long>(rows_ - 1, row_of(c.y() + reach));
+    const long r0 = std::max<long>(0, row_of(c.y() - reach)),
+               r1 = std::min<long>(rows_ - 1, row_of(c.y() + reach));
     for (long row = r0; row <= r1; ++row) {
       for (long col = c0; col <= c1; ++col) {
         for (int k : cells_[row * ncols_ + col]) {
@@ -436,7 +449,8 @@ Packing<dim> sequential_deposition(const SequentialDepositionParameters& p, Rand
       width = std::max(std::sqrt(area), 2 * d_max);
     }
     require_input(std::isfinite(width) && width >= d_max,
-                  who + ": width " + std::to_string(width) + ", expected at least d_max = " + std::to_string(d_max));
+                  who + ": width " + std::to_string(width) +
+                      ", expected at least d_max = " + std::to_string(d_max));
 
     const auto start = std::chrono::steady_clock::now();
     Heap heap(width, d_max, p.particles);
@@ -482,8 +496,8 @@ Packing<dim> sequential_deposition(const SequentialDepositionParameters& p, Rand
       while (true) {
         if (++moves > max_moves) {
           std::ostringstream text;
-          text << who << ": disk " << n << " (radius " << r << ") found no stable position after " << max_moves
-               << " moves, at (" << x.x() << ", " << x.y() << ")";
+          text << who << ": disk " << n << " (radius " << r << ") found no stable position after "
+               << max_moves << " moves, at (" << x.x() << ", " << x.y() << ")";
           throw NumericalError(text.str());
         }
         if (std::any_of(contacts.begin(), contacts.end(),
@@ -526,28 +540,33 @@ Packing<dim> sequential_deposition(const SequentialDepositionParameters& p, Rand
 
     Packing<2> packing;
     const double box_top = top - p.trim_top * d_max;
-    require_input(box_top > 0, who + ": trim top " + std::to_string(p.trim_top) + "·d_max exceeds the heap height " +
-                                   std::to_string(top));
+    require_input(box_top > 0, who + ": trim top " + std::to_string(p.trim_top) +
+                                   "·d_max exceeds the heap height " + std::to_string(top));
     packing.box.min = V2(0, 0);
     packing.box.max = V2(width, box_top);
     packing.center.reserve(heap.center.size());
     packing.radius.reserve(heap.center.size());
     for (std::size_t i = 0; i < heap.center.size(); ++i)
       if (heap.center[i].y() <= box_top) packing.add(heap.center[i], heap.radius[i]);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::ostringstream text;
-    text << who << ": " << packing.size() << " disks in " << seconds << " s, box " << width << " × " << box_top
-         << ", solid fraction " << packing.solid_fraction();
+    text << who << ": " << packing.size() << " disks in " << seconds << " s, box " << width << " × "
+         << box_top << ", solid fraction " << packing.solid_fraction();
     reporter.message("packing", text.str());
     return packing;
   }
 }
 
-template Packing<2> random_sequential_addition(const Box<2>&, const RandomSequentialAdditionParameters&,
+template Packing<2> random_sequential_addition(const Box<2>&,
+                                               const RandomSequentialAdditionParameters&,
                                                RandomStream&, const Reporter&);
-template Packing<3> random_sequential_addition(const Box<3>&, const RandomSequentialAdditionParameters&,
+template Packing<3> random_sequential_addition(const Box<3>&,
+                                               const RandomSequentialAdditionParameters&,
                                                RandomStream&, const Reporter&);
-template Packing<2> sequential_deposition(const SequentialDepositionParameters&, RandomStream&, const Reporter&);
-template Packing<3> sequential_deposition(const SequentialDepositionParameters&, RandomStream&, const Reporter&);
+template Packing<2> sequential_deposition(const SequentialDepositionParameters&, RandomStream&,
+                                          const Reporter&);
+template Packing<3> sequential_deposition(const SequentialDepositionParameters&, RandomStream&,
+                                          const Reporter&);
 
 }  // namespace forcechain

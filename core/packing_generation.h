@@ -11,8 +11,8 @@ namespace forcechain {
 
 struct RandomSequentialAdditionParameters {
   SizeDistribution sizes;
-  double target_solid_fraction = 0.5;  // stop when reached ...
-  std::size_t max_particles = 0;       // ... or when this many are placed (0: no limit)
+  double target_solid_fraction = 0.5;             // stop when reached ...
+  std::size_t max_particles = 0;                  // ... or when this many are placed (0: no limit)
   std::size_t max_consecutive_failures = 100000;  // ... or after this many rejected tries
 };
 
@@ -28,8 +28,10 @@ struct RandomSequentialAdditionParameters {
 /// try costs O(1) whatever the size ratio. Throws InputError for an invalid distribution,
 /// a particle larger than a non-periodic extent, or a periodic extent below 2·d_max.
 template <int dim>
-Packing<dim> random_sequential_addition(const Box<dim>& box, const RandomSequentialAdditionParameters& p,
-                                        RandomStream& random, const Reporter& reporter = Reporter(true));
+Packing<dim> random_sequential_addition(const Box<dim>& box,
+                                        const RandomSequentialAdditionParameters& p,
+                                        RandomStream& random,
+                                        const Reporter& reporter = Reporter(true));
 
 struct SequentialDepositionParameters {
   SizeDistribution sizes;

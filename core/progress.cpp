@@ -10,8 +10,12 @@ void Reporter::message(const std::string& stage, const std::string& text) const 
 }
 
 Progress::Progress(const Reporter& reporter, std::string label, std::size_t total, double interval)
-    : reporter_(reporter), label_(std::move(label)), total_(total), interval_(interval),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : reporter_(reporter),
+      label_(std::move(label)),
+      total_(total),
+      interval_(interval),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 void Progress::update(std::size_t done) {
   if (!reporter_.active()) return;
@@ -21,7 +25,8 @@ void Progress::update(std::size_t done) {
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0 ? done / elapsed : 0;
   const double left = rate > 0 && total_ > done ? (total_ - done) / rate : 0;
-  std::fprintf(stderr, "\r%s: %zu/%zu (%.3g/s, %.0f s left)   ", label_.c_str(), done, total_, rate, left);
+  std::fprintf(stderr, "\r%s: %zu/%zu (%.3g/s, %.0f s left)   ", label_.c_str(), done, total_, rate,
+               left);
   printed_ = true;
 }
 

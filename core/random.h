@@ -13,7 +13,9 @@ class RandomStream {
   /// mixed with the seed), so that adding a stream does not change the others.
   RandomStream(std::uint64_t seed, std::string_view purpose) : engine_(mix(seed, purpose)) {}
 
-  double uniform(double a = 0, double b = 1) { return std::uniform_real_distribution<double>(a, b)(engine_); }
+  double uniform(double a = 0, double b = 1) {
+    return std::uniform_real_distribution<double>(a, b)(engine_);
+  }
   std::uint64_t next() { return engine_(); }
   std::mt19937_64& engine() { return engine_; }
 

@@ -6,7 +6,8 @@
 
 namespace forcechain {
 
-SizeDistribution SizeDistribution::from_span(SizeDistributionKind kind, double d_mean, double span) {
+SizeDistribution SizeDistribution::from_span(SizeDistributionKind kind, double d_mean,
+                                             double span) {
   require_input(span >= 0 && span < 1, "size span " + std::to_string(span) + " outside [0, 1)");
   // d_mean here is (d_min + d_max)/2, the centre of the range.
   return SizeDistribution{kind, d_mean * (1 - span), d_mean * (1 + span)};
@@ -25,10 +26,12 @@ double SizeDistribution::sample_diameter(int dim, RandomStream& random) const {
 double SizeDistribution::mean_diameter_power(int dim, int power) const {
   if (kind == SizeDistributionKind::monodisperse || d_max <= d_min) return std::pow(d_max, power);
   if (kind == SizeDistributionKind::uniform_by_number)
-    return (std::pow(d_max, power + 1) - std::pow(d_min, power + 1)) / ((power + 1) * (d_max - d_min));
+    return (std::pow(d_max, power + 1) - std::pow(d_min, power + 1)) /
+           ((power + 1) * (d_max - d_min));
   // ∫ d^(power−dim) / ∫ d^(−dim), with logarithms where an exponent is −1.
   auto integral = [&](int e) {
-    return e == -1 ? std::log(d_max / d_min) : (std::pow(d_max, e + 1) - std::pow(d_min, e + 1)) / (e + 1);
+    return e == -1 ? std::log(d_max / d_min)
+                   : (std::pow(d_max, e + 1) - std::pow(d_min, e + 1)) / (e + 1);
   };
   return integral(power - dim) / integral(-dim);
 }
@@ -45,9 +48,12 @@ SizeDistributionKind parse_size_distribution_kind(const std::string& name) {
 
 std::string to_string(SizeDistributionKind kind) {
   switch (kind) {
-    case SizeDistributionKind::monodisperse: return "monodisperse";
-    case SizeDistributionKind::uniform_by_volume: return "uniform by volume";
-    case SizeDistributionKind::uniform_by_number: return "uniform by number";
+    case SizeDistributionKind::monodisperse:
+      return "monodisperse";
+    case SizeDistributionKind::uniform_by_volume:
+      return "uniform by volume";
+    case SizeDistributionKind::uniform_by_number:
+      return "uniform by number";
   }
   return "?";
 }

@@ -44,7 +44,8 @@ void Summary::set(const std::string& key, bool value) { impl_->at_path(key) = va
 void Summary::set(const std::string& key, const std::string& value) { impl_->at_path(key) = value; }
 void Summary::set(const std::string& key, const std::vector<double>& values) {
   auto array = nlohmann::json::array();
-  for (double v : values) array.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+  for (double v : values)
+    array.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
   impl_->at_path(key) = array;
 }
 void Summary::set(const std::string& key, const std::vector<std::string>& values) {
@@ -63,6 +64,17 @@ double Summary::number(const std::string& key) const {
   const auto* node = impl_->find(key);
   if (!node || !node->is_number()) throw std::out_of_range("summary has no number at " + key);
   return node->get<double>();
+}
+
+std::vector<double> Summary::numbers(const std::string& key) const {
+  const auto* node = impl_->find(key);
+  if (!node || !node->is_array()) throw std::out_of_range("summary has no array at " + key);
+  std::vector<double> values;
+  for (const auto& v : *node) {
+    if (!v.is_number()) throw std::out_of_range("summary array " + key + " holds a non-number");
+    values.push_back(v.get<double>());
+  }
+  return values;
 }
 
 std::string Summary::to_json() const { return impl_->root.dump(2) + "\n"; }

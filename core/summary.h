@@ -32,6 +32,9 @@ class Summary {
   /// Numeric value at key (throws std::out_of_range if absent or not a number).
   double number(const std::string& key) const;
 
+  /// Numeric array at key (throws std::out_of_range if absent or not an array of numbers).
+  std::vector<double> numbers(const std::string& key) const;
+
   /// Pretty-printed JSON; non-finite numbers become null (JSON has no NaN).
   std::string to_json() const;
   static Summary from_json(const std::string& text);

@@ -29,7 +29,8 @@ class ScopedTimer {
   ScopedTimer& operator=(const ScopedTimer&) = delete;
   double stop() {
     if (!timings_) return 0;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     timings_->add(name_, s);
     timings_ = nullptr;
     return s;

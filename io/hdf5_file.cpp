@@ -50,17 +50,24 @@ void silence_hdf5() {
 
 template <class T>
 hid_t memory_type() {
-  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-  else if constexpr (std::is_same_v<T, int>) return H5T_NATIVE_INT;
-  else if constexpr (std::is_same_v<T, long long>) return H5T_NATIVE_LLONG;
-  else static_assert(!sizeof(T), "unsupported dataset type");
+  if constexpr (std::is_same_v<T, double>)
+    return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, int>)
+    return H5T_NATIVE_INT;
+  else if constexpr (std::is_same_v<T, long long>)
+    return H5T_NATIVE_LLONG;
+  else
+    static_assert(!sizeof(T), "unsupported dataset type");
 }
 
 template <class T>
 hid_t file_type() {
-  if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
-  else if constexpr (std::is_same_v<T, int>) return H5T_STD_I32LE;
-  else return H5T_STD_I64LE;
+  if constexpr (std::is_same_v<T, double>)
+    return H5T_IEEE_F64LE;
+  else if constexpr (std::is_same_v<T, int>)
+    return H5T_STD_I32LE;
+  else
+    return H5T_STD_I64LE;
 }
 
 /// h5py's bool: enum {FALSE = 0, TRUE = 1} over int8.
@@ -167,7 +174,8 @@ H5File H5File::open_read(const std::string& path) {
 }
 
 void H5File::commit() {
-  if (!writable_ || id_ < 0) throw std::logic_error(path_ + ": commit() on a file not being written");
+  if (!writable_ || id_ < 0)
+    throw std::logic_error(path_ + ": commit() on a file not being written");
   const herr_t status = H5Fclose(id_);
   id_ = -1;
   if (status < 0) {
@@ -202,7 +210,8 @@ std::vector<std::string> H5File::members(const std::string& group) const {
         H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
     if (size < 0) continue;
     std::string name(static_cast<std::size_t>(size) + 1, '\0');
-    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT);
+    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(),
+                       H5P_DEFAULT);
     name.resize(static_cast<std::size_t>(size));
     names.push_back(name);
   }
@@ -220,8 +229,10 @@ void H5File::create_group(const std::string& group) {
 template <class T>
 void H5File::write(const std::string& dataset, const std::vector<T>& values, std::size_t rows,
                    std::size_t cols, const std::string& units) {
-  if (cols == 1) write(dataset, values, std::vector<std::size_t>{rows}, units);
-  else write(dataset, values, std::vector<std::size_t>{rows, cols}, units);
+  if (cols == 1)
+    write(dataset, values, std::vector<std::size_t>{rows}, units);
+  else
+    write(dataset, values, std::vector<std::size_t>{rows, cols}, units);
 }
 
 template <class T>
@@ -241,7 +252,8 @@ void H5File::write(const std::string& dataset, const std::vector<T>& values,
   if (count >= 4096 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
     std::vector<hsize_t> chunk = dims;
     const std::size_t row_size = count / shape[0];
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 65536 / std::max<std::size_t>(1, row_size)));
+    chunk[0] = std::max<hsize_t>(
+        1, std::min<hsize_t>(dims[0], 65536 / std::max<std::size_t>(1, row_size)));
     H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(dcpl);
     H5Pset_deflate(dcpl, 4);
@@ -251,8 +263,7 @@ void H5File::write(const std::string& dataset, const std::vector<T>& values,
   Handle ds(H5Dcreate2(id_, dataset.c_str(), file_type<T>(), space, lcpl, dcpl, H5P_DEFAULT),
             H5Dclose);
   if (!ds.valid()) throw std::runtime_error(where);
-  if (count > 0 &&
-      H5Dwrite(ds, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+  if (count > 0 && H5Dwrite(ds, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     throw std::runtime_error(where);
   write_attribute(dataset, "units", units);
 }
@@ -289,8 +300,8 @@ void H5File::write_attribute(const std::string& object, const std::string& name,
                              const std::vector<double>& values) {
   const hsize_t n = values.size();
   Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  write_attribute_raw(id_, partial_path(path_), object, name, H5T_IEEE_F64LE, space,
-                      values.data(), H5T_NATIVE_DOUBLE);
+  write_attribute_raw(id_, partial_path(path_), object, name, H5T_IEEE_F64LE, space, values.data(),
+                      H5T_NATIVE_DOUBLE);
 }
 
 void H5File::write_attribute(const std::string& object, const std::string& name, long long value) {
@@ -336,13 +347,13 @@ Array<T> H5File::read(const std::string& dataset) const {
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
   Array<T> result;
   result.shape.assign(dims.begin(), dims.end());
-  const std::size_t count =
-      std::accumulate(result.shape.begin(), result.shape.end(), std::size_t{1}, std::multiplies<>());
+  const std::size_t count = std::accumulate(result.shape.begin(), result.shape.end(),
+                                            std::size_t{1}, std::multiplies<>());
   result.values.resize(count);
   if (count > 0)
-    require_input(H5Dread(ds, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                          result.values.data()) >= 0,
-                  where + " cannot be read as numbers");
+    require_input(
+        H5Dread(ds, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, result.values.data()) >= 0,
+        where + " cannot be read as numbers");
   if (has_attribute(dataset, "units")) result.units = read_string_attribute(dataset, "units");
   return result;
 }
@@ -351,7 +362,6 @@ bool H5File::has_attribute(const std::string& object, const std::string& name) c
   if (!exists(object)) return false;
   return H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
-
 
 std::vector<double> H5File::read_double_attribute(const std::string& object,
                                                   const std::string& name) const {
@@ -434,11 +444,11 @@ std::string H5File::read_string_attribute(const std::string& object,
 template struct Array<double>;
 template struct Array<int>;
 template struct Array<long long>;
-#define FORCECHAIN_IO_INSTANTIATE(T)                                                          \
-  template void H5File::write<T>(const std::string&, const std::vector<T>&, std::size_t,      \
-                                 std::size_t, const std::string&);                            \
-  template void H5File::write<T>(const std::string&, const std::vector<T>&,                   \
-                                 const std::vector<std::size_t>&, const std::string&);        \
+#define FORCECHAIN_IO_INSTANTIATE(T)                                                     \
+  template void H5File::write<T>(const std::string&, const std::vector<T>&, std::size_t, \
+                                 std::size_t, const std::string&);                       \
+  template void H5File::write<T>(const std::string&, const std::vector<T>&,              \
+                                 const std::vector<std::size_t>&, const std::string&);   \
   template Array<T> H5File::read<T>(const std::string&) const;
 FORCECHAIN_IO_INSTANTIATE(double)
 FORCECHAIN_IO_INSTANTIATE(int)

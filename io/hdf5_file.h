@@ -87,8 +87,10 @@ class H5File {
 
   bool has_attribute(const std::string& object, const std::string& name) const;
   /// Attribute readers: throw InputError naming the file, object and attribute.
-  std::vector<double> read_double_attribute(const std::string& object, const std::string& name) const;
-  std::vector<long long> read_integer_attribute(const std::string& object, const std::string& name) const;
+  std::vector<double> read_double_attribute(const std::string& object,
+                                            const std::string& name) const;
+  std::vector<long long> read_integer_attribute(const std::string& object,
+                                                const std::string& name) const;
   std::vector<bool> read_bool_attribute(const std::string& object, const std::string& name) const;
   std::string read_string_attribute(const std::string& object, const std::string& name) const;
 

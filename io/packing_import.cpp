@@ -1,16 +1,16 @@
 #include "io/packing_import.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <array>
 #include <fstream>
 #include <limits>
 #include <map>
-#include <optional>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -84,12 +84,15 @@ std::optional<Columns<dim>> columns_from_header(const std::vector<std::string>& 
     const std::string n = lower(names[k]);
     for (int a = 0; a < dim; ++a)
       if (n == axes[a]) c.coordinate[a] = static_cast<int>(k), found[a] = true;
-    if (n == "r" || n == "radius") c.radius = static_cast<int>(k), radius = true, c.diameter = false;
-    if (!radius && (n == "d" || n == "diameter")) c.radius = static_cast<int>(k), radius = true, c.diameter = true;
+    if (n == "r" || n == "radius")
+      c.radius = static_cast<int>(k), radius = true, c.diameter = false;
+    if (!radius && (n == "d" || n == "diameter"))
+      c.radius = static_cast<int>(k), radius = true, c.diameter = true;
     if (n == "id") c.id = static_cast<int>(k);
     if (n == "label" || n == "type") c.label = static_cast<int>(k);
   }
-  if (!radius || !std::all_of(found.begin(), found.end(), [](bool f) { return f; })) return std::nullopt;
+  if (!radius || !std::all_of(found.begin(), found.end(), [](bool f) { return f; }))
+    return std::nullopt;
   c.count = names.size();
   c.named = true;
   return c;
@@ -111,7 +114,8 @@ Packing<dim> read_packing_csv(const std::string& path, std::optional<Box<dim>> b
     const auto words = tokens(line);
     std::vector<double> numbers(words.size());
     bool numeric = true;
-    for (std::size_t k = 0; k < words.size(); ++k) numeric = numeric && parse_number(words[k], numbers[k]);
+    for (std::size_t k = 0; k < words.size(); ++k)
+      numeric = numeric && parse_number(words[k], numbers[k]);
     if (first) {
       first = false;
       const bool all_names = std::none_of(words.begin(), words.end(), [](const std::string& w) {
@@ -123,7 +127,8 @@ Packing<dim> read_packing_csv(const std::string& path, std::optional<Box<dim>> b
         continue;
       }
     }
-    const bool count_ok = columns.named ? words.size() >= columns.count : words.size() == columns.count;
+    const bool count_ok =
+        columns.named ? words.size() >= columns.count : words.size() == columns.count;
     if (!numeric || !count_ok)
       throw InputError(path + ":" + std::to_string(line_number) + ": expected " +
                        std::to_string(columns.count) + " numbers " +
@@ -137,8 +142,8 @@ Packing<dim> read_packing_csv(const std::string& path, std::optional<Box<dim>> b
     if (columns.id >= 0) packing.id.push_back(static_cast<int>(numbers[columns.id]));
     if (columns.label >= 0) packing.label.push_back(static_cast<int>(numbers[columns.label]));
   }
-  require_input(packing.size() > 0, path + ": no particles found (expected one per line " +
-                                        layout<dim>() + ")");
+  require_input(packing.size() > 0,
+                path + ": no particles found (expected one per line " + layout<dim>() + ")");
   if (box) {
     packing.box = *box;
   } else {
@@ -167,7 +172,8 @@ Packing<3> read_lammps_dump(const std::string& path) {
   int line_number = 0;
   auto where = [&] { return path + ":" + std::to_string(line_number); };
   auto next_line = [&](const std::string& what) {
-    require_input(static_cast<bool>(std::getline(in, raw)), where() + ": the file ends before " + what);
+    require_input(static_cast<bool>(std::getline(in, raw)),
+                  where() + ": the file ends before " + what);
     ++line_number;
     return trim(raw);
   };
@@ -183,15 +189,18 @@ Packing<3> read_lammps_dump(const std::string& path) {
       atoms = static_cast<long long>(v);
     } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
       const auto flags = tokens(line.substr(std::string("ITEM: BOX BOUNDS").size()));
-      require_input(std::none_of(flags.begin(), flags.end(),
-                                 [](const std::string& f) { return f == "xy" || f == "xz" || f == "yz"; }),
-                    where() + ": a triclinic box ('" + line + "'), expected an orthogonal one");
+      require_input(
+          std::none_of(flags.begin(), flags.end(),
+                       [](const std::string& f) { return f == "xy" || f == "xz" || f == "yz"; }),
+          where() + ": a triclinic box ('" + line + "'), expected an orthogonal one");
       for (int a = 0; a < 3; ++a) {
         const std::string bounds = next_line("the box bounds");
         const auto words = tokens(bounds);
         double lo, hi;
-        require_input(words.size() == 2 && parse_number(words[0], lo) && parse_number(words[1], hi) && lo < hi,
-                      where() + ": expected two numbers 'lo hi' with lo < hi, found '" + bounds + "'");
+        require_input(
+            words.size() == 2 && parse_number(words[0], lo) && parse_number(words[1], hi) &&
+                lo < hi,
+            where() + ": expected two numbers 'lo hi' with lo < hi, found '" + bounds + "'");
         box.min[a] = lo;
         box.max[a] = hi;
         box.periodic[a] = a < static_cast<int>(flags.size()) && flags[a] == "pp";
@@ -209,16 +218,22 @@ Packing<3> read_lammps_dump(const std::string& path) {
       static const char* axes[] = {"x", "y", "z"};
       for (int a = 0; a < 3; ++a) {
         const std::string x = axes[a];
-        if (column.count(x)) coordinate[a] = column[x];
-        else if (column.count(x + "u")) coordinate[a] = column[x + "u"];
-        else if (column.count(x + "s")) coordinate[a] = column[x + "s"], scaled[a] = true;
+        if (column.count(x))
+          coordinate[a] = column[x];
+        else if (column.count(x + "u"))
+          coordinate[a] = column[x + "u"];
+        else if (column.count(x + "s"))
+          coordinate[a] = column[x + "s"], scaled[a] = true;
         else
-          throw InputError(where() + ": no column " + x + ", " + x + "u or " + x + "s in '" + line + "'");
+          throw InputError(where() + ": no column " + x + ", " + x + "u or " + x + "s in '" + line +
+                           "'");
       }
       int radius = -1;
       bool diameter = false;
-      if (column.count("radius")) radius = column["radius"];
-      else if (column.count("diameter")) radius = column["diameter"], diameter = true;
+      if (column.count("radius"))
+        radius = column["radius"];
+      else if (column.count("diameter"))
+        radius = column["diameter"], diameter = true;
       require_input(radius >= 0, where() + ": no column radius or diameter in '" + line +
                                      "' (expected e.g. 'ITEM: ATOMS id type x y z radius')");
       const int id = column.count("id") ? column["id"] : -1;
@@ -252,7 +267,8 @@ Packing<3> read_lammps_dump(const std::string& path) {
       if (!frame.id.empty()) {  // dumps are in no particular order unless dump_modify sort
         std::vector<std::size_t> order(frame.size());
         std::iota(order.begin(), order.end(), 0);
-        std::sort(order.begin(), order.end(), [&](auto a, auto b) { return frame.id[a] < frame.id[b]; });
+        std::sort(order.begin(), order.end(),
+                  [&](auto a, auto b) { return frame.id[a] < frame.id[b]; });
         Packing<3> sorted;
         sorted.box = frame.box;
         for (auto i : order) {

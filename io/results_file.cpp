@@ -77,7 +77,8 @@ void require_shape(const H5File& file, const std::string& dataset, const Array<T
                             : (a.shape.size() == 2 && a.shape[0] == rows && a.shape[1] == cols);
   if (ok) return;
   std::string found;
-  for (std::size_t k = 0; k < a.shape.size(); ++k) found += (k ? "×" : "") + std::to_string(a.shape[k]);
+  for (std::size_t k = 0; k < a.shape.size(); ++k)
+    found += (k ? "×" : "") + std::to_string(a.shape[k]);
   throw InputError(file.path() + ": dataset " + dataset + " has shape " + found + ", expected " +
                    std::to_string(rows) + (cols == 1 ? "" : "×" + std::to_string(cols)));
 }
@@ -91,7 +92,8 @@ void write_packing(H5File& file, const Packing<dim>& packing, const std::string&
   file.write(group + "/center", flatten(packing.center), n, dim, metre);
   file.write(group + "/radius", packing.radius, n, 1, metre);
   if (!packing.id.empty()) file.write(group + "/id", packing.id, packing.id.size(), 1, one);
-  if (!packing.label.empty()) file.write(group + "/label", packing.label, packing.label.size(), 1, one);
+  if (!packing.label.empty())
+    file.write(group + "/label", packing.label, packing.label.size(), 1, one);
   file.write_attribute(group, "box_min", to_std<dim>(packing.box.min));
   file.write_attribute(group, "box_max", to_std<dim>(packing.box.max));
   file.write_attribute(group, "periodic",
@@ -161,8 +163,9 @@ void write_results(const std::string& path, const ResultsView<dim>& view) {
         s.bond_force.size() != b || s.bond_moment.size() != b)
       throw std::invalid_argument("write_results(" + path + "): the LEM solution's sizes (" +
                                   std::to_string(s.displacement.size()) + " nodes, " +
-                                  std::to_string(s.bond_force.size()) + " bonds) differ from the lattice's (" +
-                                  std::to_string(m) + ", " + std::to_string(b) + ")");
+                                  std::to_string(s.bond_force.size()) +
+                                  " bonds) differ from the lattice's (" + std::to_string(m) + ", " +
+                                  std::to_string(b) + ")");
   }
   H5File file = H5File::create(path);
   file.write_attribute("/", "dim", static_cast<long long>(dim));
@@ -187,7 +190,8 @@ Packing<dim> read_packing(const H5File& file, const std::string& group) {
                 source + ": dataset " + center_name + " has " +
                     (center.shape.size() == 2 ? std::to_string(center.shape[1]) + " columns"
                                               : "rank " + std::to_string(center.shape.size())) +
-                    ", expected a " + std::to_string(dim) + "D packing (N×" + std::to_string(dim) + ")");
+                    ", expected a " + std::to_string(dim) + "D packing (N×" + std::to_string(dim) +
+                    ")");
   const std::size_t n = center.rows();
   const auto radius = file.read<double>(group + "/radius");
   require_shape(file, group + "/radius", radius, n, 1);
@@ -209,7 +213,8 @@ Packing<dim> read_packing(const H5File& file, const std::string& group) {
   const auto box_max = file.read_double_attribute(group, "box_max");
   require_input(box_min.size() == dim && box_max.size() == dim,
                 source + ": attributes box_min/box_max of " + group + " have " +
-                    std::to_string(box_min.size()) + " components, expected " + std::to_string(dim));
+                    std::to_string(box_min.size()) + " components, expected " +
+                    std::to_string(dim));
   for (int k = 0; k < dim; ++k) {
     packing.box.min[k] = box_min[k];
     packing.box.max[k] = box_max[k];
@@ -217,8 +222,8 @@ Packing<dim> read_packing(const H5File& file, const std::string& group) {
   if (file.has_attribute(group, "periodic")) {
     const auto periodic = file.read_bool_attribute(group, "periodic");
     require_input(periodic.size() == dim, source + ": attribute periodic of " + group + " has " +
-                                              std::to_string(periodic.size()) + " components, expected " +
-                                              std::to_string(dim));
+                                              std::to_string(periodic.size()) +
+                                              " components, expected " + std::to_string(dim));
     for (int k = 0; k < dim; ++k) packing.box.periodic[k] = periodic[k];
   }
   validate_packing(packing, source);
@@ -253,7 +258,8 @@ ContactNetwork<dim> read_contacts_h5(const std::string& path, const std::string&
   require_shape(file, group + "/kind", kind, c, 1);
   ContactNetwork<dim> network;
   network.method = method;
-  for (std::size_t k = 0; k < c; ++k) network.pairs.push_back({pairs.values[2 * k], pairs.values[2 * k + 1]});
+  for (std::size_t k = 0; k < c; ++k)
+    network.pairs.push_back({pairs.values[2 * k], pairs.values[2 * k + 1]});
   network.point = unflatten<dim>(point);
   network.normal = unflatten<dim>(normal);
   network.branch = unflatten<dim>(branch);
@@ -267,14 +273,14 @@ ContactNetwork<dim> read_contacts_h5(const std::string& path, const std::string&
   return network;
 }
 
-#define FORCECHAIN_IO_INSTANTIATE(D)                                                        \
-  template void write_results<D>(const std::string&, const ResultsView<D>&);                \
-  template void write_packing<D>(H5File&, const Packing<D>&, const std::string&);           \
-  template void write_lattice<D>(H5File&, const LatticeGeometry<D>&, const std::string&);   \
-  template void write_lem<D>(H5File&, const LatticeSolution<D>&, const std::string&);       \
-  template void write_contacts<D>(H5File&, const ContactNetwork<D>&, const std::string&);   \
-  template Packing<D> read_packing_h5<D>(const std::string&);                               \
-  template Packing<D> read_packing<D>(const H5File&, const std::string&);                   \
+#define FORCECHAIN_IO_INSTANTIATE(D)                                                      \
+  template void write_results<D>(const std::string&, const ResultsView<D>&);              \
+  template void write_packing<D>(H5File&, const Packing<D>&, const std::string&);         \
+  template void write_lattice<D>(H5File&, const LatticeGeometry<D>&, const std::string&); \
+  template void write_lem<D>(H5File&, const LatticeSolution<D>&, const std::string&);     \
+  template void write_contacts<D>(H5File&, const ContactNetwork<D>&, const std::string&); \
+  template Packing<D> read_packing_h5<D>(const std::string&);                             \
+  template Packing<D> read_packing<D>(const H5File&, const std::string&);                 \
   template ContactNetwork<D> read_contacts_h5<D>(const std::string&, const std::string&);
 FORCECHAIN_IO_INSTANTIATE(2)
 FORCECHAIN_IO_INSTANTIATE(3)

@@ -37,7 +37,8 @@ void write_results(const std::string& path, const ResultsView<dim>& view);
 /// /packing/center, radius (+ id, label when the packing has them); attrs box_min, box_max,
 /// periodic.
 template <int dim>
-void write_packing(H5File& file, const Packing<dim>& packing, const std::string& group = "/packing");
+void write_packing(H5File& file, const Packing<dim>& packing,
+                   const std::string& group = "/packing");
 /// /lattice/node_position, node_phase, node_particle, node_volume, bond_nodes, bond_kind,
 /// bond_length, bond_area; attr thickness.
 template <int dim>
@@ -46,7 +47,8 @@ void write_lattice(H5File& file, const LatticeGeometry<dim>& lattice,
 /// /lem/displacement, rotation, bond_force, bond_moment, node_stress (M × dim × dim); attrs
 /// iterations, relative_residual, converged, elastic_energy, mean_stress.
 template <int dim>
-void write_lem(H5File& file, const LatticeSolution<dim>& solution, const std::string& group = "/lem");
+void write_lem(H5File& file, const LatticeSolution<dim>& solution,
+               const std::string& group = "/lem");
 /// /contacts/<method>/pairs, point, normal, branch, normal_force, tangential_force, kind.
 template <int dim>
 void write_contacts(H5File& file, const ContactNetwork<dim>& network, const std::string& group);

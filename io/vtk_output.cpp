@@ -59,14 +59,16 @@ vtkSmartPointer<vtkIntArray> int_array(const std::string& name, const std::vecto
   return a;
 }
 
-vtkSmartPointer<vtkDoubleArray> scalar_array(const std::string& name, const std::vector<double>& values) {
+vtkSmartPointer<vtkDoubleArray> scalar_array(const std::string& name,
+                                             const std::vector<double>& values) {
   auto a = double_array(name, 1, values.size());
   for (std::size_t i = 0; i < values.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), values[i]);
   return a;
 }
 
 template <class Vector>
-vtkSmartPointer<vtkDoubleArray> vector_array(const std::string& name, const std::vector<Vector>& values) {
+vtkSmartPointer<vtkDoubleArray> vector_array(const std::string& name,
+                                             const std::vector<Vector>& values) {
   constexpr int n = Vector::SizeAtCompileTime;
   const int components = n == 1 ? 1 : 3;
   auto a = double_array(name, components, values.size());
@@ -87,7 +89,8 @@ std::array<double, 9> padded_tensor(const Mat<dim>& t) {
 }
 
 template <int dim>
-vtkSmartPointer<vtkDoubleArray> tensor_array(const std::string& name, const std::vector<Mat<dim>>& values) {
+vtkSmartPointer<vtkDoubleArray> tensor_array(const std::string& name,
+                                             const std::vector<Mat<dim>>& values) {
   auto a = double_array(name, 9, values.size());
   for (std::size_t i = 0; i < values.size(); ++i)
     a->SetTuple(static_cast<vtkIdType>(i), padded_tensor<dim>(values[i]).data());
@@ -307,11 +310,20 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -337,15 +349,15 @@ void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {
   write_text_file_atomically(path, out.str());
 }
 
-#define FORCECHAIN_IO_INSTANTIATE(D)                                                            \
-  template void write_lattice_vtu<D>(const std::string&, const LatticeGeometry<D>&,             \
-                                     const LatticeSolution<D>*);                                \
-  template void write_cells_vtu<D>(const std::string&, const LatticeGeometry<D>&,               \
-                                   const LatticeSolution<D>*);                                  \
-  template void write_particles_vtp<D>(const std::string&, const Packing<D>&,                   \
-                                       const std::map<std::string, std::vector<double>>&,       \
-                                       const std::map<std::string, std::vector<Vec<D>>>&);      \
-  template void write_contacts_vtp<D>(const std::string&, const Packing<D>&,                    \
+#define FORCECHAIN_IO_INSTANTIATE(D)                                                       \
+  template void write_lattice_vtu<D>(const std::string&, const LatticeGeometry<D>&,        \
+                                     const LatticeSolution<D>*);                           \
+  template void write_cells_vtu<D>(const std::string&, const LatticeGeometry<D>&,          \
+                                   const LatticeSolution<D>*);                             \
+  template void write_particles_vtp<D>(const std::string&, const Packing<D>&,              \
+                                       const std::map<std::string, std::vector<double>>&,  \
+                                       const std::map<std::string, std::vector<Vec<D>>>&); \
+  template void write_contacts_vtp<D>(const std::string&, const Packing<D>&,               \
                                       const ContactNetwork<D>&);
 FORCECHAIN_IO_INSTANTIATE(2)
 FORCECHAIN_IO_INSTANTIATE(3)

@@ -11,9 +11,12 @@ template <int dim>
 const PhaseProperties& bond_phase(const LatticeGeometry<dim>& lattice, std::size_t bond,
                                   const LemModel& model) {
   switch (lattice.bond_kind.at(bond)) {
-    case BondKind::particle: return model.particle;
-    case BondKind::matrix: return model.matrix;
-    case BondKind::interface: return model.interface;
+    case BondKind::particle:
+      return model.particle;
+    case BondKind::matrix:
+      return model.matrix;
+    case BondKind::interface:
+      return model.interface;
   }
   throw std::logic_error("bond_phase: unknown bond kind of bond " + std::to_string(bond));
 }
@@ -43,8 +46,10 @@ BondMatrix<dim> bond_stiffness(const LatticeGeometry<dim>& lattice, std::size_t 
   return frame_beam_stiffness<dim>(a, b, section);
 }
 
-template const PhaseProperties& bond_phase<2>(const LatticeGeometry<2>&, std::size_t, const LemModel&);
-template const PhaseProperties& bond_phase<3>(const LatticeGeometry<3>&, std::size_t, const LemModel&);
+template const PhaseProperties& bond_phase<2>(const LatticeGeometry<2>&, std::size_t,
+                                              const LemModel&);
+template const PhaseProperties& bond_phase<3>(const LatticeGeometry<3>&, std::size_t,
+                                              const LemModel&);
 template BondMatrix<2> bond_stiffness<2>(const LatticeGeometry<2>&, std::size_t, const LemModel&);
 template BondMatrix<3> bond_stiffness<3>(const LatticeGeometry<3>&, std::size_t, const LemModel&);
 

@@ -37,21 +37,26 @@ std::vector<PairToCollect> pairs_to_collect(const LatticeGeometry<dim>& lattice)
 }  // namespace
 
 template <int dim>
-ContactNetwork<dim> lattice_contact_forces(const Packing<dim>& packing, const LatticeGeometry<dim>& lattice,
+ContactNetwork<dim> lattice_contact_forces(const Packing<dim>& packing,
+                                           const LatticeGeometry<dim>& lattice,
                                            const LatticeSolution<dim>& solution) {
   if (solution.bond_force.size() != lattice.bonds())
-    throw std::invalid_argument("lattice_contact_forces: " + std::to_string(solution.bond_force.size()) +
-                                " bond forces for " + std::to_string(lattice.bonds()) + " bonds (postprocess first)");
+    throw std::invalid_argument(
+        "lattice_contact_forces: " + std::to_string(solution.bond_force.size()) +
+        " bond forces for " + std::to_string(lattice.bonds()) + " bonds (postprocess first)");
   const std::size_t nodes = lattice.nodes();
 
   // Node lists of each particle and each bridge, and the bonds of each node.
-  std::vector<std::vector<int>> particle_nodes(packing.size()), bridge_nodes(lattice.bridge_pairs.size());
+  std::vector<std::vector<int>> particle_nodes(packing.size()),
+      bridge_nodes(lattice.bridge_pairs.size());
   std::vector<std::vector<std::size_t>> node_bonds(nodes);
   for (std::size_t a = 0; a < nodes; ++a) {
     const int p = lattice.node_particle[a];
-    if (p >= 0 && static_cast<std::size_t>(p) < packing.size()) particle_nodes[p].push_back(static_cast<int>(a));
+    if (p >= 0 && static_cast<std::size_t>(p) < packing.size())
+      particle_nodes[p].push_back(static_cast<int>(a));
     const int k = a < lattice.node_bridge.size() ? lattice.node_bridge[a] : -1;
-    if (k >= 0 && lattice.node_phase[a] == NodePhase::matrix) bridge_nodes.at(k).push_back(static_cast<int>(a));
+    if (k >= 0 && lattice.node_phase[a] == NodePhase::matrix)
+      bridge_nodes.at(k).push_back(static_cast<int>(a));
   }
   for (std::size_t bond = 0; bond < lattice.bonds(); ++bond)
     for (int node : lattice.bond_nodes[bond]) node_bonds[node].push_back(bond);
@@ -62,14 +67,15 @@ ContactNetwork<dim> lattice_contact_forces(const Packing<dim>& packing, const La
     const Vec<dim> branch = packing.center.at(pair.j) - packing.center.at(pair.i);
     const double distance = branch.norm();
     const Vec<dim> n = branch / distance;
-    const Vec<dim> point =
-        packing.center[pair.i] + 0.5 * (packing.radius[pair.i] + distance - packing.radius[pair.j]) * n;
+    const Vec<dim> point = packing.center[pair.i] +
+                           0.5 * (packing.radius[pair.i] + distance - packing.radius[pair.j]) * n;
 
     auto in_pair = [&](int node) {
       const int p = lattice.node_particle[node];
       if (p == pair.i || p == pair.j) return true;
       return pair.bridge >= 0 && lattice.node_phase[node] == NodePhase::matrix &&
-             static_cast<std::size_t>(node) < lattice.node_bridge.size() && lattice.node_bridge[node] == pair.bridge;
+             static_cast<std::size_t>(node) < lattice.node_bridge.size() &&
+             lattice.node_bridge[node] == pair.bridge;
     };
     auto on_i_side = [&](int node) { return (lattice.node_position[node] - point).dot(n) < 0; };
 
@@ -77,7 +83,9 @@ ContactNetwork<dim> lattice_contact_forces(const Packing<dim>& packing, const La
     Vec<dim> force_on_i = Vec<dim>::Zero();
     std::vector<int> members = particle_nodes[pair.i];
     members.insert(members.end(), particle_nodes[pair.j].begin(), particle_nodes[pair.j].end());
-    if (pair.bridge >= 0) members.insert(members.end(), bridge_nodes[pair.bridge].begin(), bridge_nodes[pair.bridge].end());
+    if (pair.bridge >= 0)
+      members.insert(members.end(), bridge_nodes[pair.bridge].begin(),
+                     bridge_nodes[pair.bridge].end());
     for (int node : members) {
       if (!on_i_side(node)) continue;
       for (std::size_t bond : node_bonds[node]) {

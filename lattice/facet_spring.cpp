@@ -19,7 +19,10 @@ BondMatrix<dim> facet_spring_stiffness(const Vec<dim>& a, const Vec<dim>& b,
     const Eigen::Vector3d D(kn, facet.shear_ratio * kn, E * (t * ell * ell * ell / 12) / L);
 
     // Motion of node x's rigid body at c: u + θ ẑ×(c − x), ẑ×r = (−r_y, r_x).
-    auto arm = [&](const Vec<2>& x) { const Vec<2> r = facet.facet_center - x; return Vec<2>(-r.y(), r.x()); };
+    auto arm = [&](const Vec<2>& x) {
+      const Vec<2> r = facet.facet_center - x;
+      return Vec<2>(-r.y(), r.x());
+    };
     const Vec<2> arm_a = arm(a), arm_b = arm(b);
     Eigen::Matrix<double, 3, 6> B = Eigen::Matrix<double, 3, 6>::Zero();
     const Vec<2> dir[2] = {n, s};
@@ -36,7 +39,9 @@ BondMatrix<dim> facet_spring_stiffness(const Vec<dim>& a, const Vec<dim>& b,
   }
 }
 
-template BondMatrix<2> facet_spring_stiffness<2>(const Vec<2>&, const Vec<2>&, const FacetSpring<2>&);
-template BondMatrix<3> facet_spring_stiffness<3>(const Vec<3>&, const Vec<3>&, const FacetSpring<3>&);
+template BondMatrix<2> facet_spring_stiffness<2>(const Vec<2>&, const Vec<2>&,
+                                                 const FacetSpring<2>&);
+template BondMatrix<3> facet_spring_stiffness<3>(const Vec<3>&, const Vec<3>&,
+                                                 const FacetSpring<3>&);
 
 }  // namespace forcechain::lattice

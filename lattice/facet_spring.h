@@ -10,11 +10,11 @@ namespace forcechain::lattice {
 /// in a plate of thickness t). 3D will add the facet polygon's area and second moments.
 template <int dim>
 struct FacetSpring {
-  Vec<dim> facet_center;   // centroid of the Voronoi facet [m]
-  double facet_length;     // ℓ [m] (2D)
-  double thickness;        // t [m] (2D)
-  double youngs_modulus;   // E [Pa]
-  double shear_ratio;      // α: shear stiffness / normal stiffness [-]
+  Vec<dim> facet_center;  // centroid of the Voronoi facet [m]
+  double facet_length;    // ℓ [m] (2D)
+  double thickness;       // t [m] (2D)
+  double youngs_modulus;  // E [Pa]
+  double shear_ratio;     // α: shear stiffness / normal stiffness [-]
 };
 
 /// Stiffness (global frame; DOFs u_x, u_y, θ at a then b) of a rigid-body–spring element

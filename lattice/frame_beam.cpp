@@ -11,7 +11,8 @@ double timoshenko_shear_parameter(const BeamSection& section, double length, dou
 }
 
 template <int dim>
-BondMatrix<dim> frame_beam_stiffness(const Vec<dim>& a, const Vec<dim>& b, const BeamSection& section) {
+BondMatrix<dim> frame_beam_stiffness(const Vec<dim>& a, const Vec<dim>& b,
+                                     const BeamSection& section) {
   if constexpr (dim != 2) {
     throw std::logic_error("frame_beam_stiffness: the 3D frame beam is not yet implemented");
   } else {

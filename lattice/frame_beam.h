@@ -27,6 +27,7 @@ double timoshenko_shear_parameter(const BeamSection& section, double length, dou
 ///   Timoshenko beam (Przemieniecki, Theory of Matrix Structural Analysis, 1968, ch. 5).
 /// The 3D instantiation throws std::logic_error ("not yet").
 template <int dim>
-BondMatrix<dim> frame_beam_stiffness(const Vec<dim>& a, const Vec<dim>& b, const BeamSection& section);
+BondMatrix<dim> frame_beam_stiffness(const Vec<dim>& a, const Vec<dim>& b,
+                                     const BeamSection& section);
 
 }  // namespace forcechain::lattice

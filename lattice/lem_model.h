@@ -31,19 +31,19 @@ enum class LoadKind { displacement, force };
 /// One prescribed component on a named boundary set: displacement value [m or rad] of each node,
 /// or total force [N or N·m] shared equally among the set's nodes.
 struct BoundaryCondition {
-  std::string set;   // "bottom", "top", "left", "right", or "corner" (the bottom-left-most node)
-  int component = 0; // 0 = x, 1 = y, (2 = z in 3D), then rotations
+  std::string set;    // "bottom", "top", "left", "right", or "corner" (the bottom-left-most node)
+  int component = 0;  // 0 = x, 1 = y, (2 = z in 3D), then rotations
   LoadKind kind = LoadKind::displacement;
   double value = 0;
 };
 
 struct SolverParameters {
-  std::string solver = "cg";            // "cg" (Belos) or "direct" (Amesos2)
-  std::string preconditioner = "muelu"; // "muelu", "jacobi" or "none"
-  double tolerance = 1e-8;              // relative residual target
+  std::string solver = "cg";             // "cg" (Belos) or "direct" (Amesos2)
+  std::string preconditioner = "muelu";  // "muelu", "jacobi" or "none"
+  double tolerance = 1e-8;               // relative residual target
   int max_iterations = 2000;
-  std::string xml_file;                 // optional Teuchos XML with MueLu (and Belos) parameters
-  bool allow_unconverged = false;       // report instead of exit 3
+  std::string xml_file;            // optional Teuchos XML with MueLu (and Belos) parameters
+  bool allow_unconverged = false;  // report instead of exit 3
 };
 
 }  // namespace forcechain::lattice

@@ -33,7 +33,8 @@ NodeBlock node_block(long long nodes, int rank, int size) {
 std::string known_sets(const std::map<std::string, std::vector<int>>& sets) {
   std::string names;
   for (const auto& [name, nodes] : sets) names += (names.empty() ? "" : ", ") + name;
-  if (sets.find("corner") == sets.end()) names += (names.empty() ? "" : ", ") + std::string("corner");
+  if (sets.find("corner") == sets.end())
+    names += (names.empty() ? "" : ", ") + std::string("corner");
   return names;
 }
 
@@ -51,8 +52,9 @@ std::vector<int> boundary_set(const LatticeGeometry<dim>& lattice, const std::st
       return {best};
     }
   }
-  throw InputError("lem: boundary condition on set \"" + name +
-                   "\": no such node set in the lattice (known: " + known_sets(lattice.boundary_nodes) + ")");
+  throw InputError(
+      "lem: boundary condition on set \"" + name +
+      "\": no such node set in the lattice (known: " + known_sets(lattice.boundary_nodes) + ")");
 }
 
 std::string format(double v) {
@@ -88,20 +90,25 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
       require_input(bc.component >= 0 && bc.component < dpn,
                     "lem: boundary condition on set \"" + bc.set + "\": component " +
                         std::to_string(bc.component) + " is out of range (expected 0.." +
-                        std::to_string(dpn - 1) + ": " + (dim == 2 ? "u_x, u_y, θ" : "u_x, u_y, u_z, θ_x, θ_y, θ_z") + ")");
+                        std::to_string(dpn - 1) + ": " +
+                        (dim == 2 ? "u_x, u_y, θ" : "u_x, u_y, u_z, θ_x, θ_y, θ_z") + ")");
       require_input(std::isfinite(bc.value), "lem: boundary condition on set \"" + bc.set +
-                                                 "\": value " + format(bc.value) + " is not finite");
+                                                 "\": value " + format(bc.value) +
+                                                 " is not finite");
       const std::vector<int> set = boundary_set(lattice, bc.set);
-      require_input(!set.empty(), "lem: boundary condition on set \"" + bc.set + "\": the set is empty");
+      require_input(!set.empty(),
+                    "lem: boundary condition on set \"" + bc.set + "\": the set is empty");
       for (int n : set) {
-        require_input(n >= 0 && n < nodes, "lem: set \"" + bc.set + "\" names node " + std::to_string(n) +
-                                               " of a lattice of " + std::to_string(nodes) + " nodes");
+        require_input(n >= 0 && n < nodes, "lem: set \"" + bc.set + "\" names node " +
+                                               std::to_string(n) + " of a lattice of " +
+                                               std::to_string(nodes) + " nodes");
         const long long dof = static_cast<long long>(n) * dpn + bc.component;
         if (bc.kind == LoadKind::displacement) {
-          require_input(!fixed[dof] || prescribed[dof] == bc.value,
-                        "lem: node " + std::to_string(n) + " component " + std::to_string(bc.component) +
-                            " is prescribed twice with different values (" + format(prescribed[dof]) +
-                            " and " + format(bc.value) + ", the second from set \"" + bc.set + "\")");
+          require_input(
+              !fixed[dof] || prescribed[dof] == bc.value,
+              "lem: node " + std::to_string(n) + " component " + std::to_string(bc.component) +
+                  " is prescribed twice with different values (" + format(prescribed[dof]) +
+                  " and " + format(bc.value) + ", the second from set \"" + bc.set + "\")");
           fixed[dof] = 1;
           prescribed[dof] = bc.value;
         } else {
@@ -119,8 +126,9 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     for (std::size_t b = 0; b < lattice.bonds(); ++b) {
       const auto [na, nb] = lattice.bond_nodes[b];
       require_input(na >= 0 && na < nodes && nb >= 0 && nb < nodes && na != nb,
-                    "lem: bond " + std::to_string(b) + " joins nodes " + std::to_string(na) + " and " +
-                        std::to_string(nb) + " (lattice of " + std::to_string(nodes) + " nodes)");
+                    "lem: bond " + std::to_string(b) + " joins nodes " + std::to_string(na) +
+                        " and " + std::to_string(nb) + " (lattice of " + std::to_string(nodes) +
+                        " nodes)");
       if (owned(na)) neighbours[na - block.first].push_back(nb);
       if (owned(nb)) neighbours[nb - block.first].push_back(na);
       if (owned(na) || owned(nb)) touching.push_back(b);
@@ -146,10 +154,12 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
         if (!owned(ends[e])) continue;
         const auto& list = neighbours[ends[e] - block.first];
         for (int f = 0; f < 2; ++f) {
-          const std::size_t slot = std::lower_bound(list.begin(), list.end(), ends[f]) - list.begin();
+          const std::size_t slot =
+              std::lower_bound(list.begin(), list.end(), ends[f]) - list.begin();
           for (int i = 0; i < dpn; ++i) {
             const std::size_t row = (ends[e] - block.first) * dpn + i;
-            for (int j = 0; j < dpn; ++j) value[start[row] + slot * dpn + j] += k(e * dpn + i, f * dpn + j);
+            for (int j = 0; j < dpn; ++j)
+              value[start[row] + slot * dpn + j] += k(e * dpn + i, f * dpn + j);
           }
         }
       }
@@ -170,21 +180,26 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
       const auto& list = neighbours[node - block.first];
       double diagonal = 0, rhs = load[grow];
       for (std::size_t e = start[r]; e < start[r + 1]; ++e) {
-        const long long gcol = static_cast<long long>(list[(e - start[r]) / dpn]) * dpn + (e - start[r]) % dpn;
-        if (gcol == grow) diagonal = value[e];
-        else if (fixed[gcol]) rhs -= value[e] * prescribed[gcol];
+        const long long gcol =
+            static_cast<long long>(list[(e - start[r]) / dpn]) * dpn + (e - start[r]) % dpn;
+        if (gcol == grow)
+          diagonal = value[e];
+        else if (fixed[gcol])
+          rhs -= value[e] * prescribed[gcol];
       }
       if (!(diagonal > 0) || !std::isfinite(diagonal))
-        throw NumericalError("lem: node " + std::to_string(node) + " component " + std::to_string(grow % dpn) +
-                             ": stiffness diagonal " + format(diagonal) +
-                             " (a node without bonds or a non-positive bond stiffness): the system is singular");
+        throw NumericalError(
+            "lem: node " + std::to_string(node) + " component " + std::to_string(grow % dpn) +
+            ": stiffness diagonal " + format(diagonal) +
+            " (a node without bonds or a non-positive bond stiffness): the system is singular");
       if (fixed[grow]) {
         system.column.push_back(grow);
         system.value.push_back(diagonal);
         system.rhs[r] = diagonal * prescribed[grow];
       } else {
         for (std::size_t e = start[r]; e < start[r + 1]; ++e) {
-          const long long gcol = static_cast<long long>(list[(e - start[r]) / dpn]) * dpn + (e - start[r]) % dpn;
+          const long long gcol =
+              static_cast<long long>(list[(e - start[r]) / dpn]) * dpn + (e - start[r]) % dpn;
           if (fixed[gcol] || value[e] == 0.0) continue;
           system.column.push_back(gcol);
           system.value.push_back(value[e]);
@@ -221,30 +236,34 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     }
   }
 
-  detail::LinearSolveResult result = detail::solve_distributed(system, parameters, comm, timings, reporter);
+  detail::LinearSolveResult result =
+      detail::solve_distributed(system, parameters, comm, timings, reporter);
 
   LatticeSolution<dim> solution;
   {
     ScopedTimer timer(timings, "lem.postprocess");
     // Replicate the solution: every rank holds the whole lattice.
     std::vector<int> counts(size), offsets(size, 0);
-    for (int r = 0; r < size; ++r) counts[r] = static_cast<int>(node_block(nodes, r, size).count * dpn);
+    for (int r = 0; r < size; ++r)
+      counts[r] = static_cast<int>(node_block(nodes, r, size).count * dpn);
     for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
     std::vector<double> u(dofs);
-    MPI_Allgatherv(result.x.data(), static_cast<int>(result.x.size()), MPI_DOUBLE, u.data(), counts.data(),
-                   offsets.data(), MPI_DOUBLE, comm);
+    MPI_Allgatherv(result.x.data(), static_cast<int>(result.x.size()), MPI_DOUBLE, u.data(),
+                   counts.data(), offsets.data(), MPI_DOUBLE, comm);
 
     for (long long i = 0; i < dofs; ++i)
       if (!std::isfinite(u[i]))
         throw NumericalError("lem: the solution is not finite at node " + std::to_string(i / dpn) +
-                             " (component " + std::to_string(i % dpn) + ", value " + format(u[i]) + ") after " +
-                             std::to_string(result.iterations) + " iterations of " + result.description);
+                             " (component " + std::to_string(i % dpn) + ", value " + format(u[i]) +
+                             ") after " + std::to_string(result.iterations) + " iterations of " +
+                             result.description);
 
     solution.displacement.resize(nodes);
     solution.rotation.resize(nodes);
     for (long long n = 0; n < nodes; ++n) {
       for (int d = 0; d < dim; ++d) solution.displacement[n][d] = u[n * dpn + d];
-      for (int d = 0; d < LatticeSolution<dim>::rotations; ++d) solution.rotation[n][d] = u[n * dpn + dim + d];
+      for (int d = 0; d < LatticeSolution<dim>::rotations; ++d)
+        solution.rotation[n][d] = u[n * dpn + dim + d];
     }
   }
   solution.iterations = result.iterations;
@@ -254,22 +273,29 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
 
   std::ostringstream figures;
   figures << result.iterations << " iterations, true relative residual " << result.relative_residual
-          << (solution.converged ? " (converged)" : " (NOT converged: tolerance " + format(parameters.tolerance) + ")");
+          << (solution.converged
+                  ? " (converged)"
+                  : " (NOT converged: tolerance " + format(parameters.tolerance) + ")");
   reporter.message("lem", figures.str());
   if (!solution.converged && !parameters.allow_unconverged)
-    throw NumericalError("lem: no convergence: true relative residual " + format(result.relative_residual) +
-                         " after " + std::to_string(result.iterations) + " iterations (tolerance " +
+    throw NumericalError("lem: no convergence: true relative residual " +
+                         format(result.relative_residual) + " after " +
+                         std::to_string(result.iterations) + " iterations (tolerance " +
                          format(parameters.tolerance) + ", " + result.description +
                          "); a scene may allow this explicitly (allow_unconverged)");
   return solution;
 }
 
-template LatticeSolution<2> solve_lem_displacements<2>(const LatticeGeometry<2>&, const BondStiffnessFunction<2>&,
+template LatticeSolution<2> solve_lem_displacements<2>(const LatticeGeometry<2>&,
+                                                       const BondStiffnessFunction<2>&,
                                                        const std::vector<BoundaryCondition>&,
-                                                       const SolverParameters&, MPI_Comm, Timings&, const Reporter&);
-template LatticeSolution<3> solve_lem_displacements<3>(const LatticeGeometry<3>&, const BondStiffnessFunction<3>&,
+                                                       const SolverParameters&, MPI_Comm, Timings&,
+                                                       const Reporter&);
+template LatticeSolution<3> solve_lem_displacements<3>(const LatticeGeometry<3>&,
+                                                       const BondStiffnessFunction<3>&,
                                                        const std::vector<BoundaryCondition>&,
-                                                       const SolverParameters&, MPI_Comm, Timings&, const Reporter&);
+                                                       const SolverParameters&, MPI_Comm, Timings&,
+                                                       const Reporter&);
 
 template <int dim>
 LatticeSolution<dim> solve_lem(const LatticeGeometry<dim>& lattice, const LemModel& model,
@@ -287,10 +313,12 @@ LatticeSolution<dim> solve_lem(const LatticeGeometry<dim>& lattice, const LemMod
 }
 
 template LatticeSolution<2> solve_lem<2>(const LatticeGeometry<2>&, const LemModel&,
-                                         const std::vector<BoundaryCondition>&, const SolverParameters&,
-                                         MPI_Comm, Timings&, const Reporter&);
+                                         const std::vector<BoundaryCondition>&,
+                                         const SolverParameters&, MPI_Comm, Timings&,
+                                         const Reporter&);
 template LatticeSolution<3> solve_lem<3>(const LatticeGeometry<3>&, const LemModel&,
-                                         const std::vector<BoundaryCondition>&, const SolverParameters&,
-                                         MPI_Comm, Timings&, const Reporter&);
+                                         const std::vector<BoundaryCondition>&,
+                                         const SolverParameters&, MPI_Comm, Timings&,
+                                         const Reporter&);
 
 }  // namespace forcechain::lattice

@@ -75,21 +75,21 @@ namespace detail {
 struct DistributedSystem {
   long long global_rows = 0;
   long long first_row = 0;
-  int dofs_per_node = 1;                 // MueLu "number of equations"
-  std::vector<std::size_t> row_start;    // size local rows + 1
-  std::vector<long long> column;         // global column of each entry
+  int dofs_per_node = 1;               // MueLu "number of equations"
+  std::vector<std::size_t> row_start;  // size local rows + 1
+  std::vector<long long> column;       // global column of each entry
   std::vector<double> value;
-  std::vector<double> rhs;               // this rank's rows
+  std::vector<double> rhs;                          // this rank's rows
   std::vector<std::vector<double>> near_nullspace;  // this rank's rows of each mode (unscaled)
-  std::string label = "lem";             // prefix of the timer names (label.setup, label.solve)
+  std::string label = "lem";  // prefix of the timer names (label.setup, label.solve)
 };
 
 struct LinearSolveResult {
   std::vector<double> x;  // this rank's rows
   int iterations = 0;
   double relative_residual = 0;  // true ‖b − A x‖/‖b‖ of the system as given (0 if b = 0)
-  bool solver_converged = false; // the iterative solver's own verdict (or direct solve done)
-  std::string description;       // solver, preconditioner and key parameters
+  bool solver_converged = false;  // the iterative solver's own verdict (or direct solve done)
+  std::string description;        // solver, preconditioner and key parameters
 };
 
 /// Symmetric Jacobi scaling, then Belos CG (MueLu / none) or Amesos2 KLU2 (with several

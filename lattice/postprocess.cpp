@@ -13,17 +13,19 @@ constexpr int rotations = LatticeSolution<dim>::rotations;
 
 template <int dim>
 void check_sizes(const LatticeGeometry<dim>& lattice, const LatticeSolution<dim>& solution) {
-  if (solution.displacement.size() != lattice.nodes() || solution.rotation.size() != lattice.nodes())
-    throw std::invalid_argument("postprocess: the solution has " + std::to_string(solution.displacement.size()) +
-                                " displacements and " + std::to_string(solution.rotation.size()) +
-                                " rotations for a lattice of " + std::to_string(lattice.nodes()) + " nodes");
+  if (solution.displacement.size() != lattice.nodes() ||
+      solution.rotation.size() != lattice.nodes())
+    throw std::invalid_argument(
+        "postprocess: the solution has " + std::to_string(solution.displacement.size()) +
+        " displacements and " + std::to_string(solution.rotation.size()) +
+        " rotations for a lattice of " + std::to_string(lattice.nodes()) + " nodes");
 }
 
 }  // namespace
 
 template <int dim>
-BondVector<dim> bond_displacements(const LatticeGeometry<dim>& lattice, const LatticeSolution<dim>& solution,
-                                   std::size_t bond) {
+BondVector<dim> bond_displacements(const LatticeGeometry<dim>& lattice,
+                                   const LatticeSolution<dim>& solution, std::size_t bond) {
   constexpr int dpn = dofs_per_node<dim>;
   BondVector<dim> u;
   for (int end = 0; end < 2; ++end) {
@@ -41,14 +43,16 @@ BondVector<dim> bond_end_forces(const LatticeGeometry<dim>& lattice, const LemMo
 }
 
 template <int dim>
-Vec<dim> bond_force_point(const LatticeGeometry<dim>& lattice, const LemModel& model, std::size_t bond) {
+Vec<dim> bond_force_point(const LatticeGeometry<dim>& lattice, const LemModel& model,
+                          std::size_t bond) {
   if (model.element == BondElement::facet_spring) return lattice.bond_facet_center.at(bond);
   const auto [a, b] = lattice.bond_nodes[bond];
   return 0.5 * (lattice.node_position[a] + lattice.node_position[b]);
 }
 
 template <int dim>
-void postprocess(const LatticeGeometry<dim>& lattice, const LemModel& model, LatticeSolution<dim>& s) {
+void postprocess(const LatticeGeometry<dim>& lattice, const LemModel& model,
+                 LatticeSolution<dim>& s) {
   check_sizes(lattice, s);
   constexpr int dpn = dofs_per_node<dim>;
   const std::size_t nodes = lattice.nodes(), bonds = lattice.bonds();
@@ -104,26 +108,31 @@ double bond_normal_force(const LatticeGeometry<dim>& lattice, const LatticeSolut
 }
 
 template <int dim>
-std::vector<std::size_t> overstressed_bonds(const LatticeGeometry<dim>& lattice, const LemModel& model,
+std::vector<std::size_t> overstressed_bonds(const LatticeGeometry<dim>& lattice,
+                                            const LemModel& model,
                                             const LatticeSolution<dim>& solution) {
   std::vector<std::size_t> result;
   for (std::size_t bond = 0; bond < lattice.bonds(); ++bond) {
     const double strength = bond_phase(lattice, bond, model).strength;
-    if (strength > 0 && std::abs(bond_normal_force(lattice, solution, bond)) > strength) result.push_back(bond);
+    if (strength > 0 && std::abs(bond_normal_force(lattice, solution, bond)) > strength)
+      result.push_back(bond);
   }
   return result;
 }
 
-#define FORCECHAIN_INSTANTIATE(dim)                                                                            \
-  template BondVector<dim> bond_displacements<dim>(const LatticeGeometry<dim>&, const LatticeSolution<dim>&,    \
-                                                   std::size_t);                                               \
-  template BondVector<dim> bond_end_forces<dim>(const LatticeGeometry<dim>&, const LemModel&,                  \
-                                                const LatticeSolution<dim>&, std::size_t);                     \
-  template Vec<dim> bond_force_point<dim>(const LatticeGeometry<dim>&, const LemModel&, std::size_t);          \
-  template void postprocess<dim>(const LatticeGeometry<dim>&, const LemModel&, LatticeSolution<dim>&);         \
-  template double bond_normal_force<dim>(const LatticeGeometry<dim>&, const LatticeSolution<dim>&, std::size_t); \
-  template std::vector<std::size_t> overstressed_bonds<dim>(const LatticeGeometry<dim>&, const LemModel&,      \
-                                                            const LatticeSolution<dim>&);
+#define FORCECHAIN_INSTANTIATE(dim)                                                                \
+  template BondVector<dim> bond_displacements<dim>(const LatticeGeometry<dim>&,                    \
+                                                   const LatticeSolution<dim>&, std::size_t);      \
+  template BondVector<dim> bond_end_forces<dim>(const LatticeGeometry<dim>&, const LemModel&,      \
+                                                const LatticeSolution<dim>&, std::size_t);         \
+  template Vec<dim> bond_force_point<dim>(const LatticeGeometry<dim>&, const LemModel&,            \
+                                          std::size_t);                                            \
+  template void postprocess<dim>(const LatticeGeometry<dim>&, const LemModel&,                     \
+                                 LatticeSolution<dim>&);                                           \
+  template double bond_normal_force<dim>(const LatticeGeometry<dim>&, const LatticeSolution<dim>&, \
+                                         std::size_t);                                             \
+  template std::vector<std::size_t> overstressed_bonds<dim>(                                       \
+      const LatticeGeometry<dim>&, const LemModel&, const LatticeSolution<dim>&);
 FORCECHAIN_INSTANTIATE(2)
 FORCECHAIN_INSTANTIATE(3)
 #undef FORCECHAIN_INSTANTIATE

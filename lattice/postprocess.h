@@ -24,7 +24,8 @@ BondVector<dim> bond_end_forces(const LatticeGeometry<dim>& lattice, const LemMo
 /// centroid for facet springs (where the springs sit: physics.md §2), the bond midpoint for
 /// beams (a Voronoi facet bisects its bond).
 template <int dim>
-Vec<dim> bond_force_point(const LatticeGeometry<dim>& lattice, const LemModel& model, std::size_t bond);
+Vec<dim> bond_force_point(const LatticeGeometry<dim>& lattice, const LemModel& model,
+                          std::size_t bond);
 
 /// Fills, from solution.displacement and solution.rotation:
 ///  - bond_force[b]: force of the bond on its node a (= force of node b on node a), global
@@ -41,7 +42,8 @@ Vec<dim> bond_force_point(const LatticeGeometry<dim>& lattice, const LemModel& m
 ///    exert on the set's nodes, for every set of lattice.boundary_nodes;
 ///  - elastic_energy = ½ Σ_b u_bᵀ K_b u_b.
 template <int dim>
-void postprocess(const LatticeGeometry<dim>& lattice, const LemModel& model, LatticeSolution<dim>& solution);
+void postprocess(const LatticeGeometry<dim>& lattice, const LemModel& model,
+                 LatticeSolution<dim>& solution);
 
 /// Normal force of a bond from solution.bond_force, compression positive: −f·(x_b − x_a)/L.
 template <int dim>
@@ -51,7 +53,8 @@ double bond_normal_force(const LatticeGeometry<dim>& lattice, const LatticeSolut
 /// Bonds whose |normal force| exceeds their phase's strength (phases with strength 0 are
 /// never overstressed), in increasing order. Needs solution.bond_force (postprocess).
 template <int dim>
-std::vector<std::size_t> overstressed_bonds(const LatticeGeometry<dim>& lattice, const LemModel& model,
+std::vector<std::size_t> overstressed_bonds(const LatticeGeometry<dim>& lattice,
+                                            const LemModel& model,
                                             const LatticeSolution<dim>& solution);
 
 }  // namespace forcechain::lattice

@@ -38,8 +38,10 @@ TrilinosScope::TrilinosScope(MPI_Comm comm) : impl_(std::make_unique<Impl>()) {
   }
 }
 
-TrilinosScope::TrilinosScope(int* argc, char*** argv, MPI_Comm comm) : impl_(std::make_unique<Impl>()) {
-  if (!Tpetra::isInitialized()) impl_->guard = std::make_unique<Tpetra::ScopeGuard>(argc, argv, comm);
+TrilinosScope::TrilinosScope(int* argc, char*** argv, MPI_Comm comm)
+    : impl_(std::make_unique<Impl>()) {
+  if (!Tpetra::isInitialized())
+    impl_->guard = std::make_unique<Tpetra::ScopeGuard>(argc, argv, comm);
 }
 
 TrilinosScope::~TrilinosScope() = default;
@@ -72,7 +74,8 @@ Teuchos::RCP<Matrix> build_matrix(const DistributedSystem& system, const RCP<con
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t s = system.row_start[r];
     A->insertGlobalValues(static_cast<GO>(system.first_row + r), static_cast<LO>(counts[r]),
-                          system.value.data() + s, reinterpret_cast<const GO*>(system.column.data() + s));
+                          system.value.data() + s,
+                          reinterpret_cast<const GO*>(system.column.data() + s));
   }
   A->fillComplete();
   return A;
@@ -86,7 +89,8 @@ RCP<MV> to_vector(const std::vector<double>& values, const RCP<const Map>& map) 
 }
 
 /// The lattice defaults (see the report in solve_distributed), then the XML "MueLu" sublist.
-Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, const Teuchos::ParameterList* xml) {
+Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
+                                        const Teuchos::ParameterList* xml) {
   Teuchos::ParameterList p;
   p.set("verbosity", "none");
   p.set("number of equations", dofs_per_node);
@@ -120,8 +124,10 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, const Teuc
     // A smoother or coarse solver chosen in the XML file comes with its own parameters (or
     // Ifpack2's defaults), not with those of the default one.
     for (const char* kind : {"smoother", "coarse"}) {
-      const std::string type = std::string(kind) + ": type", params = std::string(kind) + ": params";
-      if (xml->isParameter(type) && xml->get<std::string>(type) != p.get<std::string>(type)) p.remove(params, false);
+      const std::string type = std::string(kind) + ": type",
+                        params = std::string(kind) + ": params";
+      if (xml->isParameter(type) && xml->get<std::string>(type) != p.get<std::string>(type))
+        p.remove(params, false);
     }
     p.setParameters(*xml);
   }
@@ -138,10 +144,13 @@ std::string describe_muelu(const Teuchos::ParameterList& p) {
   };
   s << "MueLu " << get("multigrid algorithm") << " (" << get("number of equations")
     << " equations per node, rigid-body near-nullspace, smoother " << get("smoother: type")
-    << " degree " << (p.isSublist("smoother: params") && p.sublist("smoother: params").isParameter("chebyshev: degree")
-                         ? std::to_string(p.sublist("smoother: params").get<int>("chebyshev: degree")) : std::string("-"))
-    << ", drop tol " << get("aggregation: drop tol") << ", coarse " << get("coarse: type") << " <= "
-    << get("coarse: max size") << " rows)";
+    << " degree "
+    << (p.isSublist("smoother: params") &&
+                p.sublist("smoother: params").isParameter("chebyshev: degree")
+            ? std::to_string(p.sublist("smoother: params").get<int>("chebyshev: degree"))
+            : std::string("-"))
+    << ", drop tol " << get("aggregation: drop tol") << ", coarse " << get("coarse: type")
+    << " <= " << get("coarse: max size") << " rows)";
   return s.str();
 }
 
@@ -152,7 +161,8 @@ DistributedSystem gather_to_root(const DistributedSystem& system, MPI_Comm comm)
   MPI_Comm_size(comm, &size);
   const int rows = static_cast<int>(system.rhs.size());
   const int entries = static_cast<int>(system.value.size());
-  std::vector<int> row_counts(size), entry_counts(size), row_offsets(size, 0), entry_offsets(size, 0);
+  std::vector<int> row_counts(size), entry_counts(size), row_offsets(size, 0),
+      entry_offsets(size, 0);
   MPI_Gather(&rows, 1, MPI_INT, row_counts.data(), 1, MPI_INT, 0, comm);
   MPI_Gather(&entries, 1, MPI_INT, entry_counts.data(), 1, MPI_INT, 0, comm);
   for (int r = 1; r < size; ++r) {
@@ -164,7 +174,8 @@ DistributedSystem gather_to_root(const DistributedSystem& system, MPI_Comm comm)
   root.dofs_per_node = system.dofs_per_node;
   root.label = system.label;
   std::vector<long long> lengths(rows);
-  for (int r = 0; r < rows; ++r) lengths[r] = static_cast<long long>(system.row_start[r + 1] - system.row_start[r]);
+  for (int r = 0; r < rows; ++r)
+    lengths[r] = static_cast<long long>(system.row_start[r + 1] - system.row_start[r]);
   std::vector<long long> all_lengths;
   if (rank == 0) {
     all_lengths.resize(system.global_rows);
@@ -172,10 +183,10 @@ DistributedSystem gather_to_root(const DistributedSystem& system, MPI_Comm comm)
     root.column.resize(entry_offsets[size - 1] + entry_counts[size - 1]);
     root.value.resize(root.column.size());
   }
-  MPI_Gatherv(lengths.data(), rows, MPI_LONG_LONG, all_lengths.data(), row_counts.data(), row_offsets.data(),
-              MPI_LONG_LONG, 0, comm);
-  MPI_Gatherv(system.rhs.data(), rows, MPI_DOUBLE, root.rhs.data(), row_counts.data(), row_offsets.data(),
-              MPI_DOUBLE, 0, comm);
+  MPI_Gatherv(lengths.data(), rows, MPI_LONG_LONG, all_lengths.data(), row_counts.data(),
+              row_offsets.data(), MPI_LONG_LONG, 0, comm);
+  MPI_Gatherv(system.rhs.data(), rows, MPI_DOUBLE, root.rhs.data(), row_counts.data(),
+              row_offsets.data(), MPI_DOUBLE, 0, comm);
   MPI_Gatherv(system.column.data(), entries, MPI_LONG_LONG, root.column.data(), entry_counts.data(),
               entry_offsets.data(), MPI_LONG_LONG, 0, comm);
   MPI_Gatherv(system.value.data(), entries, MPI_DOUBLE, root.value.data(), entry_counts.data(),
@@ -189,18 +200,21 @@ DistributedSystem gather_to_root(const DistributedSystem& system, MPI_Comm comm)
 
 }  // namespace
 
-LinearSolveResult solve_distributed(const DistributedSystem& system, const SolverParameters& parameters,
-                                    MPI_Comm mpi_comm, Timings& timings, const Reporter& reporter) {
-  require_input(parameters.solver == "cg" || parameters.solver == "direct",
-                "lem: \"Solver\" = \"" + parameters.solver + "\" is not known (expected cg or direct)");
+LinearSolveResult solve_distributed(const DistributedSystem& system,
+                                    const SolverParameters& parameters, MPI_Comm mpi_comm,
+                                    Timings& timings, const Reporter& reporter) {
+  require_input(
+      parameters.solver == "cg" || parameters.solver == "direct",
+      "lem: \"Solver\" = \"" + parameters.solver + "\" is not known (expected cg or direct)");
   require_input(parameters.preconditioner == "muelu" || parameters.preconditioner == "jacobi" ||
                     parameters.preconditioner == "none",
                 "lem: \"Preconditioner\" = \"" + parameters.preconditioner +
                     "\" is not known (expected muelu, jacobi or none)");
   require_input(parameters.tolerance > 0 && parameters.tolerance < 1,
                 "lem: \"Tolerance\" = " + format(parameters.tolerance) + " (expected in (0, 1))");
-  require_input(parameters.max_iterations > 0,
-                "lem: \"Max iterations\" = " + std::to_string(parameters.max_iterations) + " (expected > 0)");
+  require_input(
+      parameters.max_iterations > 0,
+      "lem: \"Max iterations\" = " + std::to_string(parameters.max_iterations) + " (expected > 0)");
 
   int rank = 0, size = 1;
   MPI_Comm_rank(mpi_comm, &rank);
@@ -216,7 +230,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
     try {
       xml = Teuchos::getParametersFromXmlFile(parameters.xml_file);
     } catch (const std::exception& e) {
-      throw InputError("lem: \"Solver XML file\" = \"" + parameters.xml_file + "\" is not a Teuchos XML parameter list: " + e.what());
+      throw InputError("lem: \"Solver XML file\" = \"" + parameters.xml_file +
+                       "\" is not a Teuchos XML parameter list: " + e.what());
     }
     for (auto it = xml->begin(); it != xml->end(); ++it) {
       const std::string& name = xml->name(it);
@@ -259,7 +274,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
     std::vector<double> x_root;
     std::string description;
     if (rank == 0) {
-      LinearSolveResult r = solve_distributed(root, parameters, MPI_COMM_SELF, timings, Reporter(true, false));
+      LinearSolveResult r =
+          solve_distributed(root, parameters, MPI_COMM_SELF, timings, Reporter(true, false));
       x_root = std::move(r.x);
       description = r.description + ", gathered to rank 0 of " + std::to_string(size);
     }
@@ -269,8 +285,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
     MPI_Gather(&rows, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, mpi_comm);
     for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
     result.x.resize(rows);
-    MPI_Scatterv(x_root.data(), counts.data(), offsets.data(), MPI_DOUBLE, result.x.data(), rows, MPI_DOUBLE, 0,
-                 mpi_comm);
+    MPI_Scatterv(x_root.data(), counts.data(), offsets.data(), MPI_DOUBLE, result.x.data(), rows,
+                 MPI_DOUBLE, 0, mpi_comm);
     int length = static_cast<int>(description.size());
     MPI_Bcast(&length, 1, MPI_INT, 0, mpi_comm);
     description.resize(length);
@@ -292,7 +308,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
     {
       auto d = diagonal.getData();
       auto s = scale.getDataNonConst();
-      for (std::size_t i = 0; i < system.rhs.size(); ++i) s[i] = d[i] > 0 ? 1.0 / std::sqrt(d[i]) : 1.0;
+      for (std::size_t i = 0; i < system.rhs.size(); ++i)
+        s[i] = d[i] > 0 ? 1.0 / std::sqrt(d[i]) : 1.0;
     }
     As->leftScale(scale);
     As->rightScale(scale);
@@ -311,7 +328,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
         direct->symbolicFactorization();
         direct->numericFactorization();
       } catch (const std::exception& e) {
-        throw NumericalError(std::string("lem: Amesos2 KLU2 factorisation failed (singular system?): ") + e.what());
+        throw NumericalError(
+            std::string("lem: Amesos2 KLU2 factorisation failed (singular system?): ") + e.what());
       }
       result.description = "Amesos2 KLU2 direct on the Jacobi-scaled system";
       reporter.message("lem", "solver: " + result.description);
@@ -324,26 +342,32 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
       RCP<OP> preconditioner;
       std::string preconditioner_text;
       if (parameters.preconditioner == "muelu") {
-        Teuchos::ParameterList muelu = muelu_parameters(system.dofs_per_node, size, has_xml_muelu ? &xml_muelu : nullptr);
+        Teuchos::ParameterList muelu =
+            muelu_parameters(system.dofs_per_node, size, has_xml_muelu ? &xml_muelu : nullptr);
         // Rigid-body modes of the scaled operator: Ã (D^{1/2} z) = D^{-1/2} A z ≈ 0.
         const std::size_t modes = system.near_nullspace.size();
         if (modes > 0) {
           auto nullspace = rcp(new MV(map, modes));
           for (std::size_t m = 0; m < modes; ++m) {
             auto data = nullspace->getDataNonConst(m);
-            for (std::size_t i = 0; i < system.rhs.size(); ++i) data[i] = system.near_nullspace[m][i] / s[i];
+            for (std::size_t i = 0; i < system.rhs.size(); ++i)
+              data[i] = system.near_nullspace[m][i] / s[i];
           }
           muelu.sublist("user data").set("Nullspace", nullspace);
         }
         preconditioner_text = describe_muelu(muelu);
         try {
-          preconditioner = MueLu::CreateTpetraPreconditioner<Scalar, LO, GO, Tpetra::Map<>::node_type>(
-              Teuchos::rcp_static_cast<OP>(As), muelu);
+          preconditioner =
+              MueLu::CreateTpetraPreconditioner<Scalar, LO, GO, Tpetra::Map<>::node_type>(
+                  Teuchos::rcp_static_cast<OP>(As), muelu);
         } catch (const Teuchos::Exceptions::InvalidParameter& e) {
-          throw InputError(std::string("lem: MueLu parameters (defaults and XML \"MueLu\" sublist): ") + e.what());
+          throw InputError(
+              std::string("lem: MueLu parameters (defaults and XML \"MueLu\" sublist): ") +
+              e.what());
         }
       } else {
-        preconditioner_text = "none beyond the symmetric Jacobi scaling (CG on D^-1/2 K D^-1/2 = Jacobi-PCG)";
+        preconditioner_text =
+            "none beyond the symmetric Jacobi scaling (CG on D^-1/2 K D^-1/2 = Jacobi-PCG)";
       }
 
       Teuchos::ParameterList belos;
@@ -356,8 +380,9 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
       const int max_iterations = belos.get<int>("Maximum Iterations");
 
       std::ostringstream text;
-      text << "Belos pseudo-block CG (tolerance " << parameters.tolerance << " on the true residual, at most "
-           << max_iterations << " iterations), preconditioner " << preconditioner_text;
+      text << "Belos pseudo-block CG (tolerance " << parameters.tolerance
+           << " on the true residual, at most " << max_iterations << " iterations), preconditioner "
+           << preconditioner_text;
       result.description = text.str();
       reporter.message("lem", "solver: " + result.description);
       setup_timer.stop();
@@ -379,8 +404,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
         try {
           outcome = cg.solve();
         } catch (const std::exception& e) {
-          throw NumericalError(std::string("lem: Belos CG failed after ") + std::to_string(result.iterations) +
-                               " iterations: " + e.what());
+          throw NumericalError(std::string("lem: Belos CG failed after ") +
+                               std::to_string(result.iterations) + " iterations: " + e.what());
         }
         result.iterations += cg.getNumIters();
         result.solver_converged = outcome == Belos::Converged;
@@ -391,8 +416,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system, const Solve
         std::vector<double> r_norm(1);
         r.norm2(Teuchos::ArrayView<double>(r_norm));
         const double residual = r_norm[0] / b_norm[0];
-        if (!(residual > parameters.tolerance) || !result.solver_converged || result.iterations >= max_iterations ||
-            !std::isfinite(residual))
+        if (!(residual > parameters.tolerance) || !result.solver_converged ||
+            result.iterations >= max_iterations || !std::isfinite(residual))
           break;
         belos_tolerance *= std::max(1e-3, 0.5 * parameters.tolerance / residual);
       }

@@ -21,7 +21,7 @@ struct LatticeGeometry {
   // Nodes.
   std::vector<Vec<dim>> node_position;
   std::vector<NodePhase> node_phase;
-  std::vector<int> node_particle;   // particle index, or −1
+  std::vector<int> node_particle;  // particle index, or −1
   std::vector<double> node_volume;  // Voronoi cell clipped to the box [m^dim]; ×t in 2D → area only
   // Voronoi cell of each node as a polygon (2D, counter-clockwise); empty in 3D for now.
   std::vector<std::vector<Vec<dim>>> node_cell;
@@ -29,11 +29,12 @@ struct LatticeGeometry {
   // Bonds (Delaunay edges or regular-lattice neighbours).
   std::vector<std::array<int, 2>> bond_nodes;
   std::vector<BondKind> bond_kind;
-  std::vector<bool> bond_is_contact;      // interface bond joining two different particles
-  std::vector<double> bond_length;        // |x_b − x_a| [m]
-  std::vector<double> bond_area;          // Voronoi facet: length × t in 2D, polygon area in 3D [m²]
+  std::vector<bool> bond_is_contact;  // interface bond joining two different particles
+  std::vector<double> bond_length;    // |x_b − x_a| [m]
+  std::vector<double> bond_area;      // Voronoi facet: length × t in 2D, polygon area in 3D [m²]
   std::vector<Vec<dim>> bond_facet_center;  // centroid of the Voronoi facet [m]
-  std::vector<double> bond_facet_inertia;   // facet second moment about its centroid: 2D t·ℓ³/12 [m^4]
+  std::vector<double>
+      bond_facet_inertia;  // facet second moment about its centroid: 2D t·ℓ³/12 [m^4]
 
   // Cementing bridges (physics.md §2): the particle pairs they join, the common width factor w,
   // and for each matrix node the bridge it belongs to (index into bridge_pairs, or −1).

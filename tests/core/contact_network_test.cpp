@@ -16,7 +16,8 @@ TEST(ContactNetwork, PushingApartIsCompressive) {
   EXPECT_DOUBLE_EQ(net.normal_force[0], 3);
   EXPECT_NEAR((net.tangential_force[0] - Vec<2>(0, 2)).norm(), 0, 1e-15);
   // Pulling i towards j is tensile.
-  net.add(0, 1, Vec<2>(0.5, 0), Vec<2>(1, 0), Vec<2>(1, 0), Vec<2>(4, 0), ContactKind::cohesive_bond);
+  net.add(0, 1, Vec<2>(0.5, 0), Vec<2>(1, 0), Vec<2>(1, 0), Vec<2>(4, 0),
+          ContactKind::cohesive_bond);
   EXPECT_DOUBLE_EQ(net.normal_force[1], -4);
   EXPECT_EQ(net.kind[1], ContactKind::cohesive_bond);
 }
@@ -31,7 +32,8 @@ TEST(ContactNetwork, TangentialPartIsOrthogonalAndTheSplitIsExact) {
     net.add(k, k + 1, Vec<3>::Zero(), n, n, f, ContactKind::contact);
     EXPECT_NEAR(net.tangential_force[k].dot(n), 0, 1e-14 * f.norm());
     // force_on_i = −f_n n + f_t.
-    EXPECT_NEAR((-net.normal_force[k] * n + net.tangential_force[k] - f).norm(), 0, 1e-14 * f.norm());
+    EXPECT_NEAR((-net.normal_force[k] * n + net.tangential_force[k] - f).norm(), 0,
+                1e-14 * f.norm());
   }
 }
 

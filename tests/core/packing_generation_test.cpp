@@ -168,7 +168,8 @@ std::vector<std::vector<SupportContact>> support_contacts(const Packing<2>& p, d
     const double r = p.radius[i];
     if (c.y() - r <= tolerance * r) contacts[i].push_back({Vec<2>(0, 1), Vec<2>(c.x(), 0)});
     if (c.x() - r <= tolerance * r) contacts[i].push_back({Vec<2>(1, 0), Vec<2>(0, c.y())});
-    if (width - c.x() - r <= tolerance * r) contacts[i].push_back({Vec<2>(-1, 0), Vec<2>(width, c.y())});
+    if (width - c.x() - r <= tolerance * r)
+      contacts[i].push_back({Vec<2>(-1, 0), Vec<2>(width, c.y())});
   }
   return contacts;
 }
@@ -189,7 +190,8 @@ DepositionCheck check_deposition(const Packing<2>& p) {
   const auto contacts = support_contacts(p, 1e-9);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const auto& c = contacts[i];
-    const bool on_floor = std::any_of(c.begin(), c.end(), [](const SupportContact& s) { return s.normal.y() == 1; });
+    const bool on_floor =
+        std::any_of(c.begin(), c.end(), [](const SupportContact& s) { return s.normal.y() == 1; });
     if (on_floor) continue;
     if (c.size() < 2) {
       ++check.unsupported;
@@ -201,8 +203,10 @@ DepositionCheck check_deposition(const Packing<2>& p) {
         if (balances_gravity(c[a].normal, c[b].normal)) {
           stable = true;
           // Supports below the centre: its x lies between the two support points.
-          const double lo = std::min(c[a].point.x(), c[b].point.x()), hi = std::max(c[a].point.x(), c[b].point.x());
-          between = p.center[i].x() >= lo - 1e-9 * p.radius[i] && p.center[i].x() <= hi + 1e-9 * p.radius[i];
+          const double lo = std::min(c[a].point.x(), c[b].point.x()),
+                       hi = std::max(c[a].point.x(), c[b].point.x());
+          between = p.center[i].x() >= lo - 1e-9 * p.radius[i] &&
+                    p.center[i].x() <= hi + 1e-9 * p.radius[i];
         }
     if (!stable) ++check.unstable;
     if (stable && !between) ++check.between_violations;
@@ -283,7 +287,8 @@ TEST(SequentialDeposition, NarrowBoxUsesTheWallsAsSupports) {
   EXPECT_EQ(check.unstable, 0u);
   std::size_t at_wall = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.center[i].x() - p.radius[i] < 1e-9 || 8.0 - p.center[i].x() - p.radius[i] < 1e-9) ++at_wall;
+    if (p.center[i].x() - p.radius[i] < 1e-9 || 8.0 - p.center[i].x() - p.radius[i] < 1e-9)
+      ++at_wall;
   EXPECT_GT(at_wall, 20u);
 }
 
@@ -303,10 +308,12 @@ TEST(SequentialDeposition, BulkSolidFractionIsThatOfDepositedDisks) {
     const double rho_poly = bulk_solid_fraction(poly, 3);
     EXPECT_GT(rho_poly, 0.78);
     EXPECT_LT(rho_poly, 0.86);
-    RecordProperty("bulk_solid_fraction_mono_seed" + std::to_string(seed), std::to_string(rho_mono));
-    RecordProperty("bulk_solid_fraction_poly_seed" + std::to_string(seed), std::to_string(rho_poly));
-    std::printf("seed %d: bulk solid fraction monodisperse %.4f, d_max = 3 d_min %.4f\n", int(seed), rho_mono,
-                rho_poly);
+    RecordProperty("bulk_solid_fraction_mono_seed" + std::to_string(seed),
+                   std::to_string(rho_mono));
+    RecordProperty("bulk_solid_fraction_poly_seed" + std::to_string(seed),
+                   std::to_string(rho_poly));
+    std::printf("seed %d: bulk solid fraction monodisperse %.4f, d_max = 3 d_min %.4f\n", int(seed),
+                rho_mono, rho_poly);
   }
 }
 
@@ -334,7 +341,8 @@ TEST(SequentialDeposition, TrimTopCutsTheRoughLayer) {
     if (full.center[i].y() <= trimmed.box.max.y()) ++kept;
   EXPECT_EQ(trimmed.size(), kept);
   EXPECT_LT(trimmed.size(), full.size());
-  for (std::size_t i = 0; i < trimmed.size(); ++i) EXPECT_LE(trimmed.center[i].y(), trimmed.box.max.y());
+  for (std::size_t i = 0; i < trimmed.size(); ++i)
+    EXPECT_LE(trimmed.center[i].y(), trimmed.box.max.y());
   // Without the rough top the box's solid fraction comes closer to the bulk value.
   EXPECT_GT(trimmed.solid_fraction(), full.solid_fraction());
 }

@@ -47,14 +47,16 @@ void expect_near_pairs_match_brute_force(const Packing<dim>& p, double max_gap) 
 TEST(NearPairs, MatchesBruteForce2D) {
   expect_near_pairs_match_brute_force(random_cloud<2>(1500, 40, 0.5, 0.5, 1), 0.1);
   expect_near_pairs_match_brute_force(random_cloud<2>(1500, 40, 0.1, 2.0, 2), 0.3);  // polydisperse
-  expect_near_pairs_match_brute_force(random_cloud<2>(1500, 40, 0.1, 2.0, 3), -0.2);  // overlaps only
+  expect_near_pairs_match_brute_force(random_cloud<2>(1500, 40, 0.1, 2.0, 3),
+                                      -0.2);  // overlaps only
   expect_near_pairs_match_brute_force(random_cloud<2>(800, 10, 0.05, 0.5, 4), 0.0);
 }
 
 TEST(NearPairs, MatchesBruteForce3D) {
   expect_near_pairs_match_brute_force(random_cloud<3>(1500, 15, 0.5, 0.5, 5), 0.1);
   expect_near_pairs_match_brute_force(random_cloud<3>(1500, 15, 0.1, 1.5, 6), 0.25);
-  expect_near_pairs_match_brute_force(random_cloud<3>(1500, 15, 0.1, 1.5, 7), 2.0);  // beyond one cell
+  expect_near_pairs_match_brute_force(random_cloud<3>(1500, 15, 0.1, 1.5, 7),
+                                      2.0);  // beyond one cell
 }
 
 // Brute force with the nearest image on every periodic axis.

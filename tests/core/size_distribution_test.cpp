@@ -15,7 +15,8 @@ struct Moments {
   double mean = 0, standard_error = 0;
 };
 
-Moments sample_moment(const SizeDistribution& sizes, int dim, int power, int n, RandomStream& random) {
+Moments sample_moment(const SizeDistribution& sizes, int dim, int power, int n,
+                      RandomStream& random) {
   double sum = 0, sum2 = 0;
   for (int k = 0; k < n; ++k) {
     const double v = std::pow(sizes.sample_diameter(dim, random), power);
@@ -71,7 +72,8 @@ TEST(SizeDistribution, UniformByVolumeGivesEqualVolumeInEqualWidthClasses) {
   for (int dim : {2, 3}) {
     const double d_min = 0.5, d_max = 4.0;
     const SizeDistribution sizes{SizeDistributionKind::uniform_by_volume, d_min, d_max};
-    // ⟨d^dim⟩ by hand: ∫ d^dim d^-dim / ∫ d^-dim = (d_max − d_min)/[(d_min^(1−dim) − d_max^(1−dim))/(dim − 1)].
+    // ⟨d^dim⟩ by hand: ∫ d^dim d^-dim / ∫ d^-dim = (d_max − d_min)/[(d_min^(1−dim) −
+    // d_max^(1−dim))/(dim − 1)].
     const double norm = (std::pow(d_min, 1 - dim) - std::pow(d_max, 1 - dim)) / (dim - 1);
     const double expected = n * (d_max - d_min) / norm / classes;
     std::vector<double> sum(classes, 0), sum2(classes, 0);
@@ -105,8 +107,10 @@ TEST(SizeDistribution, SizeSpanAndFromSpanRoundTrip) {
     EXPECT_NEAR(c.size_span(), s, 1e-14);
     EXPECT_NEAR(0.5 * (c.d_min + c.d_max), 2.5, 1e-14);
   }
-  EXPECT_THROW(SizeDistribution::from_span(SizeDistributionKind::uniform_by_number, 1, 1.0), InputError);
-  EXPECT_THROW(SizeDistribution::from_span(SizeDistributionKind::uniform_by_number, 1, -0.1), InputError);
+  EXPECT_THROW(SizeDistribution::from_span(SizeDistributionKind::uniform_by_number, 1, 1.0),
+               InputError);
+  EXPECT_THROW(SizeDistribution::from_span(SizeDistributionKind::uniform_by_number, 1, -0.1),
+               InputError);
 }
 
 TEST(SizeDistribution, KindNamesRoundTrip) {

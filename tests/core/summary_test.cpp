@@ -3,13 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "core/atomic_file.h"
 
@@ -40,8 +40,11 @@ TEST(Summary, DottedKeysNestAndNonFiniteBecomesNull) {
 
 TEST(Summary, FromJsonOfToJsonRoundTripsNumbersExactly) {
   Summary s;
-  const std::vector<std::pair<std::string, double>> values = {
-      {"a.b", 0.1}, {"a.c", M_PI}, {"d", 1e-300}, {"e.f.g", -123456789.0123456789}, {"h", 6.02214076e23}};
+  const std::vector<std::pair<std::string, double>> values = {{"a.b", 0.1},
+                                                              {"a.c", M_PI},
+                                                              {"d", 1e-300},
+                                                              {"e.f.g", -123456789.0123456789},
+                                                              {"h", 6.02214076e23}};
   for (const auto& [k, v] : values) s.set(k, v);
   s.set("n", 9007199254740993LL);
   const Summary back = Summary::from_json(s.to_json());
@@ -51,7 +54,8 @@ TEST(Summary, FromJsonOfToJsonRoundTripsNumbersExactly) {
 }
 
 TEST(AtomicFile, WritesContentAndLeavesNoPartial) {
-  const auto dir = std::filesystem::temp_directory_path() / ("forcechain_atomic_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("forcechain_atomic_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "summary.json").string();
   write_text_file_atomically(path, "first\n");

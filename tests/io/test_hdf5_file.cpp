@@ -15,10 +15,10 @@ using H5FileTest = testing::ScratchDir;
 
 TEST_F(H5FileTest, DatasetsRoundTripWithShapeAndUnits) {
   const std::string path = file("round_trip.h5");
-  const std::vector<double> matrix = {1.5, -2.25, 3, 4, 5e-300, 6e300};   // 3 × 2
-  const std::vector<int> column = {-1, 0, 7, 2147483647};                   // 4
-  const std::vector<long long> big = {1LL << 40, -(1LL << 50)};             // 2 × 1 → 1-D
-  std::vector<double> tensor(2 * 3 * 3);                                    // 2 × 3 × 3
+  const std::vector<double> matrix = {1.5, -2.25, 3, 4, 5e-300, 6e300};  // 3 × 2
+  const std::vector<int> column = {-1, 0, 7, 2147483647};                // 4
+  const std::vector<long long> big = {1LL << 40, -(1LL << 50)};          // 2 × 1 → 1-D
+  std::vector<double> tensor(2 * 3 * 3);                                 // 2 × 3 × 3
   for (std::size_t k = 0; k < tensor.size(); ++k) tensor[k] = 0.5 * k;
   {
     H5File f = H5File::create(path);

@@ -81,7 +81,8 @@ TEST_F(PackingImportTest, CsvBadLineNamesFileLineAndContent) {
   write_text("bad3.csv", "1 2 3 0.5\n1 2 3 abc\n");
   const std::string m3 = message_of([&] { read_packing_csv<3>(file("bad3.csv")); });
   EXPECT_NE(m3.find("bad3.csv:2: expected 4 numbers 'x y z r', found '1 2 3 abc'"),
-            std::string::npos) << m3;
+            std::string::npos)
+      << m3;
 }
 
 TEST_F(PackingImportTest, CsvInvalidPackingAndMissingFile) {

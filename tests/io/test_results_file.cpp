@@ -89,19 +89,30 @@ TEST_F(ResultsFileTest, EveryDatasetOfTheSchemaWithShapesAndUnits) {
     std::vector<std::size_t> shape;
     const char* units;
   };
-  const std::vector<Expected> schema = {
-      {"/packing/center", {2, 2}, "m"},          {"/packing/radius", {2}, "m"},
-      {"/lattice/node_position", {3, 2}, "m"},   {"/lattice/node_phase", {3}, "1"},
-      {"/lattice/node_particle", {3}, "1"},      {"/lattice/node_volume", {3}, "m^2"},
-      {"/lattice/bond_nodes", {3, 2}, "1"},      {"/lattice/bond_kind", {3}, "1"},
-      {"/lattice/bond_length", {3}, "m"},        {"/lattice/bond_area", {3}, "m^2"},
-      {"/lem/displacement", {3, 2}, "m"},        {"/lem/rotation", {3, 1}, "rad"},
-      {"/lem/bond_force", {3, 2}, "N"},          {"/lem/bond_moment", {3, 1}, "N*m"},
-      {"/lem/node_stress", {3, 2, 2}, "Pa"},     {"/contacts/lem/pairs", {1, 2}, "1"},
-      {"/contacts/lem/point", {1, 2}, "m"},      {"/contacts/lem/normal", {1, 2}, "1"},
-      {"/contacts/lem/branch", {1, 2}, "m"},     {"/contacts/lem/normal_force", {1}, "N"},
-      {"/contacts/lem/tangential_force", {1, 2}, "N"}, {"/contacts/lem/kind", {1}, "1"},
-      {"/contacts/md/normal_force", {1}, "N"},   {"/analysis/coordination", {2}, "1"}};
+  const std::vector<Expected> schema = {{"/packing/center", {2, 2}, "m"},
+                                        {"/packing/radius", {2}, "m"},
+                                        {"/lattice/node_position", {3, 2}, "m"},
+                                        {"/lattice/node_phase", {3}, "1"},
+                                        {"/lattice/node_particle", {3}, "1"},
+                                        {"/lattice/node_volume", {3}, "m^2"},
+                                        {"/lattice/bond_nodes", {3, 2}, "1"},
+                                        {"/lattice/bond_kind", {3}, "1"},
+                                        {"/lattice/bond_length", {3}, "m"},
+                                        {"/lattice/bond_area", {3}, "m^2"},
+                                        {"/lem/displacement", {3, 2}, "m"},
+                                        {"/lem/rotation", {3, 1}, "rad"},
+                                        {"/lem/bond_force", {3, 2}, "N"},
+                                        {"/lem/bond_moment", {3, 1}, "N*m"},
+                                        {"/lem/node_stress", {3, 2, 2}, "Pa"},
+                                        {"/contacts/lem/pairs", {1, 2}, "1"},
+                                        {"/contacts/lem/point", {1, 2}, "m"},
+                                        {"/contacts/lem/normal", {1, 2}, "1"},
+                                        {"/contacts/lem/branch", {1, 2}, "m"},
+                                        {"/contacts/lem/normal_force", {1}, "N"},
+                                        {"/contacts/lem/tangential_force", {1, 2}, "N"},
+                                        {"/contacts/lem/kind", {1}, "1"},
+                                        {"/contacts/md/normal_force", {1}, "N"},
+                                        {"/analysis/coordination", {2}, "1"}};
   for (const auto& e : schema) {
     SCOPED_TRACE(e.name);
     ASSERT_TRUE(f.exists(e.name));

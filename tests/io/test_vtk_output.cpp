@@ -184,7 +184,8 @@ TEST_F(VtkOutputTest, ParticlesWithRadiusAndArrays) {
   EXPECT_EQ(array(poly->GetPointData(), "pressure")->GetTuple1(2), 30);
   EXPECT_EQ(array(poly->GetPointData(), "velocity")->GetComponent(2, 2), 1);
 
-  EXPECT_THROW(write_particles_vtp<3>(file("bad.vtp"), p, {{"pressure", {1}}}), std::invalid_argument);
+  EXPECT_THROW(write_particles_vtp<3>(file("bad.vtp"), p, {{"pressure", {1}}}),
+               std::invalid_argument);
   EXPECT_FALSE(exists(file("bad.vtp")));
 }
 
@@ -195,7 +196,8 @@ TEST_F(VtkOutputTest, ContactsAsBranchSegments) {
   p.add(Vec<2>(1, 1), 1);
   p.add(Vec<2>(3, 1), 1);
   ContactNetwork<2> c;
-  c.add(0, 1, Vec<2>(2, 1), Vec<2>(1, 0), Vec<2>(2, 0), Vec<2>(-5, 1), ContactKind::cementing_bridge);
+  c.add(0, 1, Vec<2>(2, 1), Vec<2>(1, 0), Vec<2>(2, 0), Vec<2>(-5, 1),
+        ContactKind::cementing_bridge);
   write_contacts_vtp(path, p, c);
   const auto poly = read_vtp(path);
   ASSERT_EQ(poly->GetNumberOfLines(), 1);
@@ -216,14 +218,17 @@ TEST_F(VtkOutputTest, ContactsAsBranchSegments) {
 
 TEST_F(VtkOutputTest, PvdListsTheFiles) {
   const std::string path = file("series.pvd");
-  write_pvd(path, {{0.0, "step0/lattice.vtu"}, {0.5, "step1/lattice.vtu"}, {0.5, "step1/cells.vtu", 1}});
+  write_pvd(path,
+            {{0.0, "step0/lattice.vtu"}, {0.5, "step1/lattice.vtu"}, {0.5, "step1/cells.vtu", 1}});
   EXPECT_FALSE(exists(partial_path(path)));
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
   const std::string s = text.str();
   EXPECT_NE(s.find("type=\"Collection\""), std::string::npos);
-  EXPECT_NE(s.find("timestep=\"0.5\" group=\"\" part=\"1\" file=\"step1/cells.vtu\""), std::string::npos) << s;
+  EXPECT_NE(s.find("timestep=\"0.5\" group=\"\" part=\"1\" file=\"step1/cells.vtu\""),
+            std::string::npos)
+      << s;
 }
 
 TEST_F(VtkOutputTest, AFailedWriteLeavesNoFile) {

@@ -20,13 +20,16 @@ namespace forcechain::lattice::testing {
 
 /// Global DOF of component `component` (0..dim−1 displacement, then rotations) of node `node`.
 template <int dim>
-int dof(int node, int component) { return node * dofs_per_node<dim> + component; }
+int dof(int node, int component) {
+  return node * dofs_per_node<dim> + component;
+}
 
 /// Solves K u = load with u fixed on the DOFs of `fixed` (eliminated), then post-processes.
 /// Reference only: assembles with bond_stiffness, factorises with SimplicialLDLT.
 template <int dim>
 LatticeSolution<dim> reference_solve(const LatticeGeometry<dim>& lattice, const LemModel& model,
-                                     const std::map<int, double>& fixed, const Eigen::VectorXd& load) {
+                                     const std::map<int, double>& fixed,
+                                     const Eigen::VectorXd& load) {
   constexpr int dpn = dofs_per_node<dim>;
   const int n = static_cast<int>(lattice.nodes()) * dpn;
   std::vector<Eigen::Triplet<double>> triplets;
@@ -46,8 +49,10 @@ LatticeSolution<dim> reference_solve(const LatticeGeometry<dim>& lattice, const 
   Eigen::VectorXd u = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i) {
     const auto it = fixed.find(i);
-    if (it == fixed.end()) index[i] = free++;
-    else u[i] = it->second;
+    if (it == fixed.end())
+      index[i] = free++;
+    else
+      u[i] = it->second;
   }
   const Eigen::VectorXd rhs_full = load - K * u;
   std::vector<Eigen::Triplet<double>> free_triplets;
@@ -61,7 +66,8 @@ LatticeSolution<dim> reference_solve(const LatticeGeometry<dim>& lattice, const 
   for (int i = 0; i < n; ++i)
     if (index[i] >= 0) rhs[index[i]] = rhs_full[i];
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Kff);
-  if (ldlt.info() != Eigen::Success) throw std::runtime_error("reference_solve: factorisation failed");
+  if (ldlt.info() != Eigen::Success)
+    throw std::runtime_error("reference_solve: factorisation failed");
   const Eigen::VectorXd uf = ldlt.solve(rhs);
   for (int i = 0; i < n; ++i)
     if (index[i] >= 0) u[i] = uf[index[i]];
@@ -81,8 +87,8 @@ LatticeSolution<dim> reference_solve(const LatticeGeometry<dim>& lattice, const 
 }
 
 /// Fixes u = G·x (and θ = ω, the rotation of G) on `nodes`.
-inline void fix_affine(const LatticeGeometry<2>& lattice, const std::vector<int>& nodes, const Mat<2>& G,
-                       std::map<int, double>& fixed) {
+inline void fix_affine(const LatticeGeometry<2>& lattice, const std::vector<int>& nodes,
+                       const Mat<2>& G, std::map<int, double>& fixed) {
   const double omega = 0.5 * (G(1, 0) - G(0, 1));
   for (int a : nodes) {
     const Vec<2> u = G * lattice.node_position[a];
@@ -107,7 +113,11 @@ inline LatticeGeometry<2> triangulated_lattice(const std::vector<Vec<2>>& points
     return Vec<2>(a.x() + (c.y() * b.squaredNorm() - b.y() * c.squaredNorm()) / d,
                   a.y() + (b.x() * c.squaredNorm() - c.x() * b.squaredNorm()) / d);
   };
-  struct Edge { double signed_length = 0, first_piece = 0; int pieces = 0; Vec<2> m1 = Vec<2>::Zero(); };
+  struct Edge {
+    double signed_length = 0, first_piece = 0;
+    int pieces = 0;
+    Vec<2> m1 = Vec<2>::Zero();
+  };
   std::map<std::pair<int, int>, Edge> edges;
   for (const auto& t : triangles) {
     const Vec<2> cc = circumcentre(t);
@@ -119,7 +129,10 @@ inline LatticeGeometry<2> triangulated_lattice(const std::vector<Vec<2>>& points
       if (m.dot(points[r] - mid) < 0) m = -m;  // towards the triangle's third vertex
       Edge& edge = edges[{std::min(p, q), std::max(p, q)}];
       const double s = (cc - mid).dot(m);
-      if (edge.pieces == 0) { edge.m1 = m; edge.first_piece = s; }
+      if (edge.pieces == 0) {
+        edge.m1 = m;
+        edge.first_piece = s;
+      }
       edge.signed_length += s;
       ++edge.pieces;
     }
@@ -138,7 +151,8 @@ inline LatticeGeometry<2> triangulated_lattice(const std::vector<Vec<2>>& points
     const double s1 = edge.first_piece;
     const double s2 = edge.signed_length - s1;  // second triangle's piece (0 on the contour)
     const double ell = edge.signed_length;
-    if (!(ell > 0)) throw std::runtime_error("triangulated_lattice: non-positive facet (not Delaunay)");
+    if (!(ell > 0))
+      throw std::runtime_error("triangulated_lattice: non-positive facet (not Delaunay)");
     const double L = (points[q] - points[p]).norm();
     g.bond_nodes.push_back({p, q});
     g.bond_kind.push_back(BondKind::matrix);
@@ -167,8 +181,8 @@ struct TriangularGrid {
   double width = 0, height = 0;
 };
 
-inline TriangularGrid triangular_grid(int nx, int ny, double h, double perturbation = 0, unsigned seed = 1,
-                                      bool straight_sides = true) {
+inline TriangularGrid triangular_grid(int nx, int ny, double h, double perturbation = 0,
+                                      unsigned seed = 1, bool straight_sides = true) {
   TriangularGrid grid;
   const double dy = h * std::sqrt(3.0) / 2;
   grid.width = nx * h;
@@ -176,7 +190,8 @@ inline TriangularGrid triangular_grid(int nx, int ny, double h, double perturbat
   std::vector<std::vector<int>> rows(ny + 1);
   for (int j = 0; j <= ny; ++j) {
     std::vector<double> xs;
-    if (j % 2 == 0) for (int i = 0; i <= nx; ++i) xs.push_back(i * h);
+    if (j % 2 == 0)
+      for (int i = 0; i <= nx; ++i) xs.push_back(i * h);
     else {
       if (straight_sides) xs.push_back(0);
       for (int i = 0; i < nx; ++i) xs.push_back(h / 2 + i * h);
@@ -196,11 +211,17 @@ inline TriangularGrid triangular_grid(int nx, int ny, double h, double perturbat
       bool advance_bottom = k + 1 >= T.size();
       if (i + 1 < B.size() && k + 1 < T.size()) {
         const double next_b = grid.points[B[i + 1]].x(), next_t = grid.points[T[k + 1]].x();
-        advance_bottom = std::abs(next_b - next_t) < 1e-12 * h ? grid.points[B[i]].x() < grid.points[T[k]].x()
-                                                               : next_b < next_t;
+        advance_bottom = std::abs(next_b - next_t) < 1e-12 * h
+                             ? grid.points[B[i]].x() < grid.points[T[k]].x()
+                             : next_b < next_t;
       }
-      if (advance_bottom) { grid.triangles.push_back({B[i], B[i + 1], T[k]}); ++i; }
-      else { grid.triangles.push_back({B[i], T[k + 1], T[k]}); ++k; }
+      if (advance_bottom) {
+        grid.triangles.push_back({B[i], B[i + 1], T[k]});
+        ++i;
+      } else {
+        grid.triangles.push_back({B[i], T[k + 1], T[k]});
+        ++k;
+      }
     }
   }
   std::mt19937 random(seed);
@@ -213,7 +234,8 @@ inline TriangularGrid triangular_grid(int nx, int ny, double h, double perturbat
       if (right) grid.sets["right"].push_back(a);
       if (bottom) grid.sets["bottom"].push_back(a);
       if (top) grid.sets["top"].push_back(a);
-      if (left || right || bottom || top) grid.sets["contour"].push_back(a);
+      if (left || right || bottom || top)
+        grid.sets["contour"].push_back(a);
       else {
         grid.sets["interior"].push_back(a);
         grid.points[a] += Vec<2>(offset(random), offset(random));

@@ -29,7 +29,8 @@ Chain three_disk_chain() {
   c.packing.add(Vec<2>(0, 0), 1);
   c.packing.add(Vec<2>(2, 0), 1);
   c.packing.add(Vec<2>(4.8, 0), 1);
-  const std::vector<double> columns{-0.6, -0.2, 0.2, 0.6, 1.4, 1.8, 2.2, 2.6, 3.2, 3.6, 4.2, 4.6, 5.0, 5.4};
+  const std::vector<double> columns{-0.6, -0.2, 0.2, 0.6, 1.4, 1.8, 2.2,
+                                    2.6,  3.2,  3.6, 4.2, 4.6, 5.0, 5.4};
   auto& g = c.lattice;
   g.thickness = 0.1;
   g.bridge_pairs = {{1, 2}};
@@ -49,7 +50,7 @@ Chain three_disk_chain() {
   auto bond = [&](int a, int b) {
     const int pa = g.node_particle[a], pb = g.node_particle[b];
     g.bond_nodes.push_back({a, b});
-    g.bond_kind.push_back(pa >= 0 && pa == pb ? BondKind::particle
+    g.bond_kind.push_back(pa >= 0 && pa == pb  ? BondKind::particle
                           : (pa < 0 && pb < 0) ? BondKind::matrix
                                                : BondKind::interface);
     g.bond_is_contact.push_back(pa >= 0 && pb >= 0 && pa != pb);
@@ -105,7 +106,9 @@ TEST(LatticeContactForces, ContactAndBridgeForcesEqualTheAppliedLoad) {
     EXPECT_EQ(network.kind[k], kinds[k]);
     EXPECT_LE((network.point[k] - points[k]).norm(), 1e-14);
     EXPECT_LE((network.normal[k] - Vec<2>(1, 0)).norm(), 1e-14);
-    EXPECT_LE((network.branch[k] - (c.packing.center[pairs[k][1]] - c.packing.center[pairs[k][0]])).norm(), 1e-14);
+    EXPECT_LE((network.branch[k] - (c.packing.center[pairs[k][1]] - c.packing.center[pairs[k][0]]))
+                  .norm(),
+              1e-14);
     EXPECT_NEAR(network.normal_force[k] / 3.0, 1, 1e-10);  // −P·n = 3 N: compression
     EXPECT_LE((network.tangential_force[k] - Vec<2>(0, 1.5)).norm(), 1e-10 * P.norm());
   }

@@ -50,7 +50,8 @@ void expect_element_properties(const K6& k, const Vec<2>& a, const Vec<2>& b) {
     EXPECT_LE((k * modes.col(m)).norm(), 1e-12 * k.norm() * modes.col(m).norm()) << "mode " << m;
   const Eigen::SelfAdjointEigenSolver<K6> eig(k);
   int rank = 0;
-  for (int i = 0; i < 6; ++i) rank += eig.eigenvalues()[i] > 1e-10 * eig.eigenvalues().cwiseAbs().maxCoeff();
+  for (int i = 0; i < 6; ++i)
+    rank += eig.eigenvalues()[i] > 1e-10 * eig.eigenvalues().cwiseAbs().maxCoeff();
   EXPECT_EQ(rank, 3);
   EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-10 * eig.eigenvalues().maxCoeff());  // semidefinite
 }
@@ -102,7 +103,8 @@ TEST(FrameBeam, RotatedBarIsRotatedStiffness) {
 }
 
 TEST(FrameBeam, ThreeDimensionalIsNotYetImplemented) {
-  EXPECT_THROW(fl::frame_beam_stiffness<3>(Vec<3>::Zero(), Vec<3>::UnitX(), {E, A, I, 0}), std::logic_error);
+  EXPECT_THROW(fl::frame_beam_stiffness<3>(Vec<3>::Zero(), Vec<3>::UnitX(), {E, A, I, 0}),
+               std::logic_error);
 }
 
 TEST(FacetSpring, LocalEntriesMatchRigidBodySpringClosedForm) {
@@ -111,7 +113,8 @@ TEST(FacetSpring, LocalEntriesMatchRigidBodySpringClosedForm) {
   const double ell = 0.4, t = 0.05, alpha = 0.7;
   const Vec<2> a(0, 0), b(L, 0), c(L / 2, 0);
   const K6 k = fl::facet_spring_stiffness<2>(a, b, {c, ell, t, E, alpha});
-  const double kn = E * ell * t / L, ks = alpha * kn, kt = E * t * ell * ell * ell / 12 / L, tol = 1e-13;
+  const double kn = E * ell * t / L, ks = alpha * kn, kt = E * t * ell * ell * ell / 12 / L,
+               tol = 1e-13;
   EXPECT_NEAR(k(0, 0) / kn, 1, tol);
   EXPECT_NEAR(k(0, 3) / kn, -1, tol);
   EXPECT_NEAR(k(1, 1) / ks, 1, tol);
@@ -140,7 +143,8 @@ TEST(FacetSpring, OffCentreFacetCouplesNormalSpringToRotation) {
 
 TEST(FacetSpring, RotatedBondIsRotatedStiffness) {
   const double ell = 0.4, t = 0.05, alpha = 1.0 / 3.0;
-  const K6 k0 = fl::facet_spring_stiffness<2>(Vec<2>(0, 0), Vec<2>(L, 0), {Vec<2>(0.3, 0.05), ell, t, E, alpha});
+  const K6 k0 = fl::facet_spring_stiffness<2>(Vec<2>(0, 0), Vec<2>(L, 0),
+                                              {Vec<2>(0.3, 0.05), ell, t, E, alpha});
   for (double phi : {0.3, 1.2, 2.5, -2.0}) {
     const Eigen::Matrix2d r = Eigen::Rotation2Dd(phi).toRotationMatrix();
     const Vec<2> a(0.4, -1.1), b = a + r * Vec<2>(L, 0), c = a + r * Vec<2>(0.3, 0.05);
@@ -152,8 +156,9 @@ TEST(FacetSpring, RotatedBondIsRotatedStiffness) {
 }
 
 TEST(FacetSpring, ThreeDimensionalIsNotYetImplemented) {
-  EXPECT_THROW(fl::facet_spring_stiffness<3>(Vec<3>::Zero(), Vec<3>::UnitX(), {Vec<3>::Zero(), 1, 1, E, 1}),
-               std::logic_error);
+  EXPECT_THROW(
+      fl::facet_spring_stiffness<3>(Vec<3>::Zero(), Vec<3>::UnitX(), {Vec<3>::Zero(), 1, 1, E, 1}),
+      std::logic_error);
 }
 
 TEST(BondStiffness, DispatchesOnElementAndPhase) {
@@ -177,21 +182,27 @@ TEST(BondStiffness, DispatchesOnElementAndPhase) {
   const double t = g.thickness, Ei = 7e8;
   model.element = fl::BondElement::euler_bernoulli_beam;
   EXPECT_LE((fl::bond_stiffness(g, 0, model) -
-             fl::frame_beam_stiffness<2>(g.node_position[0], g.node_position[1], {Ei, ell * t, t * ell * ell * ell / 12, 0}))
-                .norm(), 1e-14 * Ei);
+             fl::frame_beam_stiffness<2>(g.node_position[0], g.node_position[1],
+                                         {Ei, ell * t, t * ell * ell * ell / 12, 0}))
+                .norm(),
+            1e-14 * Ei);
   model.beam_height_ratio = 0.2;
   const double h = 0.2 * L, Ab = h * t, Ib = t * h * h * h / 12;
   EXPECT_LE((fl::bond_stiffness(g, 0, model) -
-             fl::frame_beam_stiffness<2>(g.node_position[0], g.node_position[1], {Ei, Ab, Ib, 0})).norm(),
+             fl::frame_beam_stiffness<2>(g.node_position[0], g.node_position[1], {Ei, Ab, Ib, 0}))
+                .norm(),
             1e-14 * Ei);
   model.element = fl::BondElement::timoshenko_beam;
   const double G = Ei / (2 * 1.2), phi = 12 * Ei * Ib / (5.0 / 6.0 * G * Ab * L * L);
   EXPECT_LE((fl::bond_stiffness(g, 0, model) -
-             fl::frame_beam_stiffness<2>(g.node_position[0], g.node_position[1], {Ei, Ab, Ib, phi})).norm(),
+             fl::frame_beam_stiffness<2>(g.node_position[0], g.node_position[1], {Ei, Ab, Ib, phi}))
+                .norm(),
             1e-14 * Ei);
   model.element = fl::BondElement::facet_spring;
   model.shear_ratio = 0.5;
   EXPECT_LE((fl::bond_stiffness(g, 0, model) -
-             fl::facet_spring_stiffness<2>(g.node_position[0], g.node_position[1], {Vec<2>(0, L / 2), ell, t, Ei, 0.5}))
-                .norm(), 1e-14 * Ei);
+             fl::facet_spring_stiffness<2>(g.node_position[0], g.node_position[1],
+                                           {Vec<2>(0, L / 2), ell, t, Ei, 0.5}))
+                .norm(),
+            1e-14 * Ei);
 }

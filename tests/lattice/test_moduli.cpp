@@ -29,7 +29,7 @@ namespace {
 struct Moduli {
   double youngs_modulus, poisson_ratio;
   double c22_over_c11;  // isotropy check: 1
-  double spread;        // max over interior nodes of ‖σ^a − σ̄‖ / ‖σ̄‖ (affine exactness)
+  double spread;  // max over interior nodes of ‖σ^a − σ̄‖ / ‖σ̄‖ (affine exactness)
 };
 
 // Interior node stress of the 10×8 regular patch (spacing 1) under u = ε x on the contour.
@@ -76,7 +76,8 @@ TEST(TriangularLattice, FacetSpringModuliMatchUniformStrainTheory) {
     const Moduli m = effective_moduli(model);
     const double E0 = model.matrix.youngs_modulus;
     EXPECT_NEAR(m.poisson_ratio, (1 - alpha) / (3 + alpha), 1e-8) << "alpha " << alpha;
-    EXPECT_NEAR(m.youngs_modulus / (2 * E0 * (1 + alpha) / (3 + alpha)), 1, 1e-8) << "alpha " << alpha;
+    EXPECT_NEAR(m.youngs_modulus / (2 * E0 * (1 + alpha) / (3 + alpha)), 1, 1e-8)
+        << "alpha " << alpha;
     EXPECT_NEAR(m.c22_over_c11, 1, 1e-8);
     EXPECT_LE(m.spread, 1e-8);
   }
@@ -90,7 +91,8 @@ TEST(TriangularLattice, EulerBernoulliBeamModuliMatchTheory) {
     const Moduli m = effective_moduli(model);
     const double a = hbar * hbar, Eb = model.matrix.youngs_modulus;
     EXPECT_NEAR(m.poisson_ratio, (1 - a) / (3 + a), 1e-8) << "hbar " << hbar;
-    EXPECT_NEAR(m.youngs_modulus / (2 * std::sqrt(3.0) * Eb * hbar * (1 + a) / (3 + a)), 1, 1e-8) << "hbar " << hbar;
+    EXPECT_NEAR(m.youngs_modulus / (2 * std::sqrt(3.0) * Eb * hbar * (1 + a) / (3 + a)), 1, 1e-8)
+        << "hbar " << hbar;
     EXPECT_NEAR(m.c22_over_c11, 1, 1e-8);
     EXPECT_LE(m.spread, 1e-8);
   }
@@ -105,7 +107,8 @@ TEST(TriangularLattice, TimoshenkoBeamModuliMatchTheory) {
     const double phi = 2 * (1 + model.matrix.poisson_ratio) * hbar * hbar / (5.0 / 6.0);
     const double a = hbar * hbar / (1 + phi), Eb = model.matrix.youngs_modulus;
     EXPECT_NEAR(m.poisson_ratio, (1 - a) / (3 + a), 1e-8) << "hbar " << hbar;
-    EXPECT_NEAR(m.youngs_modulus / (2 * std::sqrt(3.0) * Eb * hbar * (1 + a) / (3 + a)), 1, 1e-8) << "hbar " << hbar;
+    EXPECT_NEAR(m.youngs_modulus / (2 * std::sqrt(3.0) * Eb * hbar * (1 + a) / (3 + a)), 1, 1e-8)
+        << "hbar " << hbar;
     EXPECT_LE(m.spread, 1e-8);
   }
 }

@@ -15,7 +15,9 @@ using forcechain::Vec;
 
 namespace {
 
-Eigen::VectorXd no_load(const LatticeGeometry<2>& g) { return Eigen::VectorXd::Zero(3 * static_cast<int>(g.nodes())); }
+Eigen::VectorXd no_load(const LatticeGeometry<2>& g) {
+  return Eigen::VectorXd::Zero(3 * static_cast<int>(g.nodes()));
+}
 
 }  // namespace
 
@@ -41,7 +43,8 @@ TEST(PatchTest, FacetSpringsWithAlphaOneReproduceUniformStrainOnIrregularLattice
   const double omega = 0.5 * (G(1, 0) - G(0, 1)), size = std::hypot(grid.width, grid.height);
   double max_u = 0, max_theta = 0, max_sigma = 0;
   for (int a : grid.sets.at("interior")) {
-    max_u = std::max(max_u, (s.displacement[a] - G * lattice.node_position[a]).norm() / (G.norm() * size));
+    max_u = std::max(max_u,
+                     (s.displacement[a] - G * lattice.node_position[a]).norm() / (G.norm() * size));
     max_theta = std::max(max_theta, std::abs(s.rotation[a][0] - omega) / G.norm());
     max_sigma = std::max(max_sigma, (s.node_stress[a] - applied).norm() / applied.norm());
   }
@@ -141,7 +144,7 @@ TEST(Cantilever, BeamChainTipDeflectionMatchesBeamTheory) {
     // The clamp holds the load: reaction −P; the force of bond 0 on the root is −P too.
     EXPECT_LE((s.reaction_force.at("root") + P * perp).norm(), 1e-10 * P);
     EXPECT_LE((s.reaction_force.at("tip") - P * perp).norm(), 1e-10 * P);  // the applied load
-    EXPECT_LE((s.bond_force[0] - P * perp).norm(), 1e-10 * P);            // bond 0 on node 0: +P
+    EXPECT_LE((s.bond_force[0] - P * perp).norm(), 1e-10 * P);             // bond 0 on node 0: +P
     EXPECT_NEAR(s.bond_moment[0][0] / (P * L), 1, 1e-10);                  // root moment P·L
     EXPECT_NEAR(s.elastic_energy / (0.5 * P * s.displacement[5].dot(perp)), 1, 1e-10);
   }
@@ -154,9 +157,9 @@ TEST(Overstress, BondsAboveTheirPhaseStrengthAreListed) {
   fl::LemModel model;
   model.thickness = 0.1;
   model.beam_height_ratio = 0.1;
-  model.particle.strength = 50;   // exceeded
-  model.matrix.strength = 200;    // not exceeded
-  model.interface.strength = 0;   // no check
+  model.particle.strength = 50;  // exceeded
+  model.matrix.strength = 200;   // not exceeded
+  model.interface.strength = 0;  // no check
   const Vec<2> e(std::cos(0.4), std::sin(0.4));
   Eigen::VectorXd load = no_load(lattice);
   load.segment<2>(ft::dof<2>(3, 0)) = 100 * e;

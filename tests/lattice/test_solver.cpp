@@ -17,7 +17,8 @@ using test::triangular_lattice;
 LatticeSolution<2> solve(const LatticeGeometry<2>& g, const std::vector<BoundaryCondition>& bcs,
                          const SolverParameters& p = {}, Timings* timings = nullptr) {
   Timings local;
-  return solve_lem(g, beam_model(), bcs, p, MPI_COMM_SELF, timings ? *timings : local, Reporter(true));
+  return solve_lem(g, beam_model(), bcs, p, MPI_COMM_SELF, timings ? *timings : local,
+                   Reporter(true));
 }
 
 TEST(LemSolver, UnknownBoundarySetIsInputErrorNamingIt) {
@@ -108,7 +109,8 @@ TEST(LemSolver, XmlFileOverridesMueLuAndRejectsUnknownSublists) {
     xml << "<ParameterList>\n <ParameterList name=\"MueLu\">\n"
            "  <Parameter name=\"smoother: type\" type=\"string\" value=\"RELAXATION\"/>\n"
            "  <ParameterList name=\"smoother: params\">\n"
-           "   <Parameter name=\"relaxation: type\" type=\"string\" value=\"Symmetric Gauss-Seidel\"/>\n"
+           "   <Parameter name=\"relaxation: type\" type=\"string\" value=\"Symmetric "
+           "Gauss-Seidel\"/>\n"
            "  </ParameterList>\n </ParameterList>\n"
            " <ParameterList name=\"Belos\">\n"
            "  <Parameter name=\"Maximum Iterations\" type=\"int\" value=\"500\"/>\n"

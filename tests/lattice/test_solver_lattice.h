@@ -13,7 +13,8 @@
 namespace forcechain::lattice::test {
 
 /// nx × ny nodes, spacing h; nodes left of x_split (if given) are particle 0, the rest matrix.
-inline LatticeGeometry<2> triangular_lattice(int nx, int ny, double h = 1.0, double x_split = -1e300) {
+inline LatticeGeometry<2> triangular_lattice(int nx, int ny, double h = 1.0,
+                                             double x_split = -1e300) {
   LatticeGeometry<2> g;
   const double dy = h * std::sqrt(3.0) / 2, facet = h / std::sqrt(3.0), t = 1.0;
   g.thickness = t;
@@ -32,8 +33,10 @@ inline LatticeGeometry<2> triangular_lattice(int nx, int ny, double h = 1.0, dou
   g.box.max = Vec<2>((nx - 0.5) * h, (ny - 1) * dy);
   auto add = [&](int a, int b, bool clipped, double inward) {
     g.bond_nodes.push_back({a, b});
-    const bool pa = g.node_phase[a] == NodePhase::particle, pb = g.node_phase[b] == NodePhase::particle;
-    g.bond_kind.push_back(pa && pb ? BondKind::particle : (!pa && !pb ? BondKind::matrix : BondKind::interface));
+    const bool pa = g.node_phase[a] == NodePhase::particle,
+               pb = g.node_phase[b] == NodePhase::particle;
+    g.bond_kind.push_back(pa && pb ? BondKind::particle
+                                   : (!pa && !pb ? BondKind::matrix : BondKind::interface));
     g.bond_is_contact.push_back(false);
     const Vec<2> d = g.node_position[b] - g.node_position[a];
     g.bond_length.push_back(d.norm());
@@ -77,7 +80,8 @@ inline LemModel beam_model(double contrast = 1) {
 
 /// Uniaxial compression (physics.md §2): bottom held vertically, the corner also horizontally
 /// and in rotation, top displaced by −strain·H; optional total forces on the top.
-inline std::vector<BoundaryCondition> compression(double top_displacement, double top_shear_force = 0) {
+inline std::vector<BoundaryCondition> compression(double top_displacement,
+                                                  double top_shear_force = 0) {
   std::vector<BoundaryCondition> bc = {{"bottom", 1, LoadKind::displacement, 0.0},
                                        {"corner", 0, LoadKind::displacement, 0.0},
                                        {"corner", 2, LoadKind::displacement, 0.0},
@@ -94,8 +98,9 @@ inline Eigen::VectorXd reference_solution(const LatticeGeometry<2>& g, const Lem
   std::vector<Eigen::Triplet<double>> entries;
   for (std::size_t b = 0; b < g.bonds(); ++b) {
     const auto k = bond_stiffness(g, b, model);
-    const int dof[6] = {3 * g.bond_nodes[b][0], 3 * g.bond_nodes[b][0] + 1, 3 * g.bond_nodes[b][0] + 2,
-                        3 * g.bond_nodes[b][1], 3 * g.bond_nodes[b][1] + 1, 3 * g.bond_nodes[b][1] + 2};
+    const int dof[6] = {3 * g.bond_nodes[b][0],     3 * g.bond_nodes[b][0] + 1,
+                        3 * g.bond_nodes[b][0] + 2, 3 * g.bond_nodes[b][1],
+                        3 * g.bond_nodes[b][1] + 1, 3 * g.bond_nodes[b][1] + 2};
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 6; ++j) entries.emplace_back(dof[i], dof[j], k(i, j));
   }
@@ -123,8 +128,10 @@ inline Eigen::VectorXd reference_solution(const LatticeGeometry<2>& g, const Lem
     for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it) {
       const int r = static_cast<int>(it.row()), col = static_cast<int>(it.col());
       if (fixed[r]) continue;
-      if (fixed[col]) rhs[free_index[r]] -= it.value() * u[col];
-      else kff.emplace_back(free_index[r], free_index[col], it.value());
+      if (fixed[col])
+        rhs[free_index[r]] -= it.value() * u[col];
+      else
+        kff.emplace_back(free_index[r], free_index[col], it.value());
     }
   for (int d = 0; d < n; ++d)
     if (!fixed[d]) rhs[free_index[d]] += f[d];

@@ -41,18 +41,22 @@ TEST(LemSolverMpi, DistributedEqualsSerialDirect) {
     EXPECT_LE(parallel.relative_residual, cg.tolerance);
     // Amesos2 with several ranks goes through rank 0 (design.md pitfalls): same as serial.
     const auto gathered = solve_lem(g, model, bcs, direct, MPI_COMM_WORLD, timings, Reporter(true));
-    EXPECT_LT(test::relative_difference(test::dofs_of(gathered), test::dofs_of(serial)), 1e-10) << contrast;
+    EXPECT_LT(test::relative_difference(test::dofs_of(gathered), test::dofs_of(serial)), 1e-10)
+        << contrast;
     EXPECT_LE(gathered.relative_residual, 1e-12);
     if (rank == 0)
-      std::printf("[ contrast %g, np %d ] CG+MueLu %d iterations, true residual %.2e, error vs serial %.2e\n",
-                  contrast, ranks(), parallel.iterations, parallel.relative_residual, error);
+      std::printf(
+          "[ contrast %g, np %d ] CG+MueLu %d iterations, true residual %.2e, error vs serial "
+          "%.2e\n",
+          contrast, ranks(), parallel.iterations, parallel.relative_residual, error);
   }
 }
 
 TEST(LemSolverMpi, EveryRankGetsTheWholeSolution) {
   const auto g = triangular_lattice(20, 20);
   Timings timings;
-  const auto s = solve_lem(g, beam_model(), compression(-1e-3), {}, MPI_COMM_WORLD, timings, Reporter(true));
+  const auto s =
+      solve_lem(g, beam_model(), compression(-1e-3), {}, MPI_COMM_WORLD, timings, Reporter(true));
   ASSERT_EQ(s.displacement.size(), g.nodes());
   const auto u = test::dofs_of(s);
   Eigen::VectorXd root = u;

@@ -58,8 +58,10 @@ TEST(LemSolverVerification, TrueResidualIsBelowTolerance) {
     for (const auto& bc : bcs)
       for (int node : g.boundary_nodes.at(bc.set)) {
         const int d = 3 * node + bc.component;
-        if (bc.kind == LoadKind::displacement) fixed[d] = 1, gvals[d] = bc.value;
-        else f[d] += bc.value / g.boundary_nodes.at(bc.set).size();
+        if (bc.kind == LoadKind::displacement)
+          fixed[d] = 1, gvals[d] = bc.value;
+        else
+          f[d] += bc.value / g.boundary_nodes.at(bc.set).size();
       }
     Eigen::VectorXd Au = Eigen::VectorXd::Zero(n), b = f, diag = Eigen::VectorXd::Zero(n);
     for (std::size_t bond = 0; bond < g.bonds(); ++bond) {
@@ -71,8 +73,10 @@ TEST(LemSolverVerification, TrueResidualIsBelowTolerance) {
         for (int j = 0; j < 6; ++j) {
           if (i == j) diag[dof[i]] += k(i, j);
           if (fixed[dof[i]]) continue;
-          if (fixed[dof[j]]) b[dof[i]] -= k(i, j) * gvals[dof[j]];
-          else Au[dof[i]] += k(i, j) * u[dof[j]];
+          if (fixed[dof[j]])
+            b[dof[i]] -= k(i, j) * gvals[dof[j]];
+          else
+            Au[dof[i]] += k(i, j) * u[dof[j]];
         }
     }
     for (int d = 0; d < n; ++d)
@@ -95,12 +99,13 @@ TEST(LemSolverVerification, StiffnessContrastBetweenHalvesConverges) {
     const auto s = solve(g, model, bcs, p);
     EXPECT_TRUE(s.converged) << contrast;
     EXPECT_LE(s.relative_residual, p.tolerance) << contrast;
-    const double error = test::relative_difference(test::dofs_of(s), test::reference_solution(g, model, bcs));
+    const double error =
+        test::relative_difference(test::dofs_of(s), test::reference_solution(g, model, bcs));
     EXPECT_LT(error, 1e-4) << contrast;
-    std::printf("[ contrast %g ] CG+MueLu: %d iterations, true residual %.2e, error vs LDLT %.2e\n", contrast,
-                s.iterations, s.relative_residual, error);
-    ::testing::Test::RecordProperty("iterations_contrast_" + std::to_string(static_cast<long>(contrast)),
-                                    s.iterations);
+    std::printf("[ contrast %g ] CG+MueLu: %d iterations, true residual %.2e, error vs LDLT %.2e\n",
+                contrast, s.iterations, s.relative_residual, error);
+    ::testing::Test::RecordProperty(
+        "iterations_contrast_" + std::to_string(static_cast<long>(contrast)), s.iterations);
   }
 }
 

@@ -1,0 +1,190 @@
+#include "app/lattice_stage.h"
+
+#include "app/parameters.h"
+#include "mesh/lattice_builder.h"
+#include "mesh/phase_labelling.h"
+
+namespace forcechain::app {
+
+using dealii::Patterns::Anything;
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::Integer;
+using dealii::Patterns::Selection;
+
+template <int dim>
+void LatticeStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Lattice");
+  prm.declare_entry(
+      "Type", "random", Selection("random|triangular"),
+      "random: points with a minimum spacing, Delaunay-triangulated; triangular: regular.");
+  prm.declare_entry(
+      "Nodes per minimum diameter", "8", Double(1, 1000),
+      "Resolution: the mean bond length is about d_min divided by this (random points "
+      "are drawn with a rejection distance 1/1.4 of it; lattice.resolution reports "
+      "the mean bond length / d_min achieved).");
+  prm.declare_entry("Maximum consecutive failures", "2000", Integer(1),
+                    "Random points: stop after this many consecutive rejected tries.");
+  prm.declare_entry("Thickness", "1", Double(0), "Out-of-plane thickness t [m] (2D).");
+  prm.declare_entry("Crop margin", "0", Double(0),
+                    "The lattice domain is the packing box shrunk by this many d_max on each side "
+                    "(cuts particles flat at the faces where the load is applied).");
+  prm.declare_entry(
+      "Matrix volume fraction", "0.01", Double(0, 1),
+      "Target ρ^m: matrix volume / domain volume, reached by one bridge width factor.");
+  prm.declare_entry("Matrix fraction tolerance", "1e-3", Double(0, 1),
+                    "Relative tolerance on the matrix volume fraction reached; the lattice's node "
+                    "volumes make it a step function of the bridge width.");
+  prm.declare_entry("Fill pores", "false", Bool(),
+                    "Fill all the pore space the bridges can reach (voidless, embedded packing); "
+                    "Matrix volume fraction is then ignored.");
+  prm.declare_entry("Bridge maximum gap", "0.1", Double(0),
+                    "Pairs whose gap is below this fraction of the smaller diameter get a bridge.");
+  prm.declare_entry(
+      "Floating pieces", "remove", Selection("remove|error"),
+      "Clusters not connected to the Anchored sets: removed (and reported) or an error.");
+  prm.declare_entry("Anchored sets", "corner", Anything(),
+                    "Boundary sets a cluster must reach not to float (the corner node holds the "
+                    "rigid-body modes in the default loading).");
+  prm.leave_subsection();
+}
+
+template <int dim>
+LatticeStage<dim>::LatticeStage(dealii::ParameterHandler& prm, const std::string& scene_dir) {
+  prm.enter_subsection("Lattice");
+  type_ = prm.get("Type");
+  nodes_per_d_min_ = prm.get_double("Nodes per minimum diameter");
+  max_failures_ = prm.get_integer("Maximum consecutive failures");
+  thickness_ = prm.get_double("Thickness");
+  crop_margin_ = prm.get_double("Crop margin");
+  matrix_volume_fraction_ = prm.get_double("Matrix volume fraction");
+  matrix_fraction_tolerance_ = prm.get_double("Matrix fraction tolerance");
+  fill_pores_ = prm.get_bool("Fill pores");
+  bridge_gap_ = prm.get_double("Bridge maximum gap");
+  remove_floating_ = prm.get("Floating pieces") == "remove";
+  anchored_sets_ = split_list(prm.get("Anchored sets"));
+  prm.leave_subsection();
+  require_entry(thickness_ > 0, entry_name("lattice", "Thickness"), std::to_string(thickness_),
+                "a positive thickness");
+  require_entry(!anchored_sets_.empty(), entry_name("lattice", "Anchored sets"), "(empty)",
+                "at least one boundary set");
+}
+
+namespace {
+
+// After void nodes are removed the default corner node may be gone: the corner is the
+// left-most remaining bottom node (it removes the rigid-body modes in the default loading).
+template <int dim>
+void restore_corner(LatticeGeometry<dim>& lattice) {
+  auto& corner = lattice.boundary_nodes["corner"];
+  if (!corner.empty()) return;
+  const auto it = lattice.boundary_nodes.find("bottom");
+  if (it == lattice.boundary_nodes.end() || it->second.empty()) return;
+  int best = it->second.front();
+  for (int n : it->second)
+    if (lattice.node_position[n][0] < lattice.node_position[best][0]) best = n;
+  corner.push_back(best);
+}
+
+}  // namespace
+
+template <int dim>
+void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
+  require_input(ctx.packing.has_value(),
+                "stage lattice needs a packing: add packing before lattice in Stages");
+  const auto& packing = *ctx.packing;
+  const double d_min = 2 * packing.min_radius();
+  const double d_max = 2 * packing.max_radius();
+
+  Box<dim> domain = packing.box;
+  domain.min.array() += crop_margin_ * d_max;
+  domain.max.array() -= crop_margin_ * d_max;
+  require_entry((domain.extent().array() > 0).all(), entry_name("lattice", "Crop margin"),
+                std::to_string(crop_margin_), "a margin that leaves a non-empty domain");
+
+  mesh::LatticeParameters lp;
+  lp.type = type_ == "triangular" ? mesh::LatticeType::triangular : mesh::LatticeType::random;
+  // Saturated random sequential addition with rejection distance s gives Delaunay edges of mean
+  // length ≈ 1.4 s (measured: 1.41 on 8k–1M points), so s follows from the resolution asked for.
+  constexpr double random_edge_over_spacing = 1.4;
+  const double bond_length = d_min / nodes_per_d_min_;
+  lp.spacing =
+      lp.type == mesh::LatticeType::random ? bond_length / random_edge_over_spacing : bond_length;
+  lp.max_consecutive_failures = max_failures_;
+  lp.thickness = thickness_;
+
+  RandomStream random(ctx.seed, "lattice");
+  {
+    ScopedTimer timer(ctx.timings, "lattice.build");
+    ctx.lattice = mesh::build_lattice<dim>(domain, lp, random, ctx.reporter);
+  }
+  auto& lattice = *ctx.lattice;
+  const std::size_t sampled_nodes = lattice.nodes();
+  const double resolution = mesh::mean_bond_length(lattice) / d_min;
+
+  mesh::LabellingParameters lab;
+  lab.matrix_volume_fraction = matrix_volume_fraction_;
+  lab.fill_pores = fill_pores_;
+  lab.tolerance = matrix_fraction_tolerance_;
+  lab.bridge_max_gap_ratio = bridge_gap_;
+  mesh::LabellingReport labels;
+  {
+    ScopedTimer timer(ctx.timings, "lattice.label");
+    labels = mesh::label_phases(lattice, packing, lab);
+  }
+  restore_corner(lattice);
+
+  std::size_t floating_nodes = 0, floating_clusters = 0;
+  {
+    ScopedTimer timer(ctx.timings, "lattice.connectivity");
+    const auto connectivity = mesh::find_floating_pieces(lattice, anchored_sets_);
+    floating_nodes = connectivity.floating_nodes;
+    floating_clusters = connectivity.floating_clusters;
+    if (floating_clusters > 0) {
+      const std::string text = std::to_string(floating_clusters) + " floating pieces (" +
+                               std::to_string(floating_nodes) +
+                               " nodes) are not connected to the anchored sets";
+      require_input(remove_floating_,
+                    "lattice: " + text + "; set Floating pieces = remove to drop them");
+      mesh::remove_floating_pieces(lattice, connectivity);
+      ctx.reporter.message("lattice", "removed " + text);
+    }
+  }
+  require_input(lattice.nodes() > 0,
+                "lattice: no node is left after labelling: the packing and "
+                "the lattice domain do not overlap");
+
+  std::size_t contact_bonds = 0;
+  for (bool c : lattice.bond_is_contact) contact_bonds += c;
+  auto& s = ctx.summary;
+  s.set("lattice.type", type_);
+  s.set("lattice.sampled_nodes", sampled_nodes);
+  s.set("lattice.nodes", lattice.nodes());
+  s.set("lattice.bonds", lattice.bonds());
+  s.set("lattice.dofs", lattice.nodes() * (dim == 2 ? 3 : 6));
+  s.set("lattice.spacing", lp.spacing);
+  s.set("lattice.resolution", resolution);  // mean bond length / d_min
+  s.set("lattice.nodes_per_d_min", 1.0 / resolution);
+  s.set("lattice.target_matrix_volume_fraction", labels.target_matrix_volume_fraction);
+  s.set("lattice.matrix_volume_fraction", labels.matrix_volume_fraction);
+  s.set("lattice.pore_fraction_available", labels.pore_fraction_available);
+  s.set("lattice.bridge_width_factor", labels.width_factor);
+  s.set("lattice.bridges", labels.bridges);
+  s.set("lattice.particle_nodes", labels.particle_nodes);
+  s.set("lattice.matrix_nodes", labels.matrix_nodes);
+  s.set("lattice.contact_bonds", contact_bonds);
+  s.set("lattice.particle_volume_error", labels.particle_volume_error);
+  s.set("lattice.removed_void_nodes", labels.removed_nodes);
+  s.set("lattice.floating_clusters", floating_clusters);
+  s.set("lattice.floating_nodes", floating_nodes);
+  ctx.reporter.message("lattice", std::to_string(lattice.nodes()) + " nodes, " +
+                                      std::to_string(lattice.bonds()) + " bonds, resolution " +
+                                      std::to_string(resolution) + " d_min, matrix fraction " +
+                                      std::to_string(labels.matrix_volume_fraction) + " (target " +
+                                      std::to_string(labels.target_matrix_volume_fraction) + ")");
+}
+
+template class LatticeStage<2>;
+template class LatticeStage<3>;
+
+}  // namespace forcechain::app

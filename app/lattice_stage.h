@@ -1,0 +1,36 @@
+#pragma once
+// The `lattice` stage: sample nodes, triangulate (CGAL Delaunay), label phases, grow the
+// cementing bridges to the target matrix fraction, remove void and floating pieces
+// (physics.md §2).
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+#include "app/run_context.h"
+
+namespace forcechain::app {
+
+template <int dim>
+class LatticeStage {
+ public:
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  /// Reads and checks the parameters; relative paths are taken from the scene's folder.
+  LatticeStage(dealii::ParameterHandler& prm, const std::string& scene_dir);
+  void run(RunContext<dim>& ctx) const;
+
+ private:
+  std::string type_;
+  double nodes_per_d_min_ = 8;
+  std::size_t max_failures_ = 2000;
+  double thickness_ = 1;
+  double crop_margin_ = 0;
+  double matrix_volume_fraction_ = 0;
+  double matrix_fraction_tolerance_ = 1e-3;
+  bool fill_pores_ = false;
+  double bridge_gap_ = 0.1;
+  bool remove_floating_ = true;
+  std::vector<std::string> anchored_sets_;
+};
+
+}  // namespace forcechain::app

@@ -1,0 +1,214 @@
+#include "app/lem_stage.h"
+
+#include <cmath>
+#include <fstream>
+
+#include "app/parameters.h"
+#include "lattice/contact_forces.h"
+#include "lattice/lem_solver.h"
+#include "lattice/postprocess.h"
+
+namespace forcechain::app {
+
+using dealii::Patterns::Anything;
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::Integer;
+using dealii::Patterns::Selection;
+
+template <int dim>
+void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("LEM");
+  prm.declare_entry("Element", "euler-bernoulli beam",
+                    Selection("euler-bernoulli beam|timoshenko beam|facet spring"),
+                    "Bond element (physics.md §2).");
+  prm.declare_entry("Particle Young's modulus", "1e10", Double(0), "E^p of particle bonds [Pa].");
+  prm.declare_entry("Matrix Young's modulus", "1e8", Double(0), "E^m of matrix bonds [Pa].");
+  prm.declare_entry("Interface Young's modulus", "0", Double(0),
+                    "Of interface and contact bonds [Pa]; 0: that of the matrix.");
+  prm.declare_entry("Poisson ratio", "0.25", Double(-1, 0.5),
+                    "Of the bond material: sets the Timoshenko shear modulus G = E/(2(1+ν)).");
+  prm.declare_entry("Beam height ratio", "0", Double(0),
+                    "Beams: section height h = ratio·L; 0 takes the Voronoi facet width.");
+  prm.declare_entry("Shear ratio", "1", Double(0), "Facet springs: shear stiffness α·E·A/L.");
+  prm.declare_entry("Particle strength", "0", Double(0), "Normal-force threshold [N]; 0: none.");
+  prm.declare_entry("Matrix strength", "0", Double(0), "Normal-force threshold [N]; 0: none.");
+  prm.declare_entry("Interface strength", "0", Double(0), "Normal-force threshold [N]; 0: none.");
+  prm.declare_entry("Loading", "vertical compression", Selection("vertical compression|custom"),
+                    "vertical compression: bottom held vertically, the corner node also "
+                    "horizontally and in rotation, top displaced down by Vertical strain × height, "
+                    "lateral faces free. custom: Boundary conditions.");
+  prm.declare_entry("Vertical strain", "1e-4", Double(-0.1, 0.1),
+                    "Vertical compression: imposed strain (positive shortens the sample).");
+  prm.declare_entry("Boundary conditions", "", Anything(),
+                    "Loading = custom: 'set:component:kind:value; ...', set in bottom, top, left, "
+                    "right, corner; component x, y, rot; kind displacement [m, rad] or force "
+                    "(total over the set) [N, N·m].");
+  prm.enter_subsection("Solver");
+  prm.declare_entry("Type", "cg", Selection("cg|direct"),
+                    "Belos CG, or Amesos2 (KLU2) direct (serial).");
+  prm.declare_entry(
+      "Preconditioner", "muelu", Selection("muelu|jacobi|none"),
+      "MueLu smoothed aggregation with the rigid-body near-nullspace, Jacobi, or none.");
+  prm.declare_entry("Tolerance", "1e-8", Double(0, 1), "Relative residual ‖b − Ax‖/‖b‖ to reach.");
+  prm.declare_entry("Maximum iterations", "2000", Integer(1),
+                    "Iteration cap of the Krylov solver.");
+  prm.declare_entry(
+      "Parameter file", "", Anything(),
+      "Optional Teuchos XML file with sublists MueLu and Belos that override the defaults.");
+  prm.declare_entry("Allow unconverged", "false", Bool(),
+                    "Report an unconverged solve instead of stopping with exit 3.");
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+template <int dim>
+std::vector<lattice::BoundaryCondition> parse_boundary_conditions(const std::string& text,
+                                                                  const std::string& where) {
+  std::vector<lattice::BoundaryCondition> conditions;
+  for (const auto& item : split_list(text, ';')) {
+    const auto f = split_list(item, ':');
+    require_entry(f.size() == 4, where, item, "set:component:kind:value");
+    lattice::BoundaryCondition bc;
+    bc.set = f[0];
+    const std::vector<std::string> components =
+        dim == 2 ? std::vector<std::string>{"x", "y", "rot"}
+                 : std::vector<std::string>{"x", "y", "z", "rx", "ry", "rz"};
+    bc.component = -1;
+    for (std::size_t c = 0; c < components.size(); ++c)
+      if (f[1] == components[c]) bc.component = int(c);
+    require_entry(bc.component >= 0, where, item,
+                  dim == 2 ? "component x, y or rot" : "component x, y, z, rx, ry or rz");
+    require_entry(f[2] == "displacement" || f[2] == "force", where, item,
+                  "kind displacement or force");
+    bc.kind = f[2] == "force" ? lattice::LoadKind::force : lattice::LoadKind::displacement;
+    try {
+      bc.value = std::stod(f[3]);
+    } catch (const std::logic_error&) {
+      require_entry(false, where, item, "a number as the value");
+    }
+    conditions.push_back(bc);
+  }
+  return conditions;
+}
+
+template <int dim>
+LemStage<dim>::LemStage(dealii::ParameterHandler& prm, const std::string& scene_dir) {
+  prm.enter_subsection("LEM");
+  const std::string element = prm.get("Element");
+  model_.element = element == "facet spring"      ? lattice::BondElement::facet_spring
+                   : element == "timoshenko beam" ? lattice::BondElement::timoshenko_beam
+                                                  : lattice::BondElement::euler_bernoulli_beam;
+  const double nu = prm.get_double("Poisson ratio");
+  model_.particle = {prm.get_double("Particle Young's modulus"), nu,
+                     prm.get_double("Particle strength")};
+  model_.matrix = {prm.get_double("Matrix Young's modulus"), nu, prm.get_double("Matrix strength")};
+  const double interface_e = prm.get_double("Interface Young's modulus");
+  model_.interface = {interface_e > 0 ? interface_e : model_.matrix.youngs_modulus, nu,
+                      prm.get_double("Interface strength")};
+  model_.beam_height_ratio = prm.get_double("Beam height ratio");
+  model_.shear_ratio = prm.get_double("Shear ratio");
+  loading_ = prm.get("Loading");
+  vertical_strain_ = prm.get_double("Vertical strain");
+  const std::string conditions = prm.get("Boundary conditions");
+  custom_conditions_ =
+      parse_boundary_conditions<dim>(conditions, entry_name("lem", "Boundary conditions"));
+  prm.enter_subsection("Solver");
+  solver_.solver = prm.get("Type");
+  solver_.preconditioner = prm.get("Preconditioner");
+  solver_.tolerance = prm.get_double("Tolerance");
+  solver_.max_iterations = prm.get_integer("Maximum iterations");
+  solver_.xml_file = resolve_input_path(prm.get("Parameter file"), scene_dir);
+  prm.set("Parameter file", solver_.xml_file);
+  solver_.allow_unconverged = prm.get_bool("Allow unconverged");
+  prm.leave_subsection();
+  prm.leave_subsection();
+
+  require_entry(model_.particle.youngs_modulus > 0, entry_name("lem", "Particle Young's modulus"),
+                std::to_string(model_.particle.youngs_modulus), "a positive modulus");
+  require_entry(model_.matrix.youngs_modulus > 0, entry_name("lem", "Matrix Young's modulus"),
+                std::to_string(model_.matrix.youngs_modulus), "a positive modulus");
+  if (loading_ == "custom")
+    require_entry(!custom_conditions_.empty(), entry_name("lem", "Boundary conditions"), "(empty)",
+                  "at least one condition when Loading = custom");
+  if (!solver_.xml_file.empty())
+    require_entry(std::ifstream(solver_.xml_file).good(),
+                  entry_name("lem/solver", "Parameter file"), solver_.xml_file,
+                  "a readable Teuchos XML file");
+}
+
+template <int dim>
+std::vector<lattice::BoundaryCondition> LemStage<dim>::boundary_conditions(
+    const LatticeGeometry<dim>& lattice) const {
+  if (loading_ == "custom") return custom_conditions_;
+  // Vertical compression (physics.md §2): bottom held vertically, one node also horizontally
+  // and in rotation (no rigid-body motion), top displaced vertically, lateral faces free.
+  const int vertical = dim - 1;
+  const double height = lattice.box.extent()[vertical];
+  std::vector<lattice::BoundaryCondition> bcs;
+  bcs.push_back({"bottom", vertical, lattice::LoadKind::displacement, 0.0});
+  for (int c = 0; c < lattice::dofs_per_node<dim>; ++c)
+    if (c != vertical) bcs.push_back({"corner", c, lattice::LoadKind::displacement, 0.0});
+  bcs.push_back({"top", vertical, lattice::LoadKind::displacement, -vertical_strain_ * height});
+  return bcs;
+}
+
+template <int dim>
+void LemStage<dim>::record(RunContext<dim>& ctx) const {
+  const auto& s = *ctx.lem;
+  auto& summary = ctx.summary;
+  summary.set("lem.iterations", s.iterations);
+  summary.set("lem.relative_residual", s.relative_residual);
+  summary.set("lem.converged", s.converged);
+  summary.set("lem.solver", s.solver_description);
+  for (const auto& [set, force] : s.reaction_force)
+    summary.set("lem.reaction_force." + set, std::vector<double>(force.data(), force.data() + dim));
+  const char* axes = "xyz";
+  for (int i = 0; i < dim; ++i)
+    for (int j = i; j < dim; ++j)
+      summary.set(std::string("lem.mean_stress.") + axes[i] + axes[j], s.mean_stress(i, j));
+  summary.set("lem.elastic_energy", s.elastic_energy);
+  // Boundary stress from the top reaction (Cauchy, tension positive): Σ_a V^a σ^a = Σ_a x_a ⊗ F_a
+  // for an equilibrated lattice, so it must equal the box average of the node stresses.
+  const auto& lattice = *ctx.lattice;
+  const int vertical = dim - 1;
+  const auto top = s.reaction_force.find("top");
+  if (top != s.reaction_force.end()) {
+    const double area = lattice.box.volume() / lattice.box.extent()[vertical] * lattice.thickness;
+    const double boundary_stress = top->second[vertical] / area;
+    summary.set("lem.boundary_stress_yy", boundary_stress);
+    const double mean = s.mean_stress(vertical, vertical);
+    summary.set("lem.mean_vs_boundary_stress_error",
+                std::abs(mean - boundary_stress) / std::max(std::abs(boundary_stress), 1e-300));
+  }
+  const auto overstressed = lattice::overstressed_bonds(lattice, model_, s);
+  summary.set("lem.overstressed_bonds", overstressed.size());
+  const auto& contacts = ctx.contacts.at("lem");
+  summary.set("lem.contacts", contacts.size());
+}
+
+template <int dim>
+void LemStage<dim>::run(RunContext<dim>& ctx) const {
+  require_input(ctx.lattice.has_value(),
+                "stage lem needs a lattice: add lattice before lem in Stages");
+  auto model = model_;
+  model.thickness = ctx.lattice->thickness;
+  ctx.lem = lattice::solve_lem(*ctx.lattice, model, boundary_conditions(*ctx.lattice), solver_,
+                               ctx.comm, ctx.timings, ctx.reporter);
+  if (ctx.packing) {
+    ScopedTimer timer(ctx.timings, "lem.contact_forces");
+    ctx.contacts["lem"] = lattice::lattice_contact_forces(*ctx.packing, *ctx.lattice, *ctx.lem);
+  } else {
+    ctx.contacts["lem"] = ContactNetwork<dim>{};
+  }
+  record(ctx);
+}
+
+template class LemStage<2>;
+template class LemStage<3>;
+template std::vector<lattice::BoundaryCondition> parse_boundary_conditions<2>(const std::string&,
+                                                                              const std::string&);
+template std::vector<lattice::BoundaryCondition> parse_boundary_conditions<3>(const std::string&,
+                                                                              const std::string&);
+
+}  // namespace forcechain::app

@@ -1,0 +1,40 @@
+#pragma once
+// The `lem` stage: assemble the bond network into Tpetra, solve with Belos + MueLu (or
+// Amesos2), and post-process bond forces, node stresses and particle contact forces
+// (physics.md §2).
+#include <deal.II/base/parameter_handler.h>
+
+#include <vector>
+
+#include "app/run_context.h"
+#include "lattice/lem_model.h"
+
+namespace forcechain::app {
+
+template <int dim>
+class LemStage {
+ public:
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  /// Reads and checks the parameters; relative paths are taken from the scene's folder.
+  LemStage(dealii::ParameterHandler& prm, const std::string& scene_dir);
+  void run(RunContext<dim>& ctx) const;
+
+ private:
+  std::vector<lattice::BoundaryCondition> boundary_conditions(
+      const LatticeGeometry<dim>& lattice) const;
+  void record(RunContext<dim>& ctx) const;
+
+  lattice::LemModel model_;
+  lattice::SolverParameters solver_;
+  std::string loading_;
+  double vertical_strain_ = 0;
+  std::vector<lattice::BoundaryCondition> custom_conditions_;
+};
+
+/// Parses "set:component:kind:value; ..." (component x, y, z, rx, ry, rz or rot; kind
+/// displacement or force), e.g. "bottom:y:displacement:0; top:y:force:-10".
+template <int dim>
+std::vector<lattice::BoundaryCondition> parse_boundary_conditions(const std::string& text,
+                                                                  const std::string& where);
+
+}  // namespace forcechain::app

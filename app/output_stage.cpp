@@ -1,0 +1,76 @@
+#include "app/output_stage.h"
+
+#include <algorithm>
+
+#include "app/parameters.h"
+#include "io/results_file.h"
+#include "io/vtk_output.h"
+
+namespace forcechain::app {
+
+template <int dim>
+void OutputStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Output");
+  prm.declare_entry(
+      "VTK files", "lattice, cells, particles, contacts",
+      dealii::Patterns::List(dealii::Patterns::Selection("lattice|cells|particles|contacts"), 0),
+      "Which ParaView files to write: lattice.vtu (bonds and nodes), cells.vtu "
+      "(Voronoi cells with node stress: the stress map), particles.vtp, contacts.vtp.");
+  prm.declare_entry("Results file", "true", dealii::Patterns::Bool(),
+                    "Write results.h5 with all the data of the run.");
+  prm.leave_subsection();
+}
+
+template <int dim>
+OutputStage<dim>::OutputStage(dealii::ParameterHandler& prm, const std::string& scene_dir) {
+  prm.enter_subsection("Output");
+  vtk_files_ = split_list(prm.get("VTK files"));
+  results_file_ = prm.get_bool("Results file");
+  prm.leave_subsection();
+}
+
+template <int dim>
+void OutputStage<dim>::run(RunContext<dim>& ctx) const {
+  if (!ctx.is_root()) return;  // every rank holds the same data: rank 0 writes it once
+  ScopedTimer timer(ctx.timings, "output");
+  auto wants = [&](const std::string& name) {
+    return std::find(vtk_files_.begin(), vtk_files_.end(), name) != vtk_files_.end();
+  };
+  const LatticeSolution<dim>* solution = ctx.lem ? &*ctx.lem : nullptr;
+  std::vector<std::string> written;
+  if (ctx.lattice && wants("lattice")) {
+    io::write_lattice_vtu(ctx.output_path("lattice.vtu"), *ctx.lattice, solution);
+    written.push_back("lattice.vtu");
+  }
+  if (ctx.lattice && wants("cells")) {
+    io::write_cells_vtu(ctx.output_path("cells.vtu"), *ctx.lattice, solution);
+    written.push_back("cells.vtu");
+  }
+  if (ctx.packing && wants("particles")) {
+    io::write_particles_vtp(ctx.output_path("particles.vtp"), *ctx.packing, {});
+    written.push_back("particles.vtp");
+  }
+  if (ctx.packing && wants("contacts")) {
+    for (const auto& [method, network] : ctx.contacts) {
+      const std::string name =
+          ctx.contacts.size() == 1 ? "contacts.vtp" : "contacts_" + method + ".vtp";
+      io::write_contacts_vtp(ctx.output_path(name), *ctx.packing, network);
+      written.push_back(name);
+    }
+  }
+  if (results_file_) {
+    io::ResultsView<dim> view;
+    view.packing = ctx.packing ? &*ctx.packing : nullptr;
+    view.lattice = ctx.lattice ? &*ctx.lattice : nullptr;
+    view.solution = solution;
+    for (const auto& [method, network] : ctx.contacts) view.contacts[method] = &network;
+    io::write_results(ctx.output_path("results.h5"), view);
+    written.push_back("results.h5");
+  }
+  ctx.summary.set("output.files", written);
+}
+
+template class OutputStage<2>;
+template class OutputStage<3>;
+
+}  // namespace forcechain::app

@@ -1,0 +1,198 @@
+#include "app/pipeline.h"
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "app/lattice_stage.h"
+#include "app/lem_stage.h"
+#include "app/output_stage.h"
+#include "app/packing_stage.h"
+#include "app/parameters.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+
+namespace forcechain::app {
+
+const std::vector<std::string>& known_stages() {
+  static const std::vector<std::string> stages{"packing", "lattice", "lem", "output"};
+  return stages;
+}
+
+namespace {
+
+// Stage → the stages whose output it reads (one of them must run before it).
+const std::map<std::string, std::vector<std::string>>& stage_inputs() {
+  static const std::map<std::string, std::vector<std::string>> inputs{
+      {"packing", {}}, {"lattice", {"packing"}}, {"lem", {"lattice"}}, {"output", {}}};
+  return inputs;
+}
+
+void declare_global(dealii::ParameterHandler& prm) {
+  prm.declare_entry("Dimension", "2", dealii::Patterns::Integer(2, 3), "2 (disks) or 3 (spheres).");
+  prm.declare_entry("Seed", "1", dealii::Patterns::Integer(0),
+                    "Seed of every random stream of the run.");
+  std::string names;
+  for (const auto& s : known_stages()) names += (names.empty() ? "" : "|") + s;
+  prm.declare_entry("Stages", "packing, lattice, lem, output",
+                    dealii::Patterns::List(dealii::Patterns::Selection(names), 1),
+                    "The stages to run, in order; a stage not named is not built, not run and "
+                    "writes nothing.");
+}
+
+template <int dim>
+void declare_stages(dealii::ParameterHandler& prm, const std::vector<std::string>& only) {
+  auto wanted = [&](const std::string& s) {
+    return only.empty() || std::find(only.begin(), only.end(), s) != only.end();
+  };
+  if (wanted("packing")) PackingStage<dim>::declare_parameters(prm);
+  if (wanted("lattice")) LatticeStage<dim>::declare_parameters(prm);
+  if (wanted("lem")) LemStage<dim>::declare_parameters(prm);
+  if (wanted("output")) OutputStage<dim>::declare_parameters(prm);
+}
+
+// deal.II's exception text carries its own source location; the user needs only the
+// "additional information" part, which names the file, line, entry and pattern.
+std::string scene_error(const dealii::ExceptionBase& e) {
+  std::ostringstream info;
+  e.print_info(info);
+  std::string text = info.str();
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  const auto start = text.find_first_not_of(" \n");
+  return start == std::string::npos ? e.get_exc_name() : text.substr(start);
+}
+
+void parse_scene(dealii::ParameterHandler& prm, const std::string& path, bool skip_undefined) {
+  require_input(std::filesystem::is_regular_file(path), "scene " + path + ": no such file");
+  try {
+    prm.parse_input(path, "", skip_undefined);
+  } catch (const dealii::ExceptionBase& e) {
+    throw InputError("scene " + path + ": " + scene_error(e));
+  }
+}
+
+template <int dim>
+struct Pipeline {
+  dealii::ParameterHandler prm;
+  std::vector<std::string> stages;
+  std::optional<PackingStage<dim>> packing;
+  std::optional<LatticeStage<dim>> lattice;
+  std::optional<LemStage<dim>> lem;
+  std::optional<OutputStage<dim>> output;
+
+  // Everything is read and checked here, before any stage runs or any file is written.
+  explicit Pipeline(const std::string& scene) {
+    declare_global(prm);
+    declare_stages<dim>(prm, {});
+    parse_scene(prm, scene, false);
+    stages = split_list(prm.get("Stages"));
+    for (std::size_t k = 0; k < stages.size(); ++k) {
+      const auto& s = stages[k];
+      for (std::size_t l = 0; l < k; ++l)
+        require_input(stages[l] != s, "scene " + scene + ": \"Stages\" names " + s + " twice");
+      for (const auto& input : stage_inputs().at(s)) {
+        const bool before =
+            std::find(stages.begin(), stages.begin() + k, input) != stages.begin() + k;
+        require_input(before, "scene " + scene + ": stage " + s + " needs the output of " + input +
+                                  ", which \"Stages\" does not run before it");
+      }
+    }
+    auto runs = [&](const std::string& s) {
+      return std::find(stages.begin(), stages.end(), s) != stages.end();
+    };
+    const std::string dir = std::filesystem::path(scene).parent_path().string();
+    try {
+      if (runs("packing")) packing.emplace(prm, dir);
+      if (runs("lattice")) lattice.emplace(prm, dir);
+      if (runs("lem")) lem.emplace(prm, dir);
+      if (runs("output")) output.emplace(prm, dir);
+    } catch (const InputError& e) {
+      throw InputError("scene " + scene + ": " + e.what());
+    }
+  }
+
+  void run(RunContext<dim>& ctx) {
+    for (const auto& s : stages) {
+      ctx.reporter.message(s, "start");
+      if (s == "packing") packing->run(ctx);
+      if (s == "lattice") lattice->run(ctx);
+      if (s == "lem") lem->run(ctx);
+      if (s == "output") output->run(ctx);
+    }
+  }
+};
+
+std::string scene_name(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
+}
+
+template <int dim>
+void run_dim(const RunOptions& options, MPI_Comm comm) {
+  Pipeline<dim> pipeline(options.scene_path);
+  RunContext<dim> ctx;
+  MPI_Comm_rank(comm, &ctx.rank);
+  ctx.comm = comm;
+  ctx.scene_path = options.scene_path;
+  ctx.output_dir =
+      options.output_dir.empty() ? "out/" + scene_name(options.scene_path) : options.output_dir;
+  ctx.seed = pipeline.prm.get_integer("Seed");
+  ctx.reporter = Reporter(options.quiet, ctx.rank == 0);
+  if (ctx.is_root()) {
+    std::error_code error;
+    std::filesystem::create_directories(ctx.output_dir, error);
+    require_input(!error, "--output " + ctx.output_dir + ": cannot create the directory (" +
+                              error.message() + ")");
+  }
+  MPI_Barrier(comm);
+
+  {
+    ScopedTimer total(ctx.timings, "total");
+    pipeline.run(ctx);
+  }
+
+  if (!ctx.is_root()) return;
+  ctx.summary.set("scene", options.scene_path);
+  ctx.summary.set("dim", dim);
+  ctx.summary.set("version", std::string(FORCECHAIN_VERSION));
+  ctx.summary.set("stages", pipeline.stages);
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  ctx.summary.set("mpi_ranks", ranks);
+  ctx.summary.set("threads", options.threads);
+  for (const auto& [name, seconds] : ctx.timings.seconds())
+    ctx.summary.set_in("timings", name, seconds);
+  std::ostringstream resolved;
+  pipeline.prm.print_parameters(resolved, dealii::ParameterHandler::PRM);
+  write_text_file_atomically(ctx.output_path("scene.resolved.prm"), resolved.str());
+  write_text_file_atomically(ctx.output_path("summary.json"), ctx.summary.to_json());
+  ctx.reporter.message(
+      "run", "wrote " + ctx.output_dir + " in " + std::to_string(ctx.timings.get("total")) + " s");
+}
+
+}  // namespace
+
+void run_scene(const RunOptions& options, MPI_Comm comm) {
+  dealii::ParameterHandler probe;
+  probe.declare_entry("Dimension", "2", dealii::Patterns::Integer(2, 3), "");
+  parse_scene(probe, options.scene_path, true);
+  if (probe.get_integer("Dimension") == 3)
+    run_dim<3>(options, comm);
+  else
+    run_dim<2>(options, comm);
+}
+
+void print_default_scene(std::ostream& out, int dim, const std::vector<std::string>& stages) {
+  for (const auto& s : stages)
+    require_input(stage_inputs().count(s) > 0, "params: unknown stage " + s);
+  dealii::ParameterHandler prm;
+  declare_global(prm);
+  if (dim == 3)
+    declare_stages<3>(prm, stages);
+  else
+    declare_stages<2>(prm, stages);
+  prm.print_parameters(out, dealii::ParameterHandler::PRM);
+}
+
+}  // namespace forcechain::app

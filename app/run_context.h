@@ -1,0 +1,41 @@
+#pragma once
+// What the stages of one run share: the data flowing between them, the figures they record
+// and the reporter they print through (style.md: data flows through the shared types).
+#include <mpi.h>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "core/contact_network.h"
+#include "core/packing.h"
+#include "core/progress.h"
+#include "core/summary.h"
+#include "core/timings.h"
+#include "lattice/lattice_solution.h"
+#include "mesh/lattice_geometry.h"
+
+namespace forcechain::app {
+
+template <int dim>
+struct RunContext {
+  std::string scene_path;
+  std::string output_dir;
+  std::uint64_t seed = 0;
+  MPI_Comm comm = MPI_COMM_WORLD;
+  int rank = 0;
+  Reporter reporter;
+  Timings timings;
+  Summary summary;
+
+  std::optional<Packing<dim>> packing;
+  std::optional<LatticeGeometry<dim>> lattice;
+  std::optional<LatticeSolution<dim>> lem;
+  std::map<std::string, ContactNetwork<dim>> contacts;  // by method: "lem", "md", "cd"
+
+  bool is_root() const { return rank == 0; }
+  std::string output_path(const std::string& name) const { return output_dir + "/" + name; }
+};
+
+}  // namespace forcechain::app

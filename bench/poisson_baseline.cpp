@@ -1,0 +1,71 @@
+// Baseline of the LEM size series (issue: solve time per DOF against a scalar problem):
+// MueLu + CG on the 5-point Laplacian of an n×n grid with Dirichlet sides, through the same
+// solve path as the lattice (lattice::detail::solve_distributed), so that the ratio measures
+// what the lattice's three coupled DOFs per node cost. Prints one JSON line.
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "core/progress.h"
+#include "core/timings.h"
+#include "lattice/lem_solver.h"
+
+using namespace forcechain;
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int code = 0;
+  {
+    lattice::TrilinosScope trilinos(MPI_COMM_WORLD);
+    long long unknowns = argc > 1 ? std::atoll(argv[1]) : 100000;
+    const double tolerance = argc > 2 ? std::atof(argv[2]) : 1e-8;
+    const long long n = std::max<long long>(2, std::llround(std::sqrt(double(unknowns))));
+    int rank = 0, size = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    const long long rows = n * n;
+    const long long first = rows * rank / size, last = rows * (rank + 1) / size;
+
+    lattice::detail::DistributedSystem system;
+    system.global_rows = rows;
+    system.first_row = first;
+    system.dofs_per_node = 1;
+    system.label = "poisson";
+    system.row_start.push_back(0);
+    for (long long r = first; r < last; ++r) {
+      const long long i = r % n, j = r / n;
+      auto add = [&](long long c, double v) {
+        system.column.push_back(c);
+        system.value.push_back(v);
+      };
+      add(r, 4.0);  // missing neighbours are homogeneous Dirichlet values
+      if (i > 0) add(r - 1, -1.0);
+      if (i + 1 < n) add(r + 1, -1.0);
+      if (j > 0) add(r - n, -1.0);
+      if (j + 1 < n) add(r + n, -1.0);
+      system.row_start.push_back(system.column.size());
+      system.rhs.push_back(1.0 / double(rows));
+    }
+    system.near_nullspace.assign(1, std::vector<double>(last - first, 1.0));
+
+    lattice::SolverParameters parameters;
+    parameters.tolerance = tolerance;
+    parameters.max_iterations = 5000;
+    Timings timings;
+    Reporter quiet(true, rank == 0);
+    const auto result =
+        lattice::detail::solve_distributed(system, parameters, MPI_COMM_WORLD, timings, quiet);
+    if (rank == 0)
+      std::printf(
+          "{\"unknowns\": %lld, \"iterations\": %d, \"relative_residual\": %.3e, "
+          "\"setup_seconds\": %.4f, \"solve_seconds\": %.4f}\n",
+          rows, result.iterations, result.relative_residual, timings.get("poisson.setup"),
+          timings.get("poisson.solve"));
+    code = result.relative_residual <= tolerance ? 0 : 3;
+  }
+  MPI_Finalize();
+  return code;
+}

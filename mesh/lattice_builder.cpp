@@ -1,0 +1,559 @@
+#include "mesh/lattice_builder.h"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/hilbert_sort.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/errors.h"
+
+namespace forcechain::mesh {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_2;
+// Vertex info: index of the real point, −1 for a mirror image. Face info: its circumcentre
+// (the Voronoi vertex), computed once and shared by the cells and the facets.
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+using Fb = CGAL::Triangulation_face_base_with_info_2<Point, K>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// ---------------------------------------------------------------------------------------
+// Points.
+
+// Random sequential addition with a rejection distance s (physics.md §2), O(N) with a cell
+// grid. The cells partition the box exactly, with sides ≤ s/√2 and below the edge-point
+// spacing, so each holds at most one point, stored in the cell itself (one cache line per
+// row of the neighbourhood, no indirection). A cell is "dead" once a single placed point
+// covers it entirely (all four corners within s): every candidate there would be rejected.
+// Candidates are drawn from the live cells only, and the number of candidates that plain RSA
+// (uniform in the box) would have drawn in dead cells meanwhile is drawn from its geometric
+// distribution and counted as failures. So the accepted points and the stopping rule
+// ("max_consecutive_failures consecutive rejections") have exactly the distribution of plain
+// RSA, at a fraction of the cost near saturation.
+class RandomSequentialAddition {
+ public:
+  RandomSequentialAddition(const Box<2>& box, double spacing,
+                           const std::array<long, 2>& edge_segments)
+      : box_(box), s2_(spacing * spacing) {
+    const Vec<2> extent = box.extent();
+    const double cell = spacing / std::sqrt(2.0);
+    for (int d = 0; d < 2; ++d) {
+      n_[d] = std::max(static_cast<long>(std::ceil(extent[d] / cell)), edge_segments[d] + 1);
+      h_[d] = extent[d] / double(n_[d]);
+      reach_[d] = static_cast<long>(std::ceil(spacing / h_[d]));
+    }
+    // Storage in 8×8 tiles of cells: a candidate's neighbourhood lies on one to four memory
+    // pages instead of 2·reach + 1 (random access to the grid is what RSA costs).
+    tiles_x_ = (n_[0] + 7) / 8;
+    const long tiles_y = (n_[1] + 7) / 8;
+    occupant_.assign(std::size_t(tiles_x_ * tiles_y * 64),
+                     Vec<2>::Constant(std::numeric_limits<double>::quiet_NaN()));
+    dead_.assign(occupant_.size(), 1);
+    alive_.reserve(std::size_t(n_[0] * n_[1]));
+    for (long iy = 0; iy < n_[1]; ++iy)
+      for (long ix = 0; ix < n_[0]; ++ix) {
+        dead_[tiled(ix, iy)] = 0;
+        alive_.push_back(int(tiled(ix, iy)));
+      }
+    alive_count_ = alive_.size();
+    cells_ = double(alive_.size());
+  }
+
+  const std::vector<Vec<2>>& points() const { return points_; }
+
+  // A point placed without the distance test (the edge points).
+  void force_insert(const Vec<2>& x) { insert(x); }
+
+  // Candidates are drawn in batches against the live set at the batch start (a candidate in
+  // a cell killed meanwhile is a certain rejection, counted as such — still exactly plain
+  // RSA), so that their grid neighbourhoods can be prefetched: RSA over a large box is bound
+  // by memory latency, not arithmetic. They are then tested in the order drawn.
+  void fill(std::size_t max_consecutive_failures, RandomStream& random) {
+    struct Candidate {
+      long long dead_draws;
+      long ix, iy;
+      Vec<2> x;
+    };
+    constexpr int batch_size = 32;
+    std::vector<Candidate> batch;
+    batch.reserve(batch_size);
+    std::size_t failures = 0;
+    auto& engine = random.engine();
+    std::uniform_real_distribution<double> unit(0, 1);
+    while (alive_count_ > 0 && failures < max_consecutive_failures) {
+      const double p_alive = double(alive_count_) / cells_;
+      std::geometric_distribution<long long> dead_draws(std::min(p_alive, 1.0));
+      batch.clear();
+      // Drop the killed cells from the list once they make up half of it (sequential pass),
+      // so that the lazy removal below stays cheap.
+      if (alive_.size() > 2 * alive_count_ + batch_size) {
+        alive_.erase(std::remove_if(alive_.begin(), alive_.end(),
+                                    [&](int c) { return dead_[std::size_t(c)] != 0; }),
+                     alive_.end());
+      }
+      // Two stages, so that the list and grid reads of the whole batch are in flight together.
+      std::array<std::size_t, batch_size> slot;
+      for (int b = 0; b < batch_size; ++b) {
+        slot[std::size_t(b)] =
+            std::uniform_int_distribution<std::size_t>(0, alive_.size() - 1)(engine);
+        __builtin_prefetch(&alive_[slot[std::size_t(b)]]);
+      }
+      for (int b = 0; b < batch_size; ++b)
+        __builtin_prefetch(&dead_[std::size_t(alive_[slot[std::size_t(b)]])]);
+      for (int b = 0; b < batch_size; ++b) {
+        Candidate candidate;
+        candidate.dead_draws = p_alive < 1 ? dead_draws(engine) : 0;
+        // Uniform over the live cells: the list also holds cells killed since they were
+        // listed (dropped lazily here, so that a kill touches only the grid near its point).
+        std::size_t k = slot[std::size_t(b)];
+        long c;
+        for (;;) {
+          if (k >= alive_.size())
+            k = std::uniform_int_distribution<std::size_t>(0, alive_.size() - 1)(engine);
+          c = alive_[k];
+          if (!dead_[std::size_t(c)]) break;
+          alive_[k] = alive_.back();
+          alive_.pop_back();
+          k = std::uniform_int_distribution<std::size_t>(0, alive_.size() - 1)(engine);
+        }
+        const long tile = c >> 6, within = c & 63;
+        candidate.ix = (tile % tiles_x_) * 8 + (within & 7);
+        candidate.iy = (tile / tiles_x_) * 8 + (within >> 3);
+        candidate.x = Vec<2>(box_.min[0] + (double(candidate.ix) + unit(engine)) * h_[0],
+                             box_.min[1] + (double(candidate.iy) + unit(engine)) * h_[1]);
+        candidate.x = candidate.x.cwiseMax(box_.min).cwiseMin(box_.max);
+        prefetch_neighbourhood(candidate.ix, candidate.iy);
+        batch.push_back(candidate);
+      }
+      for (const Candidate& candidate : batch) {
+        failures += std::size_t(candidate.dead_draws);
+        if (failures >= max_consecutive_failures) return;
+        if (is_free(candidate.x, candidate.ix, candidate.iy)) {
+          insert(candidate.x);
+          failures = 0;
+        } else if (++failures >= max_consecutive_failures) {
+          return;
+        }
+      }
+    }
+  }
+
+ private:
+  std::array<long, 2> cell_of(const Vec<2>& x) const {
+    std::array<long, 2> c;
+    for (int d = 0; d < 2; ++d)
+      c[d] = std::clamp<long>(static_cast<long>(std::floor((x[d] - box_.min[d]) / h_[d])), 0,
+                              n_[d] - 1);
+    return c;
+  }
+
+  std::size_t tiled(long ix, long iy) const {
+    return std::size_t((((iy >> 3) * tiles_x_ + (ix >> 3)) << 6) + ((iy & 7) << 3) + (ix & 7));
+  }
+
+  void prefetch_neighbourhood(long ix, long iy) const {
+    const long x0 = std::max(0L, ix - reach_[0]), x1 = std::min(n_[0] - 1, ix + reach_[0]);
+    for (long jy = std::max(0L, iy - reach_[1]); jy <= std::min(n_[1] - 1, iy + reach_[1]); ++jy)
+      for (long jx = x0; jx <= x1; jx += 2) __builtin_prefetch(&occupant_[tiled(jx, jy)]);
+  }
+
+  bool is_free(const Vec<2>& x, long ix, long iy) const {
+    const long x0 = std::max(0L, ix - reach_[0]), x1 = std::min(n_[0] - 1, ix + reach_[0]);
+    const long y0 = std::max(0L, iy - reach_[1]), y1 = std::min(n_[1] - 1, iy + reach_[1]);
+    // Nearest rows first: most candidates are rejected by a close point.
+    for (long offset = 0; offset <= reach_[1]; ++offset)
+      for (long jy : {iy - offset, iy + offset}) {
+        if (jy < y0 || jy > y1 || (offset == 0 && jy != iy)) continue;
+        for (long jx = x0; jx <= x1; ++jx)
+          if ((occupant_[tiled(jx, jy)] - x).squaredNorm() < s2_)
+            return false;  // NaN (empty) compares false
+        if (offset == 0) break;
+      }
+    return true;
+  }
+
+  void insert(const Vec<2>& x) {
+    points_.push_back(x);
+    const auto c = cell_of(x);
+    Vec<2>& slot = occupant_[tiled(c[0], c[1])];
+    if (!std::isnan(slot[0])) throw std::logic_error("lattice: two points in one sampling cell");
+    slot = x;
+    // Kill the cells that this point's disk covers entirely.
+    for (long jy = std::max(0L, c[1] - reach_[1]); jy <= std::min(n_[1] - 1, c[1] + reach_[1]);
+         ++jy)
+      for (long jx = std::max(0L, c[0] - reach_[0]); jx <= std::min(n_[0] - 1, c[0] + reach_[0]);
+           ++jx) {
+        const std::size_t cell = tiled(jx, jy);
+        if (dead_[cell]) continue;
+        const double x0 = box_.min[0] + double(jx) * h_[0] - x[0], x1 = x0 + h_[0];
+        const double y0 = box_.min[1] + double(jy) * h_[1] - x[1], y1 = y0 + h_[1];
+        const double fx = std::max(x0 * x0, x1 * x1), fy = std::max(y0 * y0, y1 * y1);
+        if (fx + fy <= s2_) kill(cell);
+      }
+  }
+
+  void kill(std::size_t cell) {
+    dead_[cell] = 1;
+    --alive_count_;
+  }
+
+  Box<2> box_;
+  double s2_;
+  std::array<long, 2> n_{}, reach_{};
+  std::array<double, 2> h_{};
+  long tiles_x_ = 0;
+  double cells_ = 0;
+  std::vector<Vec<2>> occupant_;  // the point in each cell (tiled order), NaN if none
+  std::vector<char> dead_;        // per cell (tiled order); padding cells are dead
+  std::vector<int> alive_;        // live cells, and some dead ones not yet dropped
+  std::size_t alive_count_ = 0;
+  std::vector<Vec<2>> points_;
+};
+
+std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
+                                  RandomStream& random) {
+  const Vec<2> lo = box.min, hi = box.max;
+  // Edge points, corners included, at L/⌈L/s⌉ ≤ s: the faces are covered by the cells of
+  // these points only (an interior point is ≥ s from them, hence ≥ s·√3/2 from the faces).
+  const long nx =
+      std::max<long>(1, static_cast<long>(std::ceil(box.extent()[0] / p.spacing - 1e-9)));
+  const long ny =
+      std::max<long>(1, static_cast<long>(std::ceil(box.extent()[1] / p.spacing - 1e-9)));
+  RandomSequentialAddition rsa(box, p.spacing, {nx, ny});
+  for (long i = 0; i <= nx; ++i) {
+    const double x = i == nx ? hi[0] : lo[0] + box.extent()[0] * double(i) / double(nx);
+    rsa.force_insert(Vec<2>(x, lo[1]));
+    rsa.force_insert(Vec<2>(x, hi[1]));
+  }
+  for (long j = 1; j < ny; ++j) {
+    const double y = lo[1] + box.extent()[1] * double(j) / double(ny);
+    rsa.force_insert(Vec<2>(lo[0], y));
+    rsa.force_insert(Vec<2>(hi[0], y));
+  }
+  rsa.fill(p.max_consecutive_failures, random);
+  return rsa.points();
+}
+
+std::vector<Vec<2>> triangular_points(const Box<2>& box, double h) {
+  std::vector<Vec<2>> points;
+  const double dy = h * std::sqrt(3.0) / 2;
+  const double snap = 1e-9 * h;  // a row or column that reaches a face within rounding lies on it
+  for (long j = 0;; ++j) {
+    double y = box.min[1] + double(j) * dy;
+    if (y > box.max[1] + snap) break;
+    if (std::abs(y - box.max[1]) <= snap) y = box.max[1];
+    const double x0 = box.min[0] + (j % 2 == 1 ? h / 2 : 0.0);
+    for (long i = 0;; ++i) {
+      double x = x0 + double(i) * h;
+      if (x > box.max[0] + snap) break;
+      if (std::abs(x - box.max[0]) <= snap) x = box.max[0];
+      points.emplace_back(x, y);
+    }
+  }
+  return points;
+}
+
+// ---------------------------------------------------------------------------------------
+// Voronoi measures.
+
+// Sutherland–Hodgman clipping of a convex polygon by the box, one face at a time. Points on
+// a face get that face's coordinate exactly.
+std::vector<Vec<2>> clip_to_box(std::vector<Vec<2>> polygon, const Box<2>& box) {
+  std::vector<Vec<2>> out;
+  for (int d = 0; d < 2; ++d)
+    for (int side = 0; side < 2; ++side) {
+      const double bound = side == 0 ? box.min[d] : box.max[d];
+      auto inside = [&](const Vec<2>& x) { return side == 0 ? x[d] >= bound : x[d] <= bound; };
+      out.clear();
+      const std::size_t n = polygon.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec<2>& a = polygon[k];
+        const Vec<2>& b = polygon[(k + 1) % n];
+        const bool ia = inside(a), ib = inside(b);
+        if (ia) out.push_back(a);
+        if (ia != ib) {
+          const double t = (bound - a[d]) / (b[d] - a[d]);
+          Vec<2> x = a + t * (b - a);
+          x[d] = bound;
+          out.push_back(x);
+        }
+      }
+      polygon.swap(out);
+      if (polygon.empty()) return polygon;
+    }
+  return polygon;
+}
+
+double polygon_area(const std::vector<Vec<2>>& polygon) {
+  double twice = 0;
+  const std::size_t n = polygon.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec<2>& a = polygon[k];
+    const Vec<2>& b = polygon[(k + 1) % n];
+    twice += a[0] * b[1] - a[1] * b[0];
+  }
+  return 0.5 * twice;
+}
+
+// Liang–Barsky: the part of segment ab inside the box; false if none.
+bool clip_segment(Vec<2>& a, Vec<2>& b, const Box<2>& box) {
+  double t0 = 0, t1 = 1;
+  const Vec<2> delta = b - a;
+  for (int d = 0; d < 2; ++d) {
+    const double p[2] = {-delta[d], delta[d]};
+    const double q[2] = {a[d] - box.min[d], box.max[d] - a[d]};
+    for (int k = 0; k < 2; ++k) {
+      if (p[k] == 0) {
+        if (q[k] < 0) return false;
+      } else {
+        const double t = q[k] / p[k];
+        if (p[k] < 0)
+          t0 = std::max(t0, t);
+        else
+          t1 = std::min(t1, t);
+      }
+    }
+  }
+  if (t0 > t1) return false;
+  const Vec<2> a0 = a;
+  if (t0 > 0) a = a0 + t0 * delta;
+  if (t1 < 1) b = a0 + t1 * delta;
+  return true;
+}
+
+bool inside_box(const std::vector<Vec<2>>& polygon, const Box<2>& box) {
+  for (const auto& x : polygon)
+    if (!box.contains(x)) return false;
+  return true;
+}
+
+struct BondRecord {
+  int a, b;
+  double length, facet;
+  Vec<2> facet_center;
+};
+
+// Triangulates the real points and their mirror images within `band` of the faces, and fills
+// the Voronoi measures. Returns false if the band was too narrow (an unbounded real cell, or
+// cells that do not tile the box), so that the caller widens it.
+bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double spacing, double band,
+                 LatticeGeometry<2>& lattice) {
+  std::vector<std::pair<Point, int>> sites;
+  sites.reserve(points.size() + points.size() / 8);
+  const double on_face = 1e-9 * spacing;  // a point on a face is its own mirror image
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const Vec<2>& x = points[n];
+    sites.emplace_back(Point(x[0], x[1]), int(n));
+    // Reflections across no face, the low face or the high face, per axis; both → corner.
+    std::array<std::array<double, 2>, 2> image;  // image[d][side]
+    std::array<std::array<bool, 2>, 2> use{};
+    for (int d = 0; d < 2; ++d) {
+      const double dlo = x[d] - box.min[d], dhi = box.max[d] - x[d];
+      use[d][0] = dlo > on_face && dlo < band;
+      use[d][1] = dhi > on_face && dhi < band;
+      image[d][0] = 2 * box.min[d] - x[d];
+      image[d][1] = 2 * box.max[d] - x[d];
+    }
+    for (int sx = -1; sx < 2; ++sx)
+      for (int sy = -1; sy < 2; ++sy) {
+        if (sx < 0 && sy < 0) continue;
+        if ((sx >= 0 && !use[0][std::size_t(sx)]) || (sy >= 0 && !use[1][std::size_t(sy)]))
+          continue;
+        sites.emplace_back(Point(sx < 0 ? x[0] : image[0][std::size_t(sx)],
+                                 sy < 0 ? x[1] : image[1][std::size_t(sy)]),
+                           -1);
+      }
+  }
+  Delaunay dt;
+  dt.insert(sites.begin(), sites.end());  // spatially sorted insertion
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f)
+    f->info() = dt.circumcenter(f);
+
+  const std::size_t n_nodes = points.size();
+  lattice.node_cell.assign(n_nodes, {});
+  lattice.node_volume.assign(n_nodes, 0.0);
+  std::vector<Delaunay::Vertex_handle> vertex(n_nodes);
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    if (v->info() >= 0) vertex[std::size_t(v->info())] = v;
+
+  // One pass in node (Hilbert) order: the cell of node a from the circumcentres of its faces
+  // (counter-clockwise), and its bonds to higher-numbered real neighbours b, whose facet is
+  // the dual Voronoi edge. Bonds come out sorted by (a, b) without a global sort.
+  std::vector<BondRecord> bonds, around;
+  bonds.reserve(3 * n_nodes);
+  double total = 0;
+  for (std::size_t a = 0; a < n_nodes; ++a) {
+    const auto v = vertex[a];
+    std::vector<Vec<2>> cell;
+    around.clear();
+    auto f = dt.incident_faces(v), done = f;
+    do {
+      if (dt.is_infinite(f)) return false;
+      cell.emplace_back(f->info().x(), f->info().y());
+      const int i = f->index(v);
+      const int b = f->vertex(Delaunay::ccw(i))->info();
+      if (b > int(a)) {
+        const auto g = f->neighbor(Delaunay::cw(i));  // across the edge (a, b)
+        if (dt.is_infinite(g)) return false;
+        Vec<2> p(f->info().x(), f->info().y()), q(g->info().x(), g->info().y());
+        if (clip_segment(p, q, box)) {
+          const double facet = (q - p).norm();
+          // A zero facet is a degenerate Delaunay edge (four cocircular points), not a pair
+          // of Voronoi neighbours: it transmits nothing.
+          if (facet > 1e-12 * spacing)
+            around.push_back(
+                {int(a), b, (points[std::size_t(b)] - points[a]).norm(), facet, 0.5 * (p + q)});
+        }
+      }
+    } while (++f != done);
+    if (!inside_box(cell, box)) cell = clip_to_box(std::move(cell), box);
+    lattice.node_volume[a] = polygon_area(cell);
+    total += lattice.node_volume[a];
+    lattice.node_cell[a] = std::move(cell);
+    std::sort(around.begin(), around.end(),
+              [](const BondRecord& x, const BondRecord& y) { return x.b < y.b; });
+    bonds.insert(bonds.end(), around.begin(), around.end());
+  }
+  if (std::abs(total - box.volume()) > 1e-9 * box.volume()) return false;
+
+  const double t = lattice.thickness;
+  const std::size_t n_bonds = bonds.size();
+  lattice.bond_nodes.resize(n_bonds);
+  lattice.bond_length.resize(n_bonds);
+  lattice.bond_area.resize(n_bonds);
+  lattice.bond_facet_center.resize(n_bonds);
+  lattice.bond_facet_inertia.resize(n_bonds);
+  for (std::size_t k = 0; k < n_bonds; ++k) {
+    const auto& r = bonds[k];
+    lattice.bond_nodes[k] = {r.a, r.b};
+    lattice.bond_length[k] = r.length;
+    lattice.bond_area[k] = r.facet * t;
+    lattice.bond_facet_center[k] = r.facet_center;
+    lattice.bond_facet_inertia[k] = t * r.facet * r.facet * r.facet / 12;
+  }
+  lattice.bond_kind.assign(n_bonds, BondKind::matrix);
+  lattice.bond_is_contact.assign(n_bonds, false);
+  return true;
+}
+
+void fill_boundary_sets(LatticeGeometry<2>& lattice, double spacing) {
+  const Box<2>& box = lattice.box;
+  const double tol = 1e-12 * spacing;
+  auto& sets = lattice.boundary_nodes;
+  sets.clear();
+  for (std::size_t n = 0; n < lattice.nodes(); ++n) {
+    const Vec<2>& x = lattice.node_position[n];
+    if (std::abs(x[1] - box.min[1]) <= tol) sets["bottom"].push_back(int(n));
+    if (std::abs(x[1] - box.max[1]) <= tol) sets["top"].push_back(int(n));
+    if (std::abs(x[0] - box.min[0]) <= tol) sets["left"].push_back(int(n));
+    if (std::abs(x[0] - box.max[0]) <= tol) sets["right"].push_back(int(n));
+  }
+  for (const char* name : {"bottom", "top", "left", "right"}) sets[name];  // present even if empty
+  auto& corner = sets["corner"];
+  const auto& bottom = sets["bottom"];
+  if (!bottom.empty())
+    corner.push_back(*std::min_element(bottom.begin(), bottom.end(), [&](int a, int b) {
+      return lattice.node_position[std::size_t(a)][0] < lattice.node_position[std::size_t(b)][0];
+    }));
+}
+
+}  // namespace
+
+template <>
+LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& p,
+                                    RandomStream& random, const Reporter& reporter) {
+  const auto start = std::chrono::steady_clock::now();
+  const Vec<2> extent = box.extent();
+  {
+    std::ostringstream s;
+    s << "lattice: \"Spacing\" = " << p.spacing << " must be positive and finite";
+    require_input(std::isfinite(p.spacing) && p.spacing > 0, s.str());
+  }
+  require_input(
+      std::isfinite(extent[0]) && std::isfinite(extent[1]) && extent[0] > 0 && extent[1] > 0,
+      "lattice: the box must have a positive extent along every axis");
+  require_input(!box.periodic[0] && !box.periodic[1],
+                "lattice: periodic boxes are not available yet for lattices");
+  require_input(p.thickness > 0, "lattice: \"Thickness\" must be positive");
+  require_input(p.type == LatticeType::triangular || p.max_consecutive_failures > 0,
+                "lattice: \"Max consecutive failures\" must be at least 1");
+
+  std::vector<Vec<2>> points = p.type == LatticeType::random ? random_points(box, p, random)
+                                                             : triangular_points(box, p.spacing);
+  const double t_points = seconds_since(start);
+
+  // Hilbert order: neighbours in space are neighbours in memory (assembly, solver bandwidth).
+  {
+    std::vector<Point> sorted;
+    sorted.reserve(points.size());
+    for (const auto& x : points) sorted.emplace_back(x[0], x[1]);
+    CGAL::hilbert_sort(sorted.begin(), sorted.end());
+    for (std::size_t n = 0; n < points.size(); ++n)
+      points[n] = Vec<2>(sorted[n].x(), sorted[n].y());
+  }
+
+  LatticeGeometry<2> lattice;
+  lattice.box = box;
+  lattice.thickness = p.thickness;
+  // Mirror band: the cells of a saturated lattice reach about one spacing from their node, so
+  // a few spacings are exact; an unsaturated one (few trials) can have larger holes, so widen
+  // until the cells tile the box. A band wider than the box mirrors every point, which is exact.
+  const double band_max = std::max(extent[0], extent[1]) + 2 * p.spacing;
+  double band = std::min(4 * p.spacing, band_max);
+  while (!triangulate(points, box, p.spacing, band, lattice)) {
+    if (band >= band_max)
+      throw NumericalError(
+          "lattice: the Voronoi cells do not tile the box even with every point mirrored");
+    band = std::min(2 * band, band_max);
+  }
+  lattice.node_position = std::move(points);
+  const std::size_t n = lattice.nodes();
+  lattice.node_phase.assign(n, NodePhase::matrix);
+  lattice.node_particle.assign(n, -1);
+  lattice.node_bridge.assign(n, -1);
+  fill_boundary_sets(lattice, p.spacing);
+
+  if (reporter.active()) {
+    std::ostringstream s;
+    s << (p.type == LatticeType::random ? "random" : "triangular") << " lattice: " << n
+      << " nodes, " << lattice.bonds() << " bonds, mean bond length " << mean_bond_length(lattice)
+      << " m (spacing " << p.spacing << " m), points " << t_points << " s, total "
+      << seconds_since(start) << " s";
+    reporter.message("lattice", s.str());
+  }
+  return lattice;
+}
+
+template <>
+LatticeGeometry<3> build_lattice<3>(const Box<3>&, const LatticeParameters&, RandomStream&,
+                                    const Reporter&) {
+  throw InputError("lattice: \"Dimension\" = 3: 3D lattices are not available yet");
+}
+
+template <int dim>
+double mean_bond_length(const LatticeGeometry<dim>& lattice) {
+  if (lattice.bond_length.empty()) return 0;
+  return std::accumulate(lattice.bond_length.begin(), lattice.bond_length.end(), 0.0) /
+         double(lattice.bond_length.size());
+}
+
+template double mean_bond_length<2>(const LatticeGeometry<2>&);
+template double mean_bond_length<3>(const LatticeGeometry<3>&);
+
+}  // namespace forcechain::mesh

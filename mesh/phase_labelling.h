@@ -1,0 +1,82 @@
+#pragma once
+// Phases of a lattice in a packing and cementing bridges (physics.md §2 "Phases and
+// labelling", "Cementing matrix"), and the detection of floating pieces (design.md
+// "Numerical rules"). No CGAL here: the regular triangulation lives in the .cpp.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/packing.h"
+#include "mesh/lattice_compaction.h"
+#include "mesh/lattice_geometry.h"
+
+namespace forcechain::mesh {
+
+struct LabellingParameters {
+  double matrix_volume_fraction = 0;  // target ρ^m (matrix volume / box volume)
+  // Pairs whose gap is below ratio·min(d_i, d_j) are eligible neighbours (overlaps included).
+  double bridge_max_gap_ratio = 0.1;
+  // If true: every non-particle node that a bridge can reach becomes matrix (pore filling);
+  // matrix_volume_fraction is then ignored and ρ^m = pore_fraction_available.
+  bool fill_pores = false;
+  double tolerance = 1e-3;  // relative, on ρ^m
+  // Largest half-width of a bridge relative to min(R_i, R_j). At w = 1 the bridge is as wide
+  // as the smaller particle: wider "bridges" would reach round the particles' sides into the
+  // neighbouring pores. This bounds pore_fraction_available.
+  double max_width_factor = 1;
+};
+
+struct LabellingReport {
+  double target_matrix_volume_fraction = 0;
+  double matrix_volume_fraction = 0;   // Σ V(matrix nodes)/box volume, after the removals
+  double pore_fraction_available = 0;  // the most matrix that bridges can place (w = max)
+  double width_factor = 0;             // w
+  // (Σ V of particle nodes − Σ exact particle∩box area)/exact (overlaps counted twice in
+  // the exact sum).
+  double particle_volume_error = 0;
+  std::size_t bridges = 0;  // pairs whose bridge holds at least one matrix node
+  std::size_t particle_nodes = 0, matrix_nodes = 0;
+  std::size_t removed_nodes = 0, removed_bonds = 0;
+  std::size_t contact_bonds = 0;
+};
+
+/// Labels every node (particle i if |x − c_i| < r_i — the smallest power distance wins where
+/// particles overlap —, else matrix if in a bridge, else void), classifies the bonds (same
+/// particle → particle; matrix–matrix → matrix; particle–matrix → interface; particles i ≠ j
+/// → interface with bond_is_contact), removes the bonds that touch a void node and then the
+/// nodes left with no bond. Bridges join the pairs of the regular (weight r²) triangulation of
+/// the centres whose gap is below bridge_max_gap_ratio·min(d_i, d_j); the bridge of (i, j) is
+/// {0 ≤ s ≤ |c_j − c_i|, distance to the axis ≤ w·min(r_i, r_j)} outside both particles, with
+/// one w for all pairs chosen so that ρ^m reaches its target within `tolerance`.
+/// Fills bridge_pairs (the bridges that hold matrix), node_bridge and bridge_width_factor.
+/// Throws InputError if the target exceeds pore_fraction_available or cannot be resolved on
+/// this lattice. 2D only for now (3D throws InputError).
+template <int dim>
+LabellingReport label_phases(LatticeGeometry<dim>& lattice, const Packing<dim>& packing,
+                             const LabellingParameters& parameters);
+
+/// Exact area (2D, per unit thickness) of a disk ∩ box: the reference of particle_volume_error.
+double disk_box_intersection_area(const Vec<2>& center, double radius, const Box<2>& box);
+
+template <int dim>
+struct ConnectivityReport {
+  std::size_t clusters = 0;  // connected components of the bond graph (isolated nodes count)
+  std::size_t floating_clusters = 0;  // clusters without a node of the anchored sets
+  std::size_t floating_nodes = 0;
+  std::vector<int> node_cluster;  // cluster index per node
+  std::vector<bool> node_is_floating;
+};
+
+/// Connected components of the bond graph; a component is floating if it holds no node of
+/// the named boundary sets (e.g. the Dirichlet sets {"bottom"}). An unknown set name is an
+/// InputError.
+template <int dim>
+ConnectivityReport<dim> find_floating_pieces(const LatticeGeometry<dim>& lattice,
+                                             const std::vector<std::string>& anchored_sets);
+
+/// Removes the floating nodes and their bonds (compact_lattice).
+template <int dim>
+CompactionCounts remove_floating_pieces(LatticeGeometry<dim>& lattice,
+                                        const ConnectivityReport<dim>& report);
+
+}  // namespace forcechain::mesh

@@ -1,0 +1,27 @@
+# End-to-end tests of the forcechain command: exit codes, messages, files written.
+forcechain_test(NAME test_app_command SOURCES test_command.cpp LIBS forcechain_core LABEL verification)
+add_dependencies(test_app_command forcechain)
+target_compile_definitions(test_app_command PRIVATE
+  FORCECHAIN_BIN="$<TARGET_FILE:forcechain>"
+  TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+  SHIPPED_SCENES="${PROJECT_SOURCE_DIR}/scenes"
+  MPIEXEC="${MPIEXEC_EXECUTABLE}")
+
+# This test starts mpirun itself (serial run, then -np 2), so it is registered by hand.
+add_executable(test_app_mpi test_mpi.cpp)
+target_link_libraries(test_app_mpi PRIVATE forcechain_core forcechain_io GTest::gtest GTest::gtest_main)
+set_target_properties(test_app_mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_dependencies(test_app_mpi forcechain)
+target_compile_definitions(test_app_mpi PRIVATE
+  FORCECHAIN_BIN="$<TARGET_FILE:forcechain>"
+  TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+  MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_test(NAME test_app_mpi COMMAND test_app_mpi)
+set_tests_properties(test_app_mpi PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+
+forcechain_test(NAME test_app_two_particles SOURCES test_two_particles.cpp
+  LIBS forcechain_core forcechain_io LABEL verification)
+add_dependencies(test_app_two_particles forcechain)
+target_compile_definitions(test_app_two_particles PRIVATE
+  FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")

@@ -1,0 +1,140 @@
+// The forcechain command as a user runs it: bad input gives exit 2 with one message naming the
+// entry and no results; the quickstart scene runs and its figures obey the identities of
+// physics.md §2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/summary.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string err;
+};
+
+Result run(const std::string& args, const std::string& prefix = "") {
+  const fs::path err =
+      fs::temp_directory_path() / ("forcechain-test-" + std::to_string(::getpid()) + ".err");
+  const std::string command =
+      prefix + std::string(FORCECHAIN_BIN) + " " + args + " 2>" + err.string() + " >/dev/null";
+  const int status = std::system(command.c_str());
+  std::ifstream in(err);
+  std::stringstream text;
+  text << in.rdbuf();
+  fs::remove(err);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("forcechain-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct BadInput {
+  const char* scene;
+  const char* must_mention;  // the entry or file the message names
+};
+
+class BadScene : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadScene, ExitsWithCodeTwoNamingTheEntryAndWritesNoResults) {
+  const auto& c = GetParam();
+  const fs::path out = fresh_dir(c.scene);
+  const auto r = run("run " + std::string(TEST_SCENES) + "/" + c.scene + " --output " +
+                     out.string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(c.must_mention), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "results.h5"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BadScene,
+                         ::testing::Values(BadInput{"unknown-entry.prm", "Particels"},
+                                           BadInput{"bad-value.prm", "Nodes per minimum diameter"},
+                                           BadInput{"missing-file.prm", "does-not-exist.csv"},
+                                           BadInput{"bad-diameters.prm", "Maximum diameter"},
+                                           BadInput{"missing-stage-input.prm", "lattice"},
+                                           BadInput{"matrix-too-large.prm",
+                                                    "Matrix volume fraction"},
+                                           BadInput{"overlapping-packing.prm", "overlapping"},
+                                           BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
+
+TEST(Command, UsageErrorsExitWithCodeTwo) {
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("frobnicate").exit_code, 2);
+  EXPECT_EQ(run("run").exit_code, 2);
+  EXPECT_EQ(run("run x.prm --threads zero").exit_code, 2);
+}
+
+TEST(Command, ParamsPrintsEveryStageWithDocumentation) {
+  const fs::path out = fresh_dir("params");
+  fs::create_directories(out);
+  ASSERT_EQ(
+      std::system((std::string(FORCECHAIN_BIN) + " params > " + (out / "p.prm").string()).c_str()),
+      0);
+  const std::string text = read(out / "p.prm");
+  for (const char* s : {"subsection Packing", "subsection Lattice", "subsection LEM",
+                        "subsection Output", "Matrix volume fraction", "set Stages"})
+    EXPECT_NE(text.find(s), std::string::npos) << s;
+  fs::remove_all(out);
+}
+
+TEST(Quickstart, RunsAndItsStressesBalanceTheBoundaryReactions) {
+  const fs::path out = fresh_dir("quickstart");
+  const auto r = run("run " + std::string(SHIPPED_SCENES) + "/quickstart-lem2d.prm --output " +
+                     out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"summary.json", "scene.resolved.prm", "results.h5", "lattice.vtu",
+                        "cells.vtu", "particles.vtp", "contacts.vtp"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_NE(entry.path().extension(), ".partial");
+  const auto s = forcechain::Summary::from_json(read(out / "summary.json"));
+  EXPECT_EQ(s.number("dim"), 2);
+  EXPECT_LT(s.number("lem.relative_residual"), 1e-8);
+  EXPECT_GT(s.number("lattice.nodes"), 1000);
+  // Σ_a V^a σ^a = Σ_a x_a ⊗ F_a^ext for any equilibrated lattice (physics.md §2 node stress), so
+  // the box average of node stresses equals the top reaction over the top area to solver tolerance.
+  EXPECT_LT(s.number("lem.mean_vs_boundary_stress_error"), 1e-6);
+  // Compression: the top platen pushes down on the sample (Cauchy stress, tension positive).
+  EXPECT_LT(s.number("lem.boundary_stress_yy"), 0);
+  // The bisection reaches the target matrix fraction (physics.md §2) to 1e-3 relative.
+  EXPECT_NEAR(s.number("lattice.matrix_volume_fraction"),
+              s.number("lattice.target_matrix_volume_fraction"),
+              1e-3 * s.number("lattice.target_matrix_volume_fraction"));
+  // The resolved scene runs again to the same figures.
+  const fs::path again = fresh_dir("quickstart-again");
+  ASSERT_EQ(run("run " + (out / "scene.resolved.prm").string() + " --output " + again.string() +
+                " --quiet")
+                .exit_code,
+            0);
+  const auto s2 = forcechain::Summary::from_json(read(again / "summary.json"));
+  EXPECT_EQ(s2.number("lattice.nodes"), s.number("lattice.nodes"));
+  EXPECT_NEAR(s2.number("lem.boundary_stress_yy"), s.number("lem.boundary_stress_yy"),
+              1e-9 * std::abs(s.number("lem.boundary_stress_yy")));
+  fs::remove_all(out);
+  fs::remove_all(again);
+}
+
+}  // namespace

@@ -1,0 +1,65 @@
+// `mpirun -np 2 forcechain run` distributes the LEM assembly and solve and must give the serial
+// answer to solver tolerance (design.md, numerical rules), writing its output once.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/summary.h"
+#include "io/hdf5_file.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& command) {
+  const int status = std::system((command + " 2>/dev/null >/dev/null").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+forcechain::Summary summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  std::stringstream s;
+  s << in.rdbuf();
+  return forcechain::Summary::from_json(s.str());
+}
+
+TEST(Mpi, TwoRanksGiveTheSerialSolution) {
+  const fs::path base =
+      fs::temp_directory_path() / ("forcechain-mpi-" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const std::string scene = std::string(TEST_SCENES) + "/small-lem.prm";
+  const std::string bin = FORCECHAIN_BIN;
+  ASSERT_EQ(run(bin + " run " + scene + " --quiet --output " + (base / "serial").string()), 0);
+  ASSERT_EQ(run(std::string(MPIEXEC) + " -np 2 --oversubscribe " + bin + " run " + scene +
+                " --quiet --output " + (base / "np2").string()),
+            0);
+  const auto serial = summary(base / "serial"), parallel = summary(base / "np2");
+  EXPECT_EQ(parallel.number("mpi_ranks"), 2);
+  EXPECT_EQ(parallel.number("lattice.nodes"), serial.number("lattice.nodes"));
+  // Both solves stop at a relative residual of 1e-10; the figures agree to well within 1e-7.
+  for (const char* key : {"lem.boundary_stress_yy", "lem.elastic_energy", "lem.mean_stress.yy"})
+    EXPECT_NEAR(parallel.number(key), serial.number(key), 1e-7 * std::abs(serial.number(key)))
+        << key;
+
+  const auto a = forcechain::io::H5File::open_read((base / "serial" / "results.h5").string())
+                     .read<double>("/lem/displacement");
+  const auto b = forcechain::io::H5File::open_read((base / "np2" / "results.h5").string())
+                     .read<double>("/lem/displacement");
+  ASSERT_EQ(a.values.size(), b.values.size());
+  double max_u = 0, max_diff = 0;
+  for (std::size_t k = 0; k < a.values.size(); ++k) {
+    max_u = std::max(max_u, std::abs(a.values[k]));
+    max_diff = std::max(max_diff, std::abs(a.values[k] - b.values[k]));
+  }
+  EXPECT_LT(max_diff, 1e-7 * max_u);
+  // Written once: no leftovers of a second writer.
+  for (const auto& entry : fs::directory_iterator(base / "np2"))
+    EXPECT_NE(entry.path().extension(), ".partial");
+  fs::remove_all(base);
+}
+
+}  // namespace
