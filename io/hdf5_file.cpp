@@ -363,43 +363,51 @@ bool H5File::has_attribute(const std::string& object, const std::string& name) c
   return H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
+namespace {
+
+// The attribute `name` of `object`, opened, with `where` naming it for messages. (The object's
+// handle may close: an open attribute keeps what it needs.)
+Handle open_attribute(hid_t file, const std::string& path, const std::string& object,
+                      const std::string& name, std::string& where) {
+  where = path + ": attribute " + name + " of " + object;
+  Handle obj = open_object(file, object, path);
+  require_input(H5Aexists(obj, name.c_str()) > 0, where + " is missing");
+  return Handle(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+}
+
+template <class T>
+std::vector<T> read_numeric_attribute(hid_t file, const std::string& path,
+                                      const std::string& object, const std::string& name,
+                                      const char* what) {
+  std::string where;
+  Handle attr = open_attribute(file, path, object, name, where);
+  Handle space(H5Aget_space(attr), H5Sclose);
+  std::vector<T> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  if (!values.empty())
+    require_input(H5Aread(attr, memory_type<T>(), values.data()) >= 0,
+                  where + " cannot be read as " + what);
+  return values;
+}
+
+}  // namespace
+
 std::vector<double> H5File::read_double_attribute(const std::string& object,
                                                   const std::string& name) const {
   require_input(exists(object), path_ + ": " + object + " is missing");
-  Handle obj = open_object(id_, object, path_);
-  const std::string where = path_ + ": attribute " + name + " of " + object;
-  require_input(H5Aexists(obj, name.c_str()) > 0, where + " is missing");
-  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
-  Handle space(H5Aget_space(attr), H5Sclose);
-  std::vector<double> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
-  if (!values.empty())
-    require_input(H5Aread(attr, H5T_NATIVE_DOUBLE, values.data()) >= 0,
-                  where + " cannot be read as numbers");
-  return values;
+  return read_numeric_attribute<double>(id_, path_, object, name, "numbers");
 }
 
 std::vector<long long> H5File::read_integer_attribute(const std::string& object,
                                                       const std::string& name) const {
   require_input(exists(object), path_ + ": " + object + " is missing");
-  Handle obj = open_object(id_, object, path_);
-  const std::string where = path_ + ": attribute " + name + " of " + object;
-  require_input(H5Aexists(obj, name.c_str()) > 0, where + " is missing");
-  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
-  Handle space(H5Aget_space(attr), H5Sclose);
-  std::vector<long long> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
-  if (!values.empty())
-    require_input(H5Aread(attr, H5T_NATIVE_LLONG, values.data()) >= 0,
-                  where + " cannot be read as integers");
-  return values;
+  return read_numeric_attribute<long long>(id_, path_, object, name, "integers");
 }
 
 std::vector<bool> H5File::read_bool_attribute(const std::string& object,
                                               const std::string& name) const {
   require_input(exists(object), path_ + ": " + object + " is missing");
-  Handle obj = open_object(id_, object, path_);
-  const std::string where = path_ + ": attribute " + name + " of " + object;
-  require_input(H5Aexists(obj, name.c_str()) > 0, where + " is missing");
-  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+  std::string where;
+  Handle attr = open_attribute(id_, path_, object, name, where);
   Handle space(H5Aget_space(attr), H5Sclose);
   Handle type(H5Aget_type(attr), H5Tclose);
   std::vector<signed char> raw(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
@@ -420,10 +428,8 @@ std::vector<bool> H5File::read_bool_attribute(const std::string& object,
 std::string H5File::read_string_attribute(const std::string& object,
                                           const std::string& name) const {
   require_input(exists(object), path_ + ": " + object + " is missing");
-  Handle obj = open_object(id_, object, path_);
-  const std::string where = path_ + ": attribute " + name + " of " + object;
-  require_input(H5Aexists(obj, name.c_str()) > 0, where + " is missing");
-  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+  std::string where;
+  Handle attr = open_attribute(id_, path_, object, name, where);
   Handle type(H5Aget_type(attr), H5Tclose);
   require_input(H5Tget_class(type) == H5T_STRING, where + " is not a string");
   if (H5Tis_variable_str(type) > 0) {
