@@ -1,9 +1,11 @@
 #include "app/lem_stage.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "app/parameters.h"
+#include "io/results_file.h"
 #include "lattice/contact_forces.h"
 #include "lattice/lem_solver.h"
 #include "lattice/postprocess.h"
@@ -19,6 +21,9 @@ using dealii::Patterns::Selection;
 template <int dim>
 void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("LEM");
+  prm.declare_entry("Input", "", Anything(),
+                    "results.h5 of an earlier run: solve its lattice (and use its packing for the "
+                    "contact forces) instead of this run's. Empty: the lattice stage of this run.");
   prm.declare_entry("Element", "euler-bernoulli beam",
                     Selection("euler-bernoulli beam|timoshenko beam|facet spring"),
                     "Bond element (physics.md §2).");
@@ -95,6 +100,8 @@ std::vector<lattice::BoundaryCondition> parse_boundary_conditions(const std::str
 template <int dim>
 LemStage<dim>::LemStage(dealii::ParameterHandler& prm, const std::string& scene_dir) {
   prm.enter_subsection("LEM");
+  input_ = resolve_input_path(prm.get("Input"), scene_dir);
+  prm.set("Input", input_);
   const std::string element = prm.get("Element");
   model_.element = element == "facet spring"      ? lattice::BondElement::facet_spring
                    : element == "timoshenko beam" ? lattice::BondElement::timoshenko_beam
@@ -124,6 +131,9 @@ LemStage<dim>::LemStage(dealii::ParameterHandler& prm, const std::string& scene_
   prm.leave_subsection();
   prm.leave_subsection();
 
+  if (!input_.empty())
+    require_entry(std::filesystem::is_regular_file(input_), entry_name("lem", "Input"), input_,
+                  "an existing results.h5 of an earlier run");
   require_entry(model_.particle.youngs_modulus > 0, entry_name("lem", "Particle Young's modulus"),
                 std::to_string(model_.particle.youngs_modulus), "a positive modulus");
   require_entry(model_.matrix.youngs_modulus > 0, entry_name("lem", "Matrix Young's modulus"),
@@ -189,8 +199,15 @@ void LemStage<dim>::record(RunContext<dim>& ctx) const {
 
 template <int dim>
 void LemStage<dim>::run(RunContext<dim>& ctx) const {
+  if (!input_.empty()) {
+    ScopedTimer timer(ctx.timings, "lem.input");
+    ctx.lattice = io::read_lattice_h5<dim>(input_);
+    if (!ctx.packing && io::H5File::open_read(input_).exists("/packing"))
+      ctx.packing = io::read_packing_h5<dim>(input_);
+    ctx.summary.set("lem.input", input_);
+  }
   require_input(ctx.lattice.has_value(),
-                "stage lem needs a lattice: add lattice before lem in Stages");
+                "stage lem needs a lattice: add lattice before lem in Stages, or set Input");
   auto model = model_;
   model.thickness = ctx.lattice->thickness;
   ctx.lem = lattice::solve_lem(*ctx.lattice, model, boundary_conditions(*ctx.lattice), solver_,

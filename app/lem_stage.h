@@ -18,12 +18,15 @@ class LemStage {
   /// Reads and checks the parameters; relative paths are taken from the scene's folder.
   LemStage(dealii::ParameterHandler& prm, const std::string& scene_dir);
   void run(RunContext<dim>& ctx) const;
+  /// True if the stage reads its lattice from an earlier run (set Input), not from this one.
+  bool reads_input() const { return !input_.empty(); }
 
  private:
   std::vector<lattice::BoundaryCondition> boundary_conditions(
       const LatticeGeometry<dim>& lattice) const;
   void record(RunContext<dim>& ctx) const;
 
+  std::string input_;  // results.h5 of an earlier run whose lattice (and packing) this stage reads
   lattice::LemModel model_;
   lattice::SolverParameters solver_;
   std::string loading_;

@@ -73,6 +73,13 @@ void parse_scene(dealii::ParameterHandler& prm, const std::string& path, bool sk
   }
 }
 
+std::string lem_input(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("LEM");
+  const std::string input = prm.get("Input");
+  prm.leave_subsection();
+  return input;
+}
+
 template <int dim>
 struct Pipeline {
   dealii::ParameterHandler prm;
@@ -92,6 +99,7 @@ struct Pipeline {
       const auto& s = stages[k];
       for (std::size_t l = 0; l < k; ++l)
         require_input(stages[l] != s, "scene " + scene + ": \"Stages\" names " + s + " twice");
+      if (s == "lem" && !lem_input(prm).empty()) continue;  // reads an earlier run's lattice
       for (const auto& input : stage_inputs().at(s)) {
         const bool before =
             std::find(stages.begin(), stages.begin() + k, input) != stages.begin() + k;

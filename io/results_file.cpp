@@ -115,6 +115,116 @@ void write_lattice(H5File& file, const LatticeGeometry<dim>& lattice, const std:
   file.write_attribute(group, "thickness", lattice.thickness);
   file.write_attribute(group, "box_min", to_std<dim>(lattice.box.min));
   file.write_attribute(group, "box_max", to_std<dim>(lattice.box.max));
+  // Beyond the schema: what a later run needs to take this lattice as its Input. A lattice
+  // without them (built by hand) is written without them.
+  if (lattice.bond_is_contact.size() == b && lattice.bond_facet_center.size() == b &&
+      lattice.bond_facet_inertia.size() == b && lattice.node_cell.size() == m) {
+    std::vector<int> contact(lattice.bond_is_contact.begin(), lattice.bond_is_contact.end());
+    file.write(group + "/bond_is_contact", contact, b, 1, one);
+    file.write(group + "/bond_facet_center", flatten(lattice.bond_facet_center), b, dim, metre);
+    file.write(group + "/bond_facet_inertia", lattice.bond_facet_inertia, b, 1, "m^4");
+    file.write(group + "/node_bridge", lattice.node_bridge, lattice.node_bridge.size(), 1, one);
+    file.write(group + "/bridge_pairs", flatten_pairs(lattice.bridge_pairs),
+               lattice.bridge_pairs.size(), 2, one);
+    file.write_attribute(group, "bridge_width_factor", lattice.bridge_width_factor);
+    std::vector<long long> offsets{0};
+    std::vector<Vec<dim>> vertices;
+    for (const auto& cell : lattice.node_cell) {
+      vertices.insert(vertices.end(), cell.begin(), cell.end());
+      offsets.push_back(static_cast<long long>(vertices.size()));
+    }
+    file.write(group + "/node_cell_offsets", offsets, offsets.size(), 1, one);
+    file.write(group + "/node_cell_vertices", flatten(vertices), vertices.size(), dim, metre);
+  }
+  for (const auto& [name, nodes] : lattice.boundary_nodes)
+    file.write(group + "/boundary/" + name, nodes, nodes.size(), 1, one);
+}
+
+template <int dim>
+LatticeGeometry<dim> read_lattice(const H5File& file, const std::string& group) {
+  const std::string source = file.path();
+  require_input(file.exists(group + "/node_cell_offsets"),
+                source + ": " + group +
+                    " is missing or lacks node_cell_offsets (expected a lattice "
+                    "written by this version of forcechain's lattice stage)");
+  LatticeGeometry<dim> g;
+  const auto position = file.read<double>(group + "/node_position");
+  const std::size_t m = position.rows();
+  require_shape(file, group + "/node_position", position, m, dim);
+  g.node_position = unflatten<dim>(position);
+  auto read_int = [&](const std::string& name, std::size_t rows, std::size_t cols) {
+    const auto a = file.read<int>(group + "/" + name);
+    require_shape(file, group + "/" + name, a, rows, cols);
+    return a.values;
+  };
+  auto read_double = [&](const std::string& name, std::size_t rows, std::size_t cols) {
+    const auto a = file.read<double>(group + "/" + name);
+    require_shape(file, group + "/" + name, a, rows, cols);
+    return a;
+  };
+  for (int phase : read_int("node_phase", m, 1)) {
+    require_input(phase >= 0 && phase <= 2, source + ": node_phase holds " + std::to_string(phase));
+    g.node_phase.push_back(static_cast<NodePhase>(phase));
+  }
+  g.node_particle = read_int("node_particle", m, 1);
+  g.node_volume = read_double("node_volume", m, 1).values;
+  const auto bond_nodes = file.read<int>(group + "/bond_nodes");
+  const std::size_t b = bond_nodes.rows();
+  require_shape(file, group + "/bond_nodes", bond_nodes, b, 2);
+  for (std::size_t k = 0; k < b; ++k) {
+    const int i = bond_nodes.values[2 * k], j = bond_nodes.values[2 * k + 1];
+    require_input(i >= 0 && j >= 0 && std::size_t(i) < m && std::size_t(j) < m,
+                  source + ": bond " + std::to_string(k) + " joins nodes outside 0.." +
+                      std::to_string(m - 1));
+    g.bond_nodes.push_back({i, j});
+  }
+  for (int kind : read_int("bond_kind", b, 1)) {
+    require_input(kind >= 1 && kind <= 3, source + ": bond_kind holds " + std::to_string(kind));
+    g.bond_kind.push_back(static_cast<BondKind>(kind));
+  }
+  for (int c : read_int("bond_is_contact", b, 1)) g.bond_is_contact.push_back(c != 0);
+  g.bond_length = read_double("bond_length", b, 1).values;
+  g.bond_area = read_double("bond_area", b, 1).values;
+  g.bond_facet_center = unflatten<dim>(read_double("bond_facet_center", b, dim));
+  g.bond_facet_inertia = read_double("bond_facet_inertia", b, 1).values;
+  const auto node_bridge = file.read<int>(group + "/node_bridge");
+  g.node_bridge = node_bridge.values;
+  const auto bridges = file.read<int>(group + "/bridge_pairs");
+  for (std::size_t k = 0; k + 1 < bridges.values.size(); k += 2)
+    g.bridge_pairs.push_back({bridges.values[k], bridges.values[k + 1]});
+  g.bridge_width_factor = file.read_double_attribute(group, "bridge_width_factor").at(0);
+  g.thickness = file.read_double_attribute(group, "thickness").at(0);
+  const auto box_min = file.read_double_attribute(group, "box_min");
+  const auto box_max = file.read_double_attribute(group, "box_max");
+  require_input(box_min.size() == dim && box_max.size() == dim,
+                source + ": " + group + " box has the wrong dimension");
+  for (int k = 0; k < dim; ++k) {
+    g.box.min[k] = box_min[k];
+    g.box.max[k] = box_max[k];
+  }
+  const auto offsets = file.read<long long>(group + "/node_cell_offsets");
+  require_shape(file, group + "/node_cell_offsets", offsets, m + 1, 1);
+  const auto vertices = unflatten<dim>(file.read<double>(group + "/node_cell_vertices"));
+  require_input(offsets.values.back() == static_cast<long long>(vertices.size()),
+                source + ": node_cell_offsets and node_cell_vertices disagree");
+  g.node_cell.resize(m);
+  for (std::size_t a = 0; a < m; ++a)
+    g.node_cell[a].assign(vertices.begin() + offsets.values[a],
+                          vertices.begin() + offsets.values[a + 1]);
+  if (file.exists(group + "/boundary"))
+    for (const auto& name : file.members(group + "/boundary")) {
+      const auto set = file.read<int>(group + "/boundary/" + name);
+      for (int node : set.values)
+        require_input(node >= 0 && std::size_t(node) < m,
+                      source + ": boundary set " + name + " holds node " + std::to_string(node));
+      g.boundary_nodes[name] = set.values;
+    }
+  return g;
+}
+
+template <int dim>
+LatticeGeometry<dim> read_lattice_h5(const std::string& path) {
+  return read_lattice<dim>(H5File::open_read(path), "/lattice");
 }
 
 template <int dim>
@@ -280,6 +390,8 @@ ContactNetwork<dim> read_contacts_h5(const std::string& path, const std::string&
   template void write_lem<D>(H5File&, const LatticeSolution<D>&, const std::string&);     \
   template void write_contacts<D>(H5File&, const ContactNetwork<D>&, const std::string&); \
   template Packing<D> read_packing_h5<D>(const std::string&);                             \
+  template LatticeGeometry<D> read_lattice_h5<D>(const std::string&);                     \
+  template LatticeGeometry<D> read_lattice<D>(const H5File&, const std::string&);         \
   template Packing<D> read_packing<D>(const H5File&, const std::string&);                 \
   template ContactNetwork<D> read_contacts_h5<D>(const std::string&, const std::string&);
 FORCECHAIN_IO_INSTANTIATE(2)

@@ -63,6 +63,14 @@ template <int dim>
 Packing<dim> read_packing(const H5File& file, const std::string& group = "/packing");
 
 /// Reads /contacts/<method> back (e.g. for an analysis stage resumed from an earlier run).
+/// The lattice of an earlier run (its /lattice group, with the datasets beyond the schema that
+/// write_lattice adds: facets, contact flags, bridges, Voronoi cells, boundary sets), so that
+/// a later run can take it as its Input. InputError if the file or a dataset is missing.
+template <int dim>
+LatticeGeometry<dim> read_lattice_h5(const std::string& path);
+template <int dim>
+LatticeGeometry<dim> read_lattice(const H5File& file, const std::string& group = "/lattice");
+
 template <int dim>
 ContactNetwork<dim> read_contacts_h5(const std::string& path, const std::string& method);
 

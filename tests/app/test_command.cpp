@@ -137,4 +137,36 @@ TEST(Quickstart, RunsAndItsStressesBalanceTheBoundaryReactions) {
   fs::remove_all(again);
 }
 
+TEST(Pipeline, ALatticeFromAnEarlierRunSolvesToTheSameStresses) {
+  // design.md: a stage can take its input from an earlier run (set Input = DIR/results.h5).
+  const fs::path base = fresh_dir("split");
+  fs::create_directories(base);
+  std::string scene = read(fs::path(TEST_SCENES) / "small-lem.prm");
+  ASSERT_EQ(run("run " + std::string(TEST_SCENES) + "/small-lem.prm --quiet --output " +
+                (base / "whole").string())
+                .exit_code,
+            0);
+  const auto stages = scene.find("set Stages");
+  scene.replace(stages, scene.find('\n', stages) - stages, "set Stages = packing, lattice, output");
+  std::ofstream(base / "mesh.prm") << scene;
+  std::ofstream(base / "solve.prm")
+      << "set Stages = lem, output\nsubsection LEM\n  set Input = "
+      << (base / "mesh" / "results.h5").string()
+      << "\n  subsection Solver\n    set Tolerance = 1e-10\n  end\nend\n";
+  ASSERT_EQ(
+      run("run " + (base / "mesh.prm").string() + " --quiet --output " + (base / "mesh").string())
+          .exit_code,
+      0);
+  const auto r = run("run " + (base / "solve.prm").string() + " --quiet --output " +
+                     (base / "solve").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto whole = forcechain::Summary::from_json(read(base / "whole" / "summary.json"));
+  const auto split = forcechain::Summary::from_json(read(base / "solve" / "summary.json"));
+  EXPECT_EQ(split.number("lem.iterations"), whole.number("lem.iterations"));
+  EXPECT_EQ(split.number("lem.contacts"), whole.number("lem.contacts"));
+  EXPECT_NEAR(split.number("lem.elastic_energy"), whole.number("lem.elastic_energy"),
+              1e-12 * whole.number("lem.elastic_energy"));
+  fs::remove_all(base);
+}
+
 }  // namespace
