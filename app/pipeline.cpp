@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "app/analysis_stage.h"
 #include "app/lattice_stage.h"
 #include "app/lem_stage.h"
 #include "app/output_stage.h"
@@ -17,7 +18,7 @@
 namespace forcechain::app {
 
 const std::vector<std::string>& known_stages() {
-  static const std::vector<std::string> stages{"packing", "lattice", "lem", "output"};
+  static const std::vector<std::string> stages{"packing", "lattice", "lem", "analysis", "output"};
   return stages;
 }
 
@@ -25,8 +26,11 @@ namespace {
 
 // Stage → the stages whose output it reads (one of them must run before it).
 const std::map<std::string, std::vector<std::string>>& stage_inputs() {
-  static const std::map<std::string, std::vector<std::string>> inputs{
-      {"packing", {}}, {"lattice", {"packing"}}, {"lem", {"lattice"}}, {"output", {}}};
+  static const std::map<std::string, std::vector<std::string>> inputs{{"packing", {}},
+                                                                      {"lattice", {"packing"}},
+                                                                      {"lem", {"lattice"}},
+                                                                      {"analysis", {}},
+                                                                      {"output", {}}};
   return inputs;
 }
 
@@ -36,7 +40,7 @@ void declare_global(dealii::ParameterHandler& prm) {
                     "Seed of every random stream of the run.");
   std::string names;
   for (const auto& s : known_stages()) names += (names.empty() ? "" : "|") + s;
-  prm.declare_entry("Stages", "packing, lattice, lem, output",
+  prm.declare_entry("Stages", "packing, lattice, lem, analysis, output",
                     dealii::Patterns::List(dealii::Patterns::Selection(names), 1),
                     "The stages to run, in order; a stage not named is not built, not run and "
                     "writes nothing.");
@@ -50,6 +54,7 @@ void declare_stages(dealii::ParameterHandler& prm, const std::vector<std::string
   if (wanted("packing")) PackingStage<dim>::declare_parameters(prm);
   if (wanted("lattice")) LatticeStage<dim>::declare_parameters(prm);
   if (wanted("lem")) LemStage<dim>::declare_parameters(prm);
+  if (wanted("analysis")) AnalysisStage<dim>::declare_parameters(prm);
   if (wanted("output")) OutputStage<dim>::declare_parameters(prm);
 }
 
@@ -87,6 +92,7 @@ struct Pipeline {
   std::optional<PackingStage<dim>> packing;
   std::optional<LatticeStage<dim>> lattice;
   std::optional<LemStage<dim>> lem;
+  std::optional<AnalysisStage<dim>> analysis;
   std::optional<OutputStage<dim>> output;
 
   // Everything is read and checked here, before any stage runs or any file is written.
@@ -115,6 +121,7 @@ struct Pipeline {
       if (runs("packing")) packing.emplace(prm, dir);
       if (runs("lattice")) lattice.emplace(prm, dir);
       if (runs("lem")) lem.emplace(prm, dir);
+      if (runs("analysis")) analysis.emplace(prm, dir);
       if (runs("output")) output.emplace(prm, dir);
     } catch (const InputError& e) {
       throw InputError("scene " + scene + ": " + e.what());
@@ -127,6 +134,7 @@ struct Pipeline {
       if (s == "packing") packing->run(ctx);
       if (s == "lattice") lattice->run(ctx);
       if (s == "lem") lem->run(ctx);
+      if (s == "analysis") analysis->run(ctx);
       if (s == "output") output->run(ctx);
     }
   }

@@ -4,15 +4,18 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/contact_network.h"
 #include "core/packing.h"
 #include "core/progress.h"
 #include "core/summary.h"
 #include "core/timings.h"
+#include "io/hdf5_file.h"
 #include "lattice/lattice_solution.h"
 #include "mesh/lattice_geometry.h"
 
@@ -33,6 +36,9 @@ struct RunContext {
   std::optional<LatticeGeometry<dim>> lattice;
   std::optional<LatticeSolution<dim>> lem;
   std::map<std::string, ContactNetwork<dim>> contacts;  // by method: "lem", "md", "cd"
+  // Groups that stages add to results.h5 beyond the shared types (e.g. /analysis), written by
+  // the output stage into the same file.
+  std::vector<std::function<void(io::H5File&)>> results_writers;
 
   bool is_root() const { return rank == 0; }
   std::string output_path(const std::string& name) const { return output_dir + "/" + name; }

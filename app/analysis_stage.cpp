@@ -1,0 +1,361 @@
+#include "app/analysis_stage.h"
+
+#include <algorithm>
+
+#include "analysis/coordination.h"
+#include "analysis/distributions.h"
+#include "analysis/fits.h"
+#include "analysis/force_figures.h"
+#include "analysis/network_comparison.h"
+#include "analysis/particle_stress.h"
+#include "analysis/pressure_phases.h"
+#include "app/parameters.h"
+
+namespace forcechain::app {
+
+namespace an = forcechain::analysis;
+using dealii::Patterns::Anything;
+using dealii::Patterns::Double;
+using dealii::Patterns::Integer;
+
+template <int dim>
+void AnalysisStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Analysis");
+  prm.declare_entry("Networks", "", Anything(),
+                    "Contact networks to analyse (lem, md, cd); empty: every network of the run.");
+  prm.declare_entry("Bins", "40", Integer(4, 10000), "Bins of each PDF (linear and logarithmic).");
+  prm.declare_entry("Tail threshold", "1", Double(0),
+                    "f/⟨f⟩ above which the exponential tail is fitted (physics.md §7); the power "
+                    "law is fitted below 1.");
+  prm.declare_entry("Active threshold", "1e-9", Double(0),
+                    "Contacts with |f_n| below this fraction of ⟨|f_n|⟩ are inactive (rattlers, "
+                    "coordination, pressure phases).");
+  prm.declare_entry("Stress component", "yy",
+                    dealii::Patterns::Selection(dim == 2 ? "xx|xy|yy" : "xx|xy|xz|yy|yz|zz"),
+                    "Node-stress component whose PDF is computed per phase.");
+  prm.declare_entry("Particle network", "", Anything(),
+                    "Network whose forces give the particle stresses and pressure phases; empty: "
+                    "lem, else md, else cd.");
+  prm.declare_entry(
+      "Compare", "", Anything(),
+      "Pairs of networks to compare, 'a:b, c:d' (contacts matched by particle pair).");
+  prm.leave_subsection();
+}
+
+template <int dim>
+AnalysisStage<dim>::AnalysisStage(dealii::ParameterHandler& prm, const std::string&) {
+  prm.enter_subsection("Analysis");
+  networks_ = split_list(prm.get("Networks"));
+  bins_ = prm.get_integer("Bins");
+  tail_threshold_ = prm.get_double("Tail threshold");
+  active_threshold_ = prm.get_double("Active threshold");
+  stress_component_ = prm.get("Stress component");
+  particle_network_ = prm.get("Particle network");
+  const std::string compare = prm.get("Compare");
+  prm.leave_subsection();
+  stress_i_ = stress_component_[0] - 'x';
+  stress_j_ = stress_component_[1] - 'x';
+  for (const auto& item : split_list(compare)) {
+    const auto pair = split_list(item, ':');
+    require_entry(pair.size() == 2 && pair[0] != pair[1], entry_name("analysis", "Compare"), item,
+                  "two different network names as a:b");
+    comparisons_.emplace_back(pair[0], pair[1]);
+  }
+}
+
+namespace {
+
+// A PDF (linear and logarithmic bins) and the CDF of one sample, for results.h5 and the
+// report; the sample is normalised by `reference` (its mean unless given).
+struct Distribution {
+  std::string name;
+  double reference = 0;
+  an::Histogram linear, logarithmic;
+  an::Cdf cumulative;
+  std::vector<std::pair<std::string, double>> figures;  // summary + HDF5 attributes
+};
+
+Distribution describe(const std::string& name, const std::vector<double>& values, std::size_t bins,
+                      std::optional<double> reference = std::nullopt) {
+  Distribution d;
+  d.name = name;
+  const auto normalised =
+      reference ? an::normalise_by(values, *reference) : an::normalise_by_mean(values);
+  d.reference = normalised.reference;
+  d.linear = an::pdf(normalised.values, {bins, false, std::nullopt, std::nullopt});
+  d.cumulative = an::cdf(normalised.values);
+  const double smallest = *std::min_element(normalised.values.begin(), normalised.values.end());
+  if (smallest > 0)
+    d.logarithmic = an::pdf(normalised.values, {bins, true, std::nullopt, std::nullopt});
+  d.figures = {{"reference", d.reference},
+               {"samples", double(values.size())},
+               {"pdf_integral", d.linear.integral},
+               {"peak", an::pdf_peak_position(d.linear)},
+               {"fraction_below_mean", an::fraction_below_mean(normalised.values)}};
+  return d;
+}
+
+// Fits of physics.md §7 on a compressive sample normalised by its mean. A fit that cannot be
+// made (too few values in its range) is reported by name with the reason, not silently dropped.
+void fit_forces(Distribution& d, const std::vector<double>& f, double threshold, Summary& summary,
+                const std::string& key) {
+  auto attempt = [&](const std::string& name, auto&& fit) {
+    try {
+      fit();
+    } catch (const std::exception& e) {
+      summary.set(key + ".fit_errors." + name, std::string(e.what()));
+    }
+  };
+  auto add = [&](const std::string& name, double value) { d.figures.emplace_back(name, value); };
+  attempt("exponential_tail", [&] {
+    const auto mle = an::fit_exponential_tail_mle(f, threshold);
+    add("beta", mle.value("beta"));
+    add("beta_uncertainty", mle.error("beta"));
+    add("beta_range_min", mle.range_min);
+    add("beta_range_max", mle.range_max);
+    const auto lsq = an::fit_exponential_tail_lsq(f, threshold);
+    add("beta_lsq", lsq.value("beta"));
+    add("beta_lsq_uncertainty", lsq.error("beta"));
+  });
+  attempt("power_law", [&] {
+    const auto mle = an::fit_power_law_mle(f);
+    add("alpha", mle.value("alpha"));
+    add("alpha_uncertainty", mle.error("alpha"));
+    add("alpha_range_min", mle.range_min);
+    add("alpha_range_max", mle.range_max);
+    const auto lsq = an::fit_power_law_lsq(f);
+    add("alpha_lsq", lsq.value("alpha"));
+    add("alpha_lsq_uncertainty", lsq.error("alpha"));
+  });
+  attempt("two_part", [&] {
+    const auto two = an::fit_two_part_mle(f);
+    add("two_part_alpha", two.fit.value("alpha"));
+    add("two_part_beta", two.fit.value("beta"));
+    add("two_part_A", two.fit.value("A"));
+    add("two_part_relation_mismatch", two.relation_mismatch);
+    add("two_part_relation_holds", two.relation_holds ? 1.0 : 0.0);
+  });
+  attempt("alternative", [&] {
+    const auto alt = an::fit_alternative_form(f);
+    add("alternative_a", alt.value("a"));
+    add("alternative_b", alt.value("b"));
+    add("alternative_beta", alt.value("beta"));
+    add("alternative_beta_uncertainty", alt.error("beta"));
+  });
+}
+
+void record(const Distribution& d, const std::string& key, Summary& summary) {
+  for (const auto& [name, value] : d.figures) summary.set(key + "." + name, value);
+}
+
+void write(io::H5File& file, const Distribution& d, const std::string& group) {
+  auto histogram = [&](const an::Histogram& h, const std::string& sub) {
+    if (h.edges.empty()) return;
+    file.write(group + "/" + sub + "/edges", h.edges, h.edges.size(), 1, "1");
+    file.write(group + "/" + sub + "/density", h.density, h.density.size(), 1, "1");
+  };
+  histogram(d.linear, "pdf_linear");
+  histogram(d.logarithmic, "pdf_log");
+  file.write(group + "/cdf/value", d.cumulative.values, d.cumulative.values.size(), 1, "1");
+  file.write(group + "/cdf/probability", d.cumulative.probability, d.cumulative.probability.size(),
+             1, "1");
+  for (const auto& [name, value] : d.figures) file.write_attribute(group, name, value);
+}
+
+}  // namespace
+
+template <int dim>
+void AnalysisStage<dim>::analyse_network(RunContext<dim>& ctx,
+                                         const ContactNetwork<dim>& network) const {
+  const std::string key = "analysis." + network.method;
+  auto& s = ctx.summary;
+  s.set(key + ".contacts", network.size());
+  if (network.size() < 2) {
+    s.set(key + ".note", std::string("fewer than two contacts: no distributions"));
+    return;
+  }
+  std::vector<Distribution> out;
+  const auto split = an::split_by_sign(network.normal_force);
+  s.set(key + ".normal_force.fraction_tensile", an::fraction_tensile(network.normal_force));
+  if (split.compressive.size() >= 2) {
+    Distribution d = describe("normal_force", split.compressive, bins_);
+    const auto f = an::normalise_by_mean(split.compressive).values;
+    fit_forces(d, f, tail_threshold_, s, key + ".normal_force");
+    record(d, key + ".normal_force", s);
+    out.push_back(std::move(d));
+  }
+  if (split.tensile.size() >= 2) {
+    Distribution d = describe("tensile_force", split.tensile, bins_);
+    record(d, key + ".tensile_force", s);
+    out.push_back(std::move(d));
+  }
+  const auto ft = an::tangential_force_magnitudes(network);
+  if (std::count_if(ft.begin(), ft.end(), [](double v) { return v > 0; }) >= 2) {
+    Distribution d = describe("tangential_force", ft, bins_);
+    record(d, key + ".tangential_force", s);
+    out.push_back(std::move(d));
+  }
+  if (ctx.packing) {
+    const auto z = an::coordination(*ctx.packing, network, {active_threshold_});
+    s.set(key + ".coordination.z_all", z.z_all);
+    s.set(key + ".coordination.z_backbone", z.z_backbone);
+    s.set(key + ".coordination.rattler_fraction", z.rattler_fraction);
+    s.set(key + ".coordination.rattlers", z.rattlers);
+    s.set(key + ".coordination.z_compressive", z.z_compressive);
+    s.set(key + ".coordination.z_tensile", z.z_tensile);
+    s.set(key + ".coordination.z_backbone_compressive", z.z_backbone_compressive);
+    s.set(key + ".coordination.z_backbone_tensile", z.z_backbone_tensile);
+  }
+  const std::string group = "/analysis/" + network.method;
+  ctx.results_writers.push_back([out, group](io::H5File& file) {
+    for (const auto& d : out) write(file, d, group + "/" + d.name);
+  });
+}
+
+template <int dim>
+void AnalysisStage<dim>::analyse_particles(RunContext<dim>& ctx, const std::string& method) const {
+  const auto& packing = *ctx.packing;
+  const auto& network = ctx.contacts.at(method);
+  an::ParticleStressOptions options;
+  if (dim == 2 && ctx.lattice) options.thickness = ctx.lattice->thickness;
+  const auto stresses = an::particle_stresses(packing, network, options);
+  auto& s = ctx.summary;
+  s.set("analysis.particles.network", method);
+  s.set("analysis.particles.solid_fraction", stresses.solid_fraction);
+  // Σ (V_i/V) σ_i against the macroscopic stress of the run (physics.md §6). For the LEM the
+  // domain is the lattice box, and particles cut by it count whole: the difference says how much.
+  if (method == "lem" && ctx.lem && ctx.lattice) {
+    const double volume = ctx.lattice->box.volume() * (dim == 2 ? ctx.lattice->thickness : 1.0);
+    const auto c =
+        an::compare_with_macroscopic_stress(packing, stresses, ctx.lem->mean_stress, {}, volume);
+    s.set("analysis.particles.stress_relative_difference", c.relative_difference);
+    s.set("analysis.particles.volume_weighted_stress_yy", c.volume_weighted(dim - 1, dim - 1));
+    s.set("analysis.particles.macroscopic_stress_yy", c.macroscopic(dim - 1, dim - 1));
+  }
+  std::vector<double> loaded;
+  for (std::size_t i = 0; i < packing.size(); ++i)
+    if (stresses.contacts[i] > 0) loaded.push_back(stresses.pressure[i]);
+  std::vector<Distribution> out;
+  if (loaded.size() >= 2) {
+    Distribution d = describe("pressure_distribution", loaded, bins_);
+    d.figures.emplace_back("fraction_negative", an::fraction_tensile(loaded));
+    record(d, "analysis.particles.pressure", s);
+    out.push_back(std::move(d));
+  }
+  const auto phases = an::pressure_phases(packing, network, stresses.pressure,
+                                          {active_threshold_, 1e-9, std::nullopt});
+  const char* axes = "xyz";
+  auto phase = [&](const an::PhaseClusters<dim>& p, const std::string& name) {
+    const std::string key = "analysis.particles.pressure_phases." + name;
+    bool any = false;
+    std::vector<std::string> along;
+    for (int a = 0; a < dim; ++a)
+      if (p.largest_percolates[a]) {
+        any = true;
+        along.push_back(std::string(1, axes[a]));
+      }
+    s.set(key + ".particles", p.particles);
+    s.set(key + ".clusters", p.sizes.size());
+    s.set(key + ".largest_fraction", p.largest_fraction);
+    s.set(key + ".percolates", any);
+    s.set(key + ".percolates_along", along);
+  };
+  phase(phases.positive, "positive");
+  phase(phases.negative, "negative");
+  s.set("analysis.particles.pressure_phases.interface_fraction", phases.interface_fraction);
+
+  std::vector<double> pressure = stresses.pressure;
+  std::vector<int> positive = phases.positive.cluster, negative = phases.negative.cluster;
+  ctx.results_writers.push_back([out, pressure, positive, negative](io::H5File& file) {
+    file.write("/analysis/particles/pressure", pressure, pressure.size(), 1, "Pa");
+    file.write("/analysis/particles/positive_cluster", positive, positive.size(), 1, "1");
+    file.write("/analysis/particles/negative_cluster", negative, negative.size(), 1, "1");
+    for (const auto& d : out) write(file, d, "/analysis/particles/" + d.name);
+  });
+}
+
+template <int dim>
+void AnalysisStage<dim>::analyse_node_stress(RunContext<dim>& ctx) const {
+  const auto& lattice = *ctx.lattice;
+  const auto component = an::tensor_component<dim>(ctx.lem->node_stress, stress_i_, stress_j_);
+  std::vector<Distribution> out;
+  const std::vector<std::pair<std::string, int>> phases{
+      {"all", -1}, {"particle", 1}, {"matrix", 2}};
+  for (const auto& [name, code] : phases) {
+    std::vector<double> values;
+    for (std::size_t a = 0; a < lattice.nodes(); ++a)
+      if (code < 0 || int(lattice.node_phase[a]) == code) values.push_back(component[a]);
+    const std::string key = "analysis.node_stress." + name + "." + stress_component_;
+    if (values.size() < 2) continue;
+    try {
+      Distribution d = describe(name, values, bins_);
+      d.figures.emplace_back("fraction_tensile",
+                             an::fraction_tensile(values, an::SignConvention::tension_positive));
+      record(d, key, ctx.summary);
+      out.push_back(std::move(d));
+    } catch (const InputError&
+                 e) {  // a phase whose stresses cancel on average has no mean to normalise by
+      ctx.summary.set(key + ".note", std::string(e.what()));
+    }
+  }
+  const std::string group = "/analysis/node_stress_" + stress_component_;
+  ctx.results_writers.push_back([out, group](io::H5File& file) {
+    for (const auto& d : out) write(file, d, group + "/" + d.name);
+  });
+}
+
+template <int dim>
+void AnalysisStage<dim>::compare(RunContext<dim>& ctx, const std::string& first,
+                                 const std::string& second) const {
+  const std::string key = "analysis.compare." + first + "_" + second;
+  const auto a = ctx.contacts.find(first), b = ctx.contacts.find(second);
+  require_input(a != ctx.contacts.end() && b != ctx.contacts.end(),
+                entry_name("analysis", "Compare") + " = " + first + ":" + second +
+                    ": this run has no network " + (a == ctx.contacts.end() ? first : second));
+  const auto c = an::compare_networks(a->second, b->second);
+  auto& s = ctx.summary;
+  s.set(key + ".matched", c.matched);
+  s.set(key + ".unmatched_" + first, c.unmatched_first);
+  s.set(key + ".unmatched_" + second, c.unmatched_second);
+  s.set(key + ".normal_force_correlation", c.normal_force_correlation);
+  s.set(key + ".tangential_force_correlation", c.tangential_force_correlation);
+  std::vector<double> fa, fb;
+  for (const auto& m : c.matches) {
+    fa.push_back(a->second.normal_force[m.first]);
+    fb.push_back(b->second.normal_force[m.second]);
+  }
+  const std::string group = "/analysis/compare/" + first + "_" + second;
+  ctx.results_writers.push_back([fa, fb, group, first, second](io::H5File& file) {
+    file.write(group + "/" + first + "_normal_force", fa, fa.size(), 1, "N");
+    file.write(group + "/" + second + "_normal_force", fb, fb.size(), 1, "N");
+  });
+}
+
+template <int dim>
+void AnalysisStage<dim>::run(RunContext<dim>& ctx) const {
+  ScopedTimer timer(ctx.timings, "analysis");
+  for (const auto& name : networks_)
+    require_input(ctx.contacts.count(name) > 0, entry_name("analysis", "Networks") + " names " +
+                                                    name +
+                                                    ", which no earlier stage of this run made");
+  for (const auto& [method, network] : ctx.contacts)
+    if (networks_.empty() ||
+        std::find(networks_.begin(), networks_.end(), method) != networks_.end())
+      analyse_network(ctx, network);
+
+  std::string method = particle_network_;
+  if (method.empty())
+    for (const char* m : {"lem", "md", "cd"})
+      if (method.empty() && ctx.contacts.count(m)) method = m;
+  if (!method.empty() && ctx.packing && ctx.contacts.count(method) &&
+      ctx.contacts.at(method).size() > 0)
+    analyse_particles(ctx, method);
+  if (ctx.lem && ctx.lattice) analyse_node_stress(ctx);
+  for (const auto& [first, second] : comparisons_) compare(ctx, first, second);
+  ctx.reporter.message("analysis", "analysed " + std::to_string(ctx.contacts.size()) + " networks");
+}
+
+template class AnalysisStage<2>;
+template class AnalysisStage<3>;
+
+}  // namespace forcechain::app
