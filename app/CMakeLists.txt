@@ -12,3 +12,5 @@ target_compile_definitions(forcechain_app_stages PRIVATE FORCECHAIN_VERSION="${P
 add_executable(forcechain main.cpp)
 target_link_libraries(forcechain PRIVATE forcechain_app_stages OpenMP::OpenMP_CXX)
 target_include_directories(forcechain SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
+target_compile_definitions(forcechain PRIVATE
+  FORCECHAIN_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report/forcechain_report.py")

@@ -2,7 +2,11 @@
 #include <mpi.h>
 #include <omp.h>
 
+#include <sys/wait.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -17,6 +21,7 @@ const char* usage =
     "usage:\n"
     "  forcechain run SCENE.prm [--output DIR] [--threads N] [--quiet]\n"
     "  forcechain params [--dim 2|3] [STAGE ...]   documented default scene\n"
+    "  forcechain report RUN_DIR                   plots and report.md from a finished run\n"
     "  mpirun -np P forcechain run SCENE.prm       LEM assembly and solve distributed\n"
     "exit codes: 0 success, 2 bad input, 3 numerical failure, 1 internal error\n";
 
@@ -24,6 +29,21 @@ int rank_of(MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   return rank;
+}
+
+// `forcechain report RUN_DIR`: the plots and report.md are made by the project's Python script
+// (matplotlib + h5py from Debian's python3, which is why /usr/bin/python3 is called by path).
+int run_report(const std::string& run_dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_regular_file(fs::path(run_dir) / "summary.json"))
+    throw forcechain::InputError("report: " + run_dir +
+                                 " has no summary.json (expected the folder of a finished run)");
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command =
+      python + " '" + std::string(FORCECHAIN_REPORT_SCRIPT) + "' '" + run_dir + "'";
+  const int status = std::system(command.c_str());
+  if (status == -1 || !WIFEXITED(status)) return 1;
+  return WEXITSTATUS(status);
 }
 
 int run_command(const std::vector<std::string>& args) {
@@ -80,8 +100,14 @@ int run_command(const std::vector<std::string>& args) {
     if (rank_of(MPI_COMM_WORLD) == 0) forcechain::app::print_default_scene(std::cout, dim, stages);
     return 0;
   }
-  if (command == "verify" || command == "report")
-    throw InputError("forcechain " + command + " is not available in this version yet");
+  if (command == "report") {
+    if (args.size() != 2)
+      throw InputError(std::string("report: expected one run folder\n") + usage);
+    if (rank_of(MPI_COMM_WORLD) != 0) return 0;
+    return run_report(args[1]);
+  }
+  if (command == "verify")
+    throw InputError("forcechain verify is not available in this version yet");
   throw InputError("unknown command " + command + "\n" + usage);
 }
 
