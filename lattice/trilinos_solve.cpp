@@ -96,7 +96,22 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
   p.set("number of equations", dofs_per_node);
   p.set("multigrid algorithm", "sa");
   p.set("aggregation: type", "uncoupled");
-  p.set("aggregation: drop tol", 0.0);
+  // Aggregation that follows the stiff phase (design.md pitfalls; measured on the cemented
+  // packings of scenes/quickstart-lem2d.prm and scenes/paper/). On the Jacobi-scaled matrix a
+  // particle-particle entry is O(0.1-1), a particle-matrix one ~sqrt(k^m/k^p) and a contact
+  // bond ~k^m/k^p, so a drop tolerance keeps aggregates inside particles (or bridges) from
+  // contrast ~100 up. Measured (quickstart, contrast 10^2/10^4/10^6, CG to 1e-8): drop tol 0
+  // 89/225/277 iterations; 0.02 55/115/718 and 0.05 60/289/1670 when the two settings below
+  // were left at MueLu's defaults.
+  p.set("aggregation: drop tol", 0.05);
+  // A node (or, on coarse levels, a whole particle) left without strong neighbours is flagged
+  // "Dirichlet" by MueLu and dropped from the coarse space; keep it as a singleton aggregate.
+  p.set("aggregation: preserve Dirichlet points", true);
+  // Smooth the prolongator with the full matrix: the filtered (lumped) matrix breaks the
+  // rigid-body modes of each particle at the relative size of the dropped intra-particle
+  // entries (~1e-3), which at contrast 10^6 left the lowest modes (energy ~1e-11 on the scaled
+  // matrix) out of the coarse space: 711 iterations with filtering, 18 without.
+  p.set("sa: use filtered matrix", false);
   p.set("transpose: use implicit", true);
   // Chebyshev: symmetric and the same on any number of ranks (unlike Gauss–Seidel, which is
   // processor-local in parallel). Its λ_max comes from power iterations on D⁻¹A: with Ifpack2's
@@ -104,7 +119,9 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
   // negative on the top of the spectrum and CG broke down (p·Ap ≤ 0); 30 iterations and a 1.2
   // boost keep it positive definite, at a few matrix-vector products of setup.
   p.set("smoother: type", "CHEBYSHEV");
-  p.sublist("smoother: params").set("chebyshev: degree", 2);
+  // Degree 3 against 2 (with the aggregation above): 36/43/42 against 42/56 iterations on
+  // 500/1000/2000-particle reference samples at contrast 100, for about the same time.
+  p.sublist("smoother: params").set("chebyshev: degree", 3);
   p.sublist("smoother: params").set("chebyshev: eigenvalue max iterations", 30);
   p.sublist("smoother: params").set("chebyshev: boost factor", 1.2);
   p.set("repartition: enable", false);

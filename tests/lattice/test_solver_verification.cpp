@@ -1,7 +1,9 @@
 // The LEM solver against an independent direct solve (Eigen LDLᵀ of the same bonds) and
-// against Amesos2; the true residual; stiffness contrast between two halves.
+// against Amesos2; the true residual; stiffness contrast between two halves and between
+// stiff disks and a soft matrix (bounded iterations up to contrast 10^6).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "test_solver_lattice.h"
@@ -106,6 +108,55 @@ TEST(LemSolverVerification, StiffnessContrastBetweenHalvesConverges) {
                 contrast, s.iterations, s.relative_residual, error);
     ::testing::Test::RecordProperty(
         "iterations_contrast_" + std::to_string(static_cast<long>(contrast)), s.iterations);
+  }
+}
+
+
+// A cemented-like lattice: stiff disks (particles) on a square pattern in a soft matrix, bonds
+// labelled by phase (particle bonds only inside one disk). This is the structure on which plain
+// smoothed aggregation degraded with contrast (design.md pitfalls).
+LatticeGeometry<2> disks_in_matrix(int n, double h, double pitch, double radius) {
+  auto g = triangular_lattice(n, n, h);
+  for (std::size_t a = 0; a < g.nodes(); ++a) {
+    const Vec<2>& x = g.node_position[a];
+    const long i = std::lround(x[0] / pitch - 0.5), j = std::lround(x[1] / pitch - 0.5);
+    const Vec<2> c((i + 0.5) * pitch, (j + 0.5) * pitch);
+    const bool inside = (x - c).norm() < radius;
+    g.node_phase[a] = inside ? NodePhase::particle : NodePhase::matrix;
+    g.node_particle[a] = inside ? static_cast<int>(i * 1000 + j) : -1;
+  }
+  for (std::size_t b = 0; b < g.bonds(); ++b) {
+    const int pa = g.node_particle[g.bond_nodes[b][0]], pb = g.node_particle[g.bond_nodes[b][1]];
+    g.bond_kind[b] = pa >= 0 && pa == pb
+                         ? BondKind::particle
+                         : (pa < 0 && pb < 0 ? BondKind::matrix : BondKind::interface);
+  }
+  return g;
+}
+
+TEST(LemSolverVerification, CementedDisksConvergeInBoundedIterationsUpToContrast1e6) {
+  // 70 × 70 nodes (14 700 DOF), 49 disks of radius 4.4 h with a pitch of 10 h: matrix bridges
+  // about one bond wide. Iterations with the solver defaults (measured, CG to 1e-8):
+  // 9 at every contrast from 1 to 10^6; with the former defaults (no drop tolerance, filtered
+  // prolongator smoothing, Chebyshev degree 2) 12, 26, 150 and 455 at 1, 10^2, 10^4, 10^6.
+  // The bound leaves room for platform differences, not for a return of the contrast
+  // dependence.
+  const double h = 1.0;
+  const auto g = disks_in_matrix(70, h, 10 * h, 4.4 * h);
+  for (double contrast : {1.0, 1e2, 1e4, 1e6}) {
+    const auto model = beam_model(contrast);
+    const auto bcs = compression(-1e-3);
+    SolverParameters p;
+    p.tolerance = 1e-8;
+    const auto s = solve(g, model, bcs, p);
+    EXPECT_TRUE(s.converged) << contrast;
+    EXPECT_LE(s.relative_residual, p.tolerance) << contrast;
+    EXPECT_LE(s.iterations, 25) << contrast;
+    std::printf("[ cemented disks, contrast %g ] CG+MueLu: %d iterations, true residual %.2e\n",
+                contrast, s.iterations, s.relative_residual);
+    ::testing::Test::RecordProperty(
+        "cemented_iterations_contrast_" + std::to_string(static_cast<long>(contrast)),
+        s.iterations);
   }
 }
 
