@@ -25,3 +25,9 @@ forcechain_test(NAME test_app_two_particles SOURCES test_two_particles.cpp
 add_dependencies(test_app_two_particles forcechain)
 target_compile_definitions(test_app_two_particles PRIVATE
   FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+
+forcechain_test(NAME test_app_report SOURCES test_report.cpp LIBS forcechain_core LABEL verification)
+add_dependencies(test_app_report forcechain)
+target_compile_definitions(test_app_report PRIVATE
+  FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+  REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/app/report/forcechain_report.py")
