@@ -175,8 +175,16 @@ void AnalysisStage<dim>::analyse_network(RunContext<dim>& ctx,
     return;
   }
   std::vector<Distribution> out;
-  const auto split = an::split_by_sign(network.normal_force);
-  s.set(key + ".normal_force.fraction_tensile", an::fraction_tensile(network.normal_force));
+  // Inactive contacts (|f_n| below the threshold, physics.md §1) carry no force: left out of the
+  // distributions, whose low end they would otherwise stretch over many decades.
+  const auto active = an::active_contacts(network, {active_threshold_});
+  std::vector<double> normal;
+  for (std::size_t c = 0; c < network.size(); ++c)
+    if (active[c]) normal.push_back(network.normal_force[c]);
+  s.set(key + ".active_contacts", normal.size());
+  if (normal.size() < 2) return;
+  const auto split = an::split_by_sign(normal);
+  s.set(key + ".normal_force.fraction_tensile", an::fraction_tensile(normal));
   if (split.compressive.size() >= 2) {
     Distribution d = describe("normal_force", split.compressive, bins_);
     const auto f = an::normalise_by_mean(split.compressive).values;
@@ -189,7 +197,10 @@ void AnalysisStage<dim>::analyse_network(RunContext<dim>& ctx,
     record(d, key + ".tensile_force", s);
     out.push_back(std::move(d));
   }
-  const auto ft = an::tangential_force_magnitudes(network);
+  std::vector<double> ft;
+  const auto all_ft = an::tangential_force_magnitudes(network);
+  for (std::size_t c = 0; c < network.size(); ++c)
+    if (active[c]) ft.push_back(all_ft[c]);
   if (std::count_if(ft.begin(), ft.end(), [](double v) { return v > 0; }) >= 2) {
     Distribution d = describe("tangential_force", ft, bins_);
     record(d, key + ".tangential_force", s);
