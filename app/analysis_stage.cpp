@@ -27,6 +27,9 @@ void AnalysisStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Tail threshold", "1", Double(0),
                     "f/⟨f⟩ above which the exponential tail is fitted (physics.md §7); the power "
                     "law is fitted below 1.");
+  prm.declare_entry("Force reference", "0", Double(0),
+                    "Normal forces are normalised by this force [N] (e.g. the largest capillary "
+                    "force f_0 of a wet packing); 0: by the mean of each sample ⟨f⟩.");
   prm.declare_entry("Active threshold", "1e-9", Double(0),
                     "Contacts with |f_n| below this fraction of ⟨|f_n|⟩ are inactive (rattlers, "
                     "coordination, pressure phases).");
@@ -48,6 +51,7 @@ AnalysisStage<dim>::AnalysisStage(dealii::ParameterHandler& prm, const std::stri
   networks_ = split_list(prm.get("Networks"));
   bins_ = prm.get_integer("Bins");
   tail_threshold_ = prm.get_double("Tail threshold");
+  force_reference_ = prm.get_double("Force reference");
   active_threshold_ = prm.get_double("Active threshold");
   stress_component_ = prm.get("Stress component");
   particle_network_ = prm.get("Particle network");
@@ -185,15 +189,18 @@ void AnalysisStage<dim>::analyse_network(RunContext<dim>& ctx,
   if (normal.size() < 2) return;
   const auto split = an::split_by_sign(normal);
   s.set(key + ".normal_force.fraction_tensile", an::fraction_tensile(normal));
+  const auto reference =
+      force_reference_ > 0 ? std::optional<double>(force_reference_) : std::nullopt;
   if (split.compressive.size() >= 2) {
-    Distribution d = describe("normal_force", split.compressive, bins_);
+    Distribution d = describe("normal_force", split.compressive, bins_, reference);
+    // The fits of physics.md §7 are in units of the mean force whatever the plotted reference.
     const auto f = an::normalise_by_mean(split.compressive).values;
     fit_forces(d, f, tail_threshold_, s, key + ".normal_force");
     record(d, key + ".normal_force", s);
     out.push_back(std::move(d));
   }
   if (split.tensile.size() >= 2) {
-    Distribution d = describe("tensile_force", split.tensile, bins_);
+    Distribution d = describe("tensile_force", split.tensile, bins_, reference);
     record(d, key + ".tensile_force", s);
     out.push_back(std::move(d));
   }
@@ -277,10 +284,17 @@ void AnalysisStage<dim>::analyse_particles(RunContext<dim>& ctx, const std::stri
 
   std::vector<double> pressure = stresses.pressure;
   std::vector<int> positive = phases.positive.cluster, negative = phases.negative.cluster;
-  ctx.results_writers.push_back([out, pressure, positive, negative](io::H5File& file) {
+  auto sizes = [](const an::PhaseClusters<dim>& p) {
+    return std::vector<long long>(p.sizes.begin(), p.sizes.end());
+  };
+  ctx.results_writers.push_back([out, pressure, positive, negative, pos = sizes(phases.positive),
+                                 neg = sizes(phases.negative)](io::H5File& file) {
     file.write("/analysis/particles/pressure", pressure, pressure.size(), 1, "Pa");
     file.write("/analysis/particles/positive_cluster", positive, positive.size(), 1, "1");
     file.write("/analysis/particles/negative_cluster", negative, negative.size(), 1, "1");
+    // Cluster size distributions (particles per cluster, largest first).
+    file.write("/analysis/particles/positive_cluster_sizes", pos, pos.size(), 1, "1");
+    file.write("/analysis/particles/negative_cluster_sizes", neg, neg.size(), 1, "1");
     for (const auto& d : out) write(file, d, "/analysis/particles/" + d.name);
   });
 }

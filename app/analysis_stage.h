@@ -27,6 +27,7 @@ class AnalysisStage {
   std::vector<std::string> networks_;  // empty: all
   std::size_t bins_ = 40;
   double tail_threshold_ = 1;
+  double force_reference_ = 0;  // [N]; 0: the mean of each sample
   double active_threshold_ = 1e-9;
   int stress_i_ = dim - 1, stress_j_ = dim - 1;
   std::string stress_component_;

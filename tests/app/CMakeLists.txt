@@ -30,4 +30,5 @@ forcechain_test(NAME test_app_report SOURCES test_report.cpp LIBS forcechain_cor
 add_dependencies(test_app_report forcechain)
 target_compile_definitions(test_app_report PRIVATE
   FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+  SHIPPED_SCENES="${PROJECT_SOURCE_DIR}/scenes"
   REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/app/report/forcechain_report.py")

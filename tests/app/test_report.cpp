@@ -71,7 +71,8 @@ TEST(Report, WritesPlotsAndEveryFigureOfTheRun) {
       fs::temp_directory_path() / ("forcechain-report-" + std::to_string(::getpid()));
   fs::remove_all(out);
   const std::string bin = FORCECHAIN_BIN;
-  ASSERT_EQ(exit_code(bin + " run " + TEST_SCENES + "/small-report.prm --quiet --output " +
+  // The issue asks for the report of the quickstart run itself.
+  ASSERT_EQ(exit_code(bin + " run " + SHIPPED_SCENES + "/quickstart-lem2d.prm --quiet --output " +
                       out.string()),
             0);
   ASSERT_EQ(exit_code(bin + " report " + out.string()), 0);
