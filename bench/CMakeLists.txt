@@ -1,3 +1,8 @@
 # Benchmarks (not tests: they measure, and report ratios against a baseline of the same run).
 add_executable(bench_poisson_baseline poisson_baseline.cpp)
 target_link_libraries(bench_poisson_baseline PRIVATE forcechain_lattice)
+
+# Neighbour-list build time per particle (dem/neighbour_search), Google Benchmark.
+find_package(benchmark REQUIRED)
+add_executable(bench_dem_neighbour dem_neighbour_bench.cpp)
+target_link_libraries(bench_dem_neighbour PRIVATE forcechain_dem benchmark::benchmark)

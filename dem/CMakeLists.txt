@@ -1,2 +1,12 @@
-add_library(forcechain_dem INTERFACE)
-target_link_libraries(forcechain_dem INTERFACE forcechain_core)
+# Particles, contact laws, neighbour search, integrators (design.md: core only).
+# Sources appear here as they land; a listed file that does not exist yet is skipped.
+set(dem_sources)
+foreach(source contact_geometry.cpp normal_laws.cpp tangential_spring.cpp
+               rolling_resistance.cpp cohesive_bond.cpp capillary.cpp materials.cpp
+               neighbour_search.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+    list(APPEND dem_sources ${source})
+  endif()
+endforeach()
+add_library(forcechain_dem ${dem_sources})
+target_link_libraries(forcechain_dem PUBLIC forcechain_core)

@@ -1,0 +1,15 @@
+# Tests of the DEM contact laws (physics.md §3, §5): closed forms, 2D and 3D.
+forcechain_test(NAME test_dem_normal_laws SOURCES test_normal_laws.cpp
+                LIBS forcechain_dem LABEL verification)
+forcechain_test(NAME test_dem_tangential_spring SOURCES test_tangential_spring.cpp
+                LIBS forcechain_dem LABEL unit)
+forcechain_test(NAME test_dem_capillary SOURCES test_capillary.cpp
+                LIBS forcechain_dem LABEL unit)
+forcechain_test(NAME test_dem_cohesive_bond SOURCES test_cohesive_bond.cpp
+                LIBS forcechain_dem LABEL unit)
+forcechain_test(NAME test_dem_law_parameters SOURCES test_law_parameters.cpp
+                LIBS forcechain_dem LABEL unit)
+
+# Neighbour search (dem/neighbour_search): against brute force, rebuild criterion, cost.
+forcechain_test(NAME test_dem_neighbour_search SOURCES test_neighbour_search.cpp
+                LIBS forcechain_dem LABEL unit)
