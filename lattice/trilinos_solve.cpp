@@ -125,6 +125,7 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
   p.sublist("smoother: params").set("chebyshev: eigenvalue max iterations", 30);
   p.sublist("smoother: params").set("chebyshev: boost factor", 1.2);
   p.set("repartition: enable", false);
+  p.set("cycle type", "V");
   if (ranks > 1) {
     // design.md pitfalls: Amesos2 (hence MueLu's default direct coarse solve) is wrong with
     // several ranks on this platform; an iterative coarse level on a small coarse problem is
@@ -133,9 +134,38 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
     p.sublist("coarse: params").set("relaxation: type", "Symmetric Gauss-Seidel");
     p.sublist("coarse: params").set("relaxation: sweeps", 4);
     p.set("coarse: max size", 200);
+    // Smoothed prolongators on every level here (the serial branch below has unsmoothed
+    // coarse levels): with them and this inexact coarse solve, np = 2 took 83 iterations on
+    // the 2000-particle sample at contrast 100 (46 with smoothing everywhere; 20 or 100
+    // coarse sweeps did not help) and 219 against 20 on the quickstart at contrast 10^6. A
+    // W-cycle on levels 0-3 ("cycle type" W, "W cycle start level" 3: MueLu 13.2 visits the
+    // next level twice from every level <= it) gave 42 iterations, 3.0 s setup against 18.8 s
+    // on the sample, but 219 on the quickstart at 10^6 (unsmoothed from level 4 or 5: 147 and
+    // 52-153), so the parallel coarse levels stay dense for now.
   } else {
     p.set("coarse: type", "KLU2");
     p.set("coarse: max size", 2000);
+    // Unsmoothed (tentative) prolongators from level 3 down: the coarse levels stay sparse.
+    // With the drop tolerance, the soft matrix nodes have no strong neighbour and stay singleton
+    // aggregates (about 1000 of them on every level of the 2000-particle reference sample) until
+    // the particles are one aggregate each; smoothing their prolongator columns widens the
+    // stencil by a ring of aggregates per level, and the coarse operators filled up. Measured on
+    // the reference sample (scenes/paper/lem2d-cemented.prm, contrast 100, serial), smoothing on
+    // every level: rows/nnz 946k/18.8M, 139k/5.1M, 24.5k/1.66M, 8673/1.80M (208 nnz/row),
+    // 3120/2.08M (667), KLU2 on 1416 rows (1365); 36/43/42/62 iterations, setup 1.0/2.5/8.5/154 s
+    // at 500/1000/2000/5000 particles. Unsmoothed from level 3: 2000 particles 946k/18.8M,
+    // 139k/5.1M, 24.5k/1.66M, 8673/298k (34), 2130/51k (24), KLU2 on 384 rows; 48/45/52
+    // iterations, setup 2.3/5.1/19 s (MueLu's part 4.1 s -> 11.5 s from 2000 to 5000, ~N^1.09),
+    // solve 3.1/7.4/21 s at 1000/2000/5000 particles, (setup + solve) per DOF 3.7/3.1/3.9 times
+    // the scalar Poisson MueLu+CG baseline's (18.7 before at 5000); quickstart contrast
+    // 10^2/10^4/10^6: 29/15/15 iterations, as before. Serial W-cycle: 42 iterations at 5000
+    // particles but a slower solve (32 s). Unsmoothed from level 2:
+    // 59 iterations at 2000 particles. Level 3 is where the particles become single aggregates:
+    // dropping the tolerance there instead (plain aggregation across particles) gave 557
+    // iterations at contrast 10^6, and filtered prolongator smoothing from level 3 on 120.
+    // ("level N" configures the aggregation of level N-1 into level N; "max levels" is 10.)
+    for (int level = 3; level < 10; ++level)
+      p.sublist("level " + std::to_string(level)).set("sa: damping factor", 0.0);
   }
   if (xml) {
     // A smoother or coarse solver chosen in the XML file comes with its own parameters (or
@@ -166,7 +196,12 @@ std::string describe_muelu(const Teuchos::ParameterList& p) {
                 p.sublist("smoother: params").isParameter("chebyshev: degree")
             ? std::to_string(p.sublist("smoother: params").get<int>("chebyshev: degree"))
             : std::string("-"))
-    << ", drop tol " << get("aggregation: drop tol") << ", coarse " << get("coarse: type")
+    << ", drop tol " << get("aggregation: drop tol")
+    << (p.isSublist("level 3") && p.sublist("level 3").isType<double>("sa: damping factor") &&
+                p.sublist("level 3").get<double>("sa: damping factor") == 0
+            ? ", unsmoothed from level 3"
+            : "")
+    << ", " << get("cycle type") << "-cycle, coarse " << get("coarse: type")
     << " <= " << get("coarse: max size") << " rows)";
   return s.str();
 }
