@@ -2,6 +2,8 @@
 // MueLu + CG on the 5-point Laplacian of an n×n grid with Dirichlet sides, through the same
 // solve path as the lattice (lattice::detail::solve_distributed), so that the ratio measures
 // what the lattice's three coupled DOFs per node cost. Prints one JSON line.
+// Usage: bench_poisson_baseline UNKNOWNS [TOLERANCE] [XML] (bench/poisson-baseline.xml gives
+// MueLu's own defaults, as lem-size-series uses).
 #include <mpi.h>
 
 #include <cmath>
@@ -22,6 +24,7 @@ int main(int argc, char** argv) {
     lattice::TrilinosScope trilinos(MPI_COMM_WORLD);
     long long unknowns = argc > 1 ? std::atoll(argv[1]) : 100000;
     const double tolerance = argc > 2 ? std::atof(argv[2]) : 1e-8;
+    const std::string xml_file = argc > 3 ? argv[3] : "";  // MueLu/Belos overrides
     const long long n = std::max<long long>(2, std::llround(std::sqrt(double(unknowns))));
     int rank = 0, size = 1;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -54,6 +57,7 @@ int main(int argc, char** argv) {
     lattice::SolverParameters parameters;
     parameters.tolerance = tolerance;
     parameters.max_iterations = 5000;
+    parameters.xml_file = xml_file;
     Timings timings;
     Reporter quiet(true, rank == 0);
     const auto result =

@@ -13,3 +13,11 @@ forcechain_test(NAME test_dem_law_parameters SOURCES test_law_parameters.cpp
 # Neighbour search (dem/neighbour_search): against brute force, rebuild criterion, cost.
 forcechain_test(NAME test_dem_neighbour_search SOURCES test_neighbour_search.cpp
                 LIBS forcechain_dem LABEL unit)
+
+# MD integrator (dem/md_integrator, particle_state, walls): collisions, energy, walls, periodic.
+forcechain_test(NAME test_dem_md_collision SOURCES test_md_collision.cpp
+                LIBS forcechain_dem LABEL verification)
+forcechain_test(NAME test_dem_md_energy SOURCES test_md_energy.cpp
+                LIBS forcechain_dem LABEL verification)
+forcechain_test(NAME test_dem_md_boundaries SOURCES test_md_boundaries.cpp
+                LIBS forcechain_dem LABEL unit)

@@ -1,0 +1,456 @@
+#include "dem/md_integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "core/errors.h"
+
+namespace forcechain::dem {
+
+namespace {
+
+HertzMindlin make_hertz(NormalLawKind kind, const PairParameters& p) {
+  if (kind == NormalLawKind::hertz_mindlin)
+    return HertzMindlin(p.effective_youngs_modulus, p.restitution);
+  return HertzMindlin(1, 1);  // unused placeholder: the linear law is built per contact
+}
+
+TangentialSpring make_tangential(NormalLawKind kind, const PairParameters& p) {
+  if (kind == NormalLawKind::hertz_mindlin)
+    return TangentialSpring::mindlin(p.effective_shear_modulus, p.friction);
+  return TangentialSpring::linear(p.tangential_stiffness, p.friction);
+}
+
+std::string figure(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+template <int dim>
+std::string vector_text(const Eigen::Matrix<double, dim, 1>& v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "(";
+  for (int d = 0; d < dim; ++d) out << (d ? ", " : "") << v[d];
+  out << ")";
+  return out.str();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// ContactModel
+
+ContactModel::ContactModel(NormalLawKind normal_law, const PairParameters& parameters)
+    : normal_law_(normal_law),
+      parameters_(parameters),
+      damping_ratio_(linear_damping_ratio(parameters.restitution)),
+      hertz_(make_hertz(normal_law, parameters)),
+      tangential_(make_tangential(normal_law, parameters)) {
+  if (normal_law == NormalLawKind::linear)
+    LinearNormal(parameters.normal_stiffness, 0);  // validates k_n
+}
+
+double ContactModel::normal_stiffness(double overlap, double effective_radius) const {
+  if (normal_law_ == NormalLawKind::linear) return parameters_.normal_stiffness;
+  return hertz_.stiffness(overlap, effective_radius);
+}
+
+template <int dim>
+ContactForce<dim> ContactModel::evaluate(const ContactGeometry<dim>& g,
+                                         ContactHistory<dim>& history) const {
+  ContactForce<dim> out;
+  if (g.overlap <= 0) {
+    history = ContactHistory<dim>();
+    return out;
+  }
+  if (normal_law_ == NormalLawKind::linear) {
+    // γ_n = 2 ζ(e) √(k_n m*) with this pair's m* (LinearNormal::from_restitution).
+    const double k = parameters_.normal_stiffness;
+    const LinearNormal law(k, 2 * damping_ratio_ * std::sqrt(k * g.effective_mass));
+    out.normal_force = law.force(g);
+  } else {
+    out.normal_force = hertz_.force(g);
+  }
+  out.tangential_force = tangential_.force(g, out.normal_force, history.tangential);
+  if (has_rolling_resistance()) {
+    const double kn = normal_stiffness(g.overlap, g.effective_radius);
+    const double mu_r = parameters_.rolling_friction;
+    const double kr = 2.25 * kn * mu_r * mu_r * g.effective_radius * g.effective_radius;
+    if (kr > 0) {
+      const RollingResistance rolling(kr, mu_r);
+      out.rolling_moment = rolling.moment(g, out.normal_force, history.rolling);
+    }
+  }
+  return out;
+}
+
+template <int dim>
+double ContactModel::elastic_energy(double overlap, double effective_radius,
+                                    const ContactHistory<dim>& history) const {
+  if (overlap <= 0) return 0;
+  if (normal_law_ == NormalLawKind::linear) {
+    const double kt = parameters_.tangential_stiffness;
+    return 0.5 * parameters_.normal_stiffness * overlap * overlap +
+           (kt > 0 ? history.tangential.spring.squaredNorm() / (2 * kt) : 0.0);
+  }
+  return 8.0 / 15.0 * hertz_.effective_youngs_modulus() * std::sqrt(effective_radius) *
+         std::pow(overlap, 2.5);
+}
+
+// ---------------------------------------------------------------------------------------
+// MdSystem
+
+template <int dim>
+MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
+                        std::vector<PlaneWall<dim>> walls, MaterialTable materials,
+                        const MdParameters<dim>& parameters)
+    : particles_(std::move(particles)),
+      box_(box),
+      walls_(std::move(walls)),
+      materials_(std::move(materials)),
+      parameters_(parameters),
+      list_(typename NeighbourList<dim>::Parameters{}) {
+  const std::size_t n = particles_.size();
+  require_input(n > 0, "md: no particles");
+  require_input(materials_.materials() > 0, "md: the material table has no material");
+  particles_.validate(materials_);
+  for (const auto& wall : walls_) wall.validate(materials_);
+  require_input(parameters_.gravity.allFinite(), "md: gravity is not finite");
+  require_input(std::isfinite(parameters_.time_step) && parameters_.time_step >= 0,
+                "md: \"time step\" = " + figure(parameters_.time_step) +
+                    " must be positive (or 0: from the time step factor)");
+  require_input(
+      std::isfinite(parameters_.max_time_step_factor) && parameters_.max_time_step_factor > 0,
+      "md: \"max time step factor\" = " + figure(parameters_.max_time_step_factor) +
+          " must be positive");
+
+  // Laws per pair of materials and per material–wall pair.
+  const int nm = materials_.materials(), nw = materials_.walls();
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b)
+      pair_models_.emplace_back(parameters_.normal_law, materials_.pair(a, b));
+  for (int a = 0; a < nm; ++a)
+    for (int w = 0; w < nw; ++w)
+      wall_models_.emplace_back(parameters_.normal_law, materials_.wall_pair(a, w));
+
+  // Time step: dt = c √(m_min/k_n,max) over the materials present and the walls present.
+  double m_min = std::numeric_limits<double>::infinity(), r_min = m_min;
+  std::vector<char> present(nm, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    m_min = std::min(m_min, particles_.mass[i]);
+    r_min = std::min(r_min, particles_.radius[i]);
+    present[particles_.material[i]] = 1;
+  }
+  const double reference_overlap = parameters_.hertz_reference_overlap * r_min;
+  double k_max = 0;
+  for (int a = 0; a < nm; ++a) {
+    if (!present[a]) continue;
+    for (int b = 0; b < nm; ++b)
+      if (present[b])
+        k_max = std::max(k_max, pair_model(a, b).normal_stiffness(reference_overlap, r_min / 2));
+    for (const auto& wall : walls_)
+      k_max =
+          std::max(k_max, wall_model(a, wall.material).normal_stiffness(reference_overlap, r_min));
+  }
+  require_input(std::isfinite(k_max) && k_max > 0,
+                "md: the largest normal stiffness k_n,max = " + figure(k_max) +
+                    " N/m must be positive and finite");
+  time_scale_ = std::sqrt(m_min / k_max);
+  if (parameters_.time_step > 0) {
+    dt_ = parameters_.time_step;
+  } else {
+    require_input(
+        std::isfinite(parameters_.time_step_factor) && parameters_.time_step_factor > 0,
+        "md: \"time step factor\" = " + figure(parameters_.time_step_factor) + " must be positive");
+    dt_ = parameters_.time_step_factor * time_scale_;
+  }
+  const double c = dt_ / time_scale_;
+  if (c > parameters_.max_time_step_factor && !parameters_.allow_large_time_step) {
+    throw InputError(
+        "md: time step dt = " + figure(dt_) + " s is c = " + figure(c) +
+        " × √(m_min/k_n,max) = " + figure(time_scale_) + " s (m_min = " + figure(m_min) +
+        " kg, k_n,max = " + figure(k_max) + " N/m; the shortest contact lasts about t_c = " +
+        "π√(m_min/(2 k_n,max)) = " + figure(M_PI * std::sqrt(m_min / (2 * k_max))) + " s, i.e. " +
+        figure(M_PI * std::sqrt(m_min / (2 * k_max)) / dt_) + " steps); expected c ≤ " +
+        figure(parameters_.max_time_step_factor) + ": lower the time step (dt ≤ " +
+        figure(parameters_.max_time_step_factor * time_scale_) +
+        " s) or allow a large time step explicitly (allow_large_time_step)");
+  }
+
+  double skin = parameters_.skin > 0 ? parameters_.skin : 0.2 * r_min;
+  require_input(std::isfinite(skin), "md: skin is not finite");
+  list_ = NeighbourList<dim>(typename NeighbourList<dim>::Parameters{skin});
+  wall_history_.assign(walls_.size(), std::vector<ContactHistory<dim>>(n));
+  refresh_forces();
+}
+
+template <int dim>
+const ContactModel& MdSystem<dim>::pair_model(int a, int b) const {
+  return pair_models_[static_cast<std::size_t>(a) * materials_.materials() + b];
+}
+
+template <int dim>
+const ContactModel& MdSystem<dim>::wall_model(int a, int w) const {
+  return wall_models_[static_cast<std::size_t>(a) * materials_.walls() + w];
+}
+
+template <int dim>
+void MdSystem<dim>::update_neighbours() {
+  auto& x = particles_.position;
+  if (!list_.needs_rebuild(x, box_)) return;
+  const std::size_t n = particles_.size();
+  // Wrap the centres into the cell on periodic axes (only here, where the list is rebuilt
+  // anyway), remembering by how many cell lengths each moved, so that the histories can be
+  // matched with the new images: the branch c_j + S(image) − c_i is unchanged when
+  // image' = image + s_j − s_i.
+  std::vector<std::array<int, dim>> wrapped(n);
+  const Vec<dim> length = box_.extent();
+  for (std::size_t i = 0; i < n; ++i) {
+    wrapped[i].fill(0);
+    for (int d = 0; d < dim; ++d) {
+      if (!box_.periodic[d]) continue;
+      const double k = std::floor((x[i][d] - box_.min[d]) / length[d]);
+      if (k != 0) {
+        x[i][d] -= k * length[d];
+        wrapped[i][d] = static_cast<int>(k);
+      }
+    }
+  }
+  const std::vector<NeighbourPair<dim>> old_pairs = list_.pairs();
+  std::vector<std::size_t> old_rows;
+  const bool had_list = !old_pairs.empty() || list_.builds() > 0;
+  if (had_list) {
+    old_rows.resize(n + 1);
+    for (std::size_t i = 0; i <= n; ++i) old_rows[i] = list_.row_begin(static_cast<int>(i));
+  }
+  std::vector<ContactHistory<dim>> old_history = std::move(history_);
+  list_.build(x, particles_.radius, box_);
+  const auto& pairs = list_.pairs();
+  history_.assign(pairs.size(), ContactHistory<dim>());
+  if (!had_list) return;
+  // Match by (i, j, image): both lists are grouped by i, so only row i is scanned.
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto& p = pairs[k];
+    for (std::size_t q = old_rows[p.i]; q < old_rows[p.i + 1]; ++q) {
+      const auto& o = old_pairs[q];
+      if (o.j != p.j) continue;
+      bool same = true;
+      for (int d = 0; d < dim; ++d)
+        same = same && o.image[d] + wrapped[p.j][d] - wrapped[p.i][d] == p.image[d];
+      if (same) {
+        history_[k] = old_history[q];
+        break;
+      }
+    }
+  }
+}
+
+template <int dim>
+void MdSystem<dim>::compute_forces(double dt) {
+  auto& s = particles_;
+  const std::size_t n = s.size();
+  update_neighbours();
+  for (std::size_t i = 0; i < n; ++i) {
+    s.force[i] = s.mass[i] * parameters_.gravity;
+    s.torque[i].setZero();
+  }
+  contacts_.clear();
+  const auto& pairs = list_.pairs();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto& p = pairs[k];
+    const int i = p.i, j = p.j;
+    const Vec<dim> branch = s.position[j] + image_shift<dim>(p.image, box_) - s.position[i];
+    const double reach = s.radius[i] + s.radius[j];
+    if (branch.squaredNorm() >= reach * reach) {
+      history_[k] = ContactHistory<dim>();  // open: the history is dropped
+      continue;
+    }
+    const ContactGeometry<dim> g = pair_geometry<dim>(
+        s.position[i], s.position[i] + branch, s.radius[i], s.radius[j], s.velocity[i],
+        s.velocity[j], s.angular_velocity[i], s.angular_velocity[j], s.mass[i], s.mass[j], dt);
+    const ContactForce<dim> f = pair_model(s.material[i], s.material[j]).evaluate(g, history_[k]);
+    const Vec<dim> fi = f.force_on_i(g.normal);
+    s.force[i] += fi;
+    s.force[j] -= fi;
+    s.torque[i] += moment<dim>(g.lever_i, fi) + f.rolling_moment;
+    s.torque[j] += moment<dim>(g.lever_j, Vec<dim>(-fi)) - f.rolling_moment;
+    contacts_.push_back({i, j, Vec<dim>(s.position[i] + g.lever_i), g.normal, branch, f});
+  }
+  wall_contact_force_sum_ = 0;
+  wall_contact_count_ = 0;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    auto& wall = walls_[w];
+    wall.force.setZero();
+    wall.contacts = 0;
+    const Vec<dim> into_wall = -wall.normal;  // n from the particle to the wall
+    for (std::size_t i = 0; i < n; ++i) {
+      if (wall.distance(s.position[i]) >= s.radius[i]) {
+        wall_history_[w][i] = ContactHistory<dim>();
+        continue;
+      }
+      const ContactGeometry<dim> g =
+          wall_geometry<dim>(s.position[i], s.radius[i], s.velocity[i], s.angular_velocity[i],
+                             s.mass[i], wall.point, into_wall, wall.velocity, dt);
+      const ContactForce<dim> f =
+          wall_model(s.material[i], wall.material).evaluate(g, wall_history_[w][i]);
+      const Vec<dim> fi = f.force_on_i(g.normal);
+      s.force[i] += fi;
+      s.torque[i] += moment<dim>(g.lever_i, fi) + f.rolling_moment;
+      wall.force -= fi;
+      ++wall.contacts;
+      wall_contact_force_sum_ += fi.norm();
+      ++wall_contact_count_;
+    }
+  }
+}
+
+template <int dim>
+void MdSystem<dim>::refresh_forces() {
+  // dt = 0: the incremental springs and rolling moments are evaluated without increment.
+  compute_forces(0);
+  check_finite("force evaluation");
+}
+
+template <int dim>
+void MdSystem<dim>::check_finite(const char* stage) const {
+  const auto& s = particles_;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char* what = nullptr;
+    std::string value;
+    if (!s.position[i].allFinite()) {
+      what = "position";
+      value = vector_text<dim>(s.position[i]);
+    } else if (!s.velocity[i].allFinite()) {
+      what = "velocity";
+      value = vector_text<dim>(s.velocity[i]);
+    } else if (!s.angular_velocity[i].allFinite()) {
+      what = "angular velocity";
+      value = vector_text<angular_dim<dim>>(s.angular_velocity[i]);
+    } else if (!s.force[i].allFinite()) {
+      what = "force";
+      value = vector_text<dim>(s.force[i]);
+    } else if (!s.torque[i].allFinite()) {
+      what = "torque";
+      value = vector_text<angular_dim<dim>>(s.torque[i]);
+    }
+    if (what) {
+      std::ostringstream out;
+      out.precision(10);
+      out << "md: step " << steps_ << " (t = " << time_ << " s, " << stage << "): particle " << i
+          << " has a non-finite " << what << " " << value << " (radius " << s.radius[i]
+          << " m, mass " << s.mass[i] << " kg)";
+      throw NumericalError(out.str());
+    }
+  }
+}
+
+template <int dim>
+void MdSystem<dim>::step() {
+  auto& s = particles_;
+  const std::size_t n = s.size();
+  const double h = 0.5 * dt_;
+  ++steps_;
+  time_ += dt_;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.velocity[i] += (h / s.mass[i]) * s.force[i];
+    s.angular_velocity[i] += (h / s.inertia[i]) * s.torque[i];
+    s.position[i] += dt_ * s.velocity[i];
+  }
+  for (auto& wall : walls_) wall.point += dt_ * wall.velocity;
+  check_finite("drift");  // before the neighbour search, which rejects non-finite input
+  compute_forces(dt_);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.velocity[i] += (h / s.mass[i]) * s.force[i];
+    s.angular_velocity[i] += (h / s.inertia[i]) * s.torque[i];
+  }
+  check_finite("kick");
+}
+
+template <int dim>
+void MdSystem<dim>::run(long steps) {
+  for (long k = 0; k < steps; ++k) step();
+}
+
+template <int dim>
+double MdSystem<dim>::translational_kinetic_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    e += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm();
+  return e;
+}
+
+template <int dim>
+double MdSystem<dim>::rotational_kinetic_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    e += 0.5 * particles_.inertia[i] * particles_.angular_velocity[i].squaredNorm();
+  return e;
+}
+
+template <int dim>
+double MdSystem<dim>::elastic_energy() const {
+  const auto& s = particles_;
+  double e = 0;
+  const auto& pairs = list_.pairs();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto& p = pairs[k];
+    const Vec<dim> branch = s.position[p.j] + image_shift<dim>(p.image, box_) - s.position[p.i];
+    const double overlap = s.radius[p.i] + s.radius[p.j] - branch.norm();
+    const double r = s.radius[p.i] * s.radius[p.j] / (s.radius[p.i] + s.radius[p.j]);
+    e += pair_model(s.material[p.i], s.material[p.j]).elastic_energy(overlap, r, history_[k]);
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const double overlap = s.radius[i] - walls_[w].distance(s.position[i]);
+      e += wall_model(s.material[i], walls_[w].material)
+               .elastic_energy(overlap, s.radius[i], wall_history_[w][i]);
+    }
+  return e;
+}
+
+template <int dim>
+double MdSystem<dim>::gravitational_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    e -= particles_.mass[i] * parameters_.gravity.dot(particles_.position[i]);
+  return e;
+}
+
+template <int dim>
+double MdSystem<dim>::unbalanced_force_ratio() const {
+  const std::size_t contacts = contacts_.size() + wall_contact_count_;
+  if (contacts == 0) return std::numeric_limits<double>::infinity();
+  double contact_sum = wall_contact_force_sum_;
+  for (const auto& c : contacts_) contact_sum += c.force.force_on_i(c.normal).norm();
+  double resultant_sum = 0;
+  for (const auto& f : particles_.force) resultant_sum += f.norm();
+  return (resultant_sum / particles_.size()) / (contact_sum / contacts);
+}
+
+template <int dim>
+ContactNetwork<dim> MdSystem<dim>::contact_network() const {
+  ContactNetwork<dim> network;
+  network.method = "md";
+  for (const auto& c : contacts_)
+    network.add(c.i, c.j, c.point, c.normal, c.branch, c.force.force_on_i(c.normal),
+                ContactKind::contact);
+  return network;
+}
+
+template ContactForce<2> ContactModel::evaluate<2>(const ContactGeometry<2>&,
+                                                   ContactHistory<2>&) const;
+template ContactForce<3> ContactModel::evaluate<3>(const ContactGeometry<3>&,
+                                                   ContactHistory<3>&) const;
+template double ContactModel::elastic_energy<2>(double, double, const ContactHistory<2>&) const;
+template double ContactModel::elastic_energy<3>(double, double, const ContactHistory<3>&) const;
+template class MdSystem<2>;
+template class MdSystem<3>;
+
+}  // namespace forcechain::dem

@@ -1,0 +1,179 @@
+#pragma once
+// Soft-contact molecular dynamics (physics.md §3): velocity Verlet with rotations, forces
+// from a Verlet neighbour list and the contact laws of this folder, rigid planar walls,
+// periodic cells, optional gravity.
+//
+// One step (dt): half-kick v += dt/2 F/m, ω += dt/2 T/I; drift x += dt v (walls move with
+// their prescribed velocity); forces F(x, v_half), T; half-kick. The velocity-dependent
+// parts of the laws (dashpot, incremental tangential spring) read the half-step velocities,
+// as LAMMPS does. Each step is checked for NaN/Inf (design.md): the first bad value throws
+// NumericalError naming the step and the particle.
+//
+// Time step: dt = c·√(m_min/k_n,max) (physics.md §3). The contact time of the stiffest,
+// lightest undamped pair is t_c = π√(m*/k_n) ≥ π√(m_min/(2 k_n,max)) ≈ 2.2·√(m_min/k_n,max),
+// so c = 0.1 resolves every contact with at least ~22 steps. A larger c is an InputError
+// unless allow_large_time_step.
+#include <cstddef>
+#include <vector>
+
+#include "core/contact_network.h"
+#include "dem/contact_geometry.h"
+#include "dem/materials.h"
+#include "dem/neighbour_search.h"
+#include "dem/normal_laws.h"
+#include "dem/particle_state.h"
+#include "dem/rolling_resistance.h"
+#include "dem/tangential_spring.h"
+#include "dem/walls.h"
+
+namespace forcechain::dem {
+
+enum class NormalLawKind { linear, hertz_mindlin };
+
+/// Everything a contact keeps from step to step (kept per pair, dropped when it opens).
+template <int dim>
+struct ContactHistory {
+  TangentialHistory<dim> tangential;
+  RollingHistory<dim> rolling;
+};
+
+/// What a contact law returns for one pair: the force and rolling moment of j on i.
+template <int dim>
+struct ContactForce {
+  double normal_force = 0;                                   // f_n, compressive > 0 [N]
+  Vec<dim> tangential_force = Vec<dim>::Zero();              // f_t on i [N]
+  AngularVec<dim> rolling_moment = AngularVec<dim>::Zero();  // M_r on i [N·m]
+  /// −f_n n + f_t.
+  Vec<dim> force_on_i(const Vec<dim>& normal) const {
+    return -normal_force * normal + tangential_force;
+  }
+};
+
+/// The laws of one pair of materials (or a material and a wall), built from its
+/// PairParameters: the normal law (linear spring-dashpot with γ_n from e and the pair's m*,
+/// or Hertz–Mindlin), the tangential spring (linear k_t, or Mindlin with G*), and rolling
+/// resistance when μ_r > 0 (k_r = 2.25 k_n μ_r² R*², Ai et al. 2011, with the normal
+/// stiffness at the current overlap for Hertz).
+class ContactModel {
+ public:
+  ContactModel(NormalLawKind normal_law, const PairParameters& parameters);
+
+  NormalLawKind normal_law() const noexcept { return normal_law_; }
+  const PairParameters& parameters() const noexcept { return parameters_; }
+  bool has_rolling_resistance() const noexcept { return parameters_.rolling_friction > 0; }
+
+  /// Normal stiffness at this overlap: k_n (linear) or S_n = 2 E* √(R* δ) (Hertz) [N/m].
+  double normal_stiffness(double overlap, double effective_radius) const;
+  /// Updates the history and returns the forces; zero (and a fresh history) when δ ≤ 0.
+  template <int dim>
+  ContactForce<dim> evaluate(const ContactGeometry<dim>& g, ContactHistory<dim>& history) const;
+  /// Elastic energy stored in the contact: ½ k_n δ² or (8/15) E* √R* δ^(5/2), plus the
+  /// linear tangential spring's |s|²/(2 k_t) (the Mindlin spring's energy is not a function
+  /// of the state and is left out) [J].
+  template <int dim>
+  double elastic_energy(double overlap, double effective_radius,
+                        const ContactHistory<dim>& history) const;
+
+ private:
+  NormalLawKind normal_law_;
+  PairParameters parameters_;
+  double damping_ratio_;  // ζ(e) of the linear law
+  HertzMindlin hertz_;
+  TangentialSpring tangential_;
+};
+
+template <int dim>
+struct MdParameters {
+  NormalLawKind normal_law = NormalLawKind::linear;
+  /// dt [s]; 0: time_step_factor·√(m_min/k_n,max).
+  double time_step = 0;
+  double time_step_factor = 0.05;      // c used when time_step = 0
+  double max_time_step_factor = 0.1;   // c above this is an InputError...
+  bool allow_large_time_step = false;  // ...unless forced
+  /// Hertz: δ/R_min at which k_n,max is estimated for the time step check.
+  double hertz_reference_overlap = 0.01;
+  Vec<dim> gravity = Vec<dim>::Zero();  // [m/s²]
+  double skin = 0;                      // Verlet skin [m]; 0: 0.2·r_min
+};
+
+/// Per contact of the last force evaluation (particle pairs).
+template <int dim>
+struct MdContact {
+  int i, j;
+  Vec<dim> point, normal, branch;
+  ContactForce<dim> force;
+};
+
+template <int dim>
+class MdSystem {
+ public:
+  /// Validates everything (particles, walls, parameters, materials: InputError), checks the
+  /// time step and evaluates the forces at the initial state (no history increment).
+  MdSystem(ParticleState<dim> particles, const Box<dim>& box, std::vector<PlaneWall<dim>> walls,
+           MaterialTable materials, const MdParameters<dim>& parameters);
+
+  /// One velocity Verlet step. NumericalError on the first non-finite value.
+  void step();
+  void run(long steps);
+
+  /// After changing positions (not velocities) by hand, call refresh_forces().
+  ParticleState<dim>& particles() { return particles_; }
+  const ParticleState<dim>& particles() const { return particles_; }
+  std::vector<PlaneWall<dim>>& walls() { return walls_; }
+  const std::vector<PlaneWall<dim>>& walls() const { return walls_; }
+  const Box<dim>& box() const { return box_; }
+  const MaterialTable& materials() const { return materials_; }
+  const NeighbourList<dim>& neighbour_list() const { return list_; }
+  const ContactModel& pair_model(int material_a, int material_b) const;
+  const ContactModel& wall_model(int material, int wall_material) const;
+
+  double time_step() const { return dt_; }
+  /// √(m_min/k_n,max) [s], the unit of the time step factor c.
+  double time_step_scale() const { return time_scale_; }
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+
+  /// Σ ½ m v² and Σ ½ I ω² [J].
+  double translational_kinetic_energy() const;
+  double rotational_kinetic_energy() const;
+  double kinetic_energy() const {
+    return translational_kinetic_energy() + rotational_kinetic_energy();
+  }
+  /// Elastic energy of all contacts (particle and wall) at the current positions [J].
+  double elastic_energy() const;
+  /// Σ −m g·x [J] (0 without gravity).
+  double gravitational_energy() const;
+  /// mean_i |F_i| / mean_c |f_c| over the contacts of the last force evaluation
+  /// (particles and walls); +∞ when there is no contact.
+  double unbalanced_force_ratio() const;
+  /// Particle contacts of the last force evaluation (method "md", kind contact). Wall
+  /// contacts are not interparticle contacts: see PlaneWall::force.
+  ContactNetwork<dim> contact_network() const;
+  const std::vector<MdContact<dim>>& contacts() const { return contacts_; }
+
+  /// Recomputes the forces at the current state without advancing any history.
+  void refresh_forces();
+
+ private:
+  void compute_forces(double dt);
+  void update_neighbours();
+  void check_finite(const char* stage) const;
+
+  ParticleState<dim> particles_;
+  Box<dim> box_;
+  std::vector<PlaneWall<dim>> walls_;
+  MaterialTable materials_;
+  MdParameters<dim> parameters_;
+  std::vector<ContactModel> pair_models_;  // materials × materials
+  std::vector<ContactModel> wall_models_;  // materials × walls
+  NeighbourList<dim> list_;
+  std::vector<ContactHistory<dim>> history_;                    // parallel to list_.pairs()
+  std::vector<std::vector<ContactHistory<dim>>> wall_history_;  // [wall][particle]
+  std::vector<MdContact<dim>> contacts_;
+  double wall_contact_force_sum_ = 0;
+  int wall_contact_count_ = 0;
+  double dt_ = 0, time_scale_ = 0, time_ = 0;
+  long steps_ = 0;
+};
+
+}  // namespace forcechain::dem
