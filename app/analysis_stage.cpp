@@ -1,5 +1,7 @@
 #include "app/analysis_stage.h"
 
+#include <deal.II/base/parameter_handler.h>
+
 #include <algorithm>
 
 #include "analysis/coordination.h"

@@ -2,12 +2,14 @@
 // The `analysis` stage: force and stress distributions with their fits, coordination and
 // rattlers, particle stresses and pressure phases, and comparisons between the networks of
 // the run (physics.md §1, §6, §7). Reads whatever the earlier stages made.
-#include <deal.II/base/parameter_handler.h>
-
 #include <string>
 #include <vector>
 
 #include "app/run_context.h"
+
+namespace dealii {
+class ParameterHandler;  // deal.II stays in the .cpp files (design.md)
+}
 
 namespace forcechain::app {
 

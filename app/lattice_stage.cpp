@@ -1,5 +1,7 @@
 #include "app/lattice_stage.h"
 
+#include <deal.II/base/parameter_handler.h>
+
 #include "app/parameters.h"
 #include "mesh/lattice_builder.h"
 #include "mesh/phase_labelling.h"

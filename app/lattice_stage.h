@@ -2,12 +2,14 @@
 // The `lattice` stage: sample nodes, triangulate (CGAL Delaunay), label phases, grow the
 // cementing bridges to the target matrix fraction, remove void and floating pieces
 // (physics.md §2).
-#include <deal.II/base/parameter_handler.h>
-
 #include <string>
 #include <vector>
 
 #include "app/run_context.h"
+
+namespace dealii {
+class ParameterHandler;  // deal.II stays in the .cpp files (design.md)
+}
 
 namespace forcechain::app {
 

@@ -1,5 +1,7 @@
 #include "app/lem_stage.h"
 
+#include <deal.II/base/parameter_handler.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>

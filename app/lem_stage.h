@@ -2,12 +2,14 @@
 // The `lem` stage: assemble the bond network into Tpetra, solve with Belos + MueLu (or
 // Amesos2), and post-process bond forces, node stresses and particle contact forces
 // (physics.md §2).
-#include <deal.II/base/parameter_handler.h>
-
 #include <vector>
 
 #include "app/run_context.h"
 #include "lattice/lem_model.h"
+
+namespace dealii {
+class ParameterHandler;  // deal.II stays in the .cpp files (design.md)
+}
 
 namespace forcechain::app {
 

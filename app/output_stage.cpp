@@ -1,5 +1,7 @@
 #include "app/output_stage.h"
 
+#include <deal.II/base/parameter_handler.h>
+
 #include <algorithm>
 
 #include "app/parameters.h"

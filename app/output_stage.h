@@ -1,11 +1,13 @@
 #pragma once
 // The `output` stage: VTK files for ParaView and results.h5 (design.md, outputs of a run).
-#include <deal.II/base/parameter_handler.h>
-
 #include <string>
 #include <vector>
 
 #include "app/run_context.h"
+
+namespace dealii {
+class ParameterHandler;  // deal.II stays in the .cpp files (design.md)
+}
 
 namespace forcechain::app {
 

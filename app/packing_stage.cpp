@@ -1,5 +1,7 @@
 #include "app/packing_stage.h"
 
+#include <deal.II/base/parameter_handler.h>
+
 #include <filesystem>
 
 #include "app/parameters.h"

@@ -1,12 +1,14 @@
 #pragma once
 // The `packing` stage: generate (sequential deposition, random sequential addition) or import
 // (CSV, HDF5, LAMMPS dump) the particles (physics.md §1).
-#include <deal.II/base/parameter_handler.h>
-
 #include <string>
 
 #include "app/run_context.h"
 #include "core/size_distribution.h"
+
+namespace dealii {
+class ParameterHandler;  // deal.II stays in the .cpp files (design.md)
+}
 
 namespace forcechain::app {
 

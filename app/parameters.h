@@ -1,8 +1,6 @@
 #pragma once
-// Small helpers over deal.II's ParameterHandler: reading lists, vectors and selections with
+// Helpers for reading scene entries: lists, vectors and selections with
 // messages that name the subsection and entry (style.md: parameters are checked where read).
-#include <deal.II/base/parameter_handler.h>
-
 #include <string>
 #include <vector>
 
