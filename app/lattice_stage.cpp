@@ -23,7 +23,7 @@ void LatticeStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry(
       "Nodes per minimum diameter", "8", Double(1, 1000),
       "Resolution: the mean bond length is about d_min divided by this (random points "
-      "are drawn with a rejection distance 1/1.4 of it; lattice.resolution reports "
+      "are drawn with a rejection distance 1/1.45 of it; lattice.resolution reports "
       "the mean bond length / d_min achieved).");
   prm.declare_entry("Maximum consecutive failures", "2000", Integer(1),
                     "Random points: stop after this many consecutive rejected tries.");
@@ -107,8 +107,9 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   mesh::LatticeParameters lp;
   lp.type = type_ == "triangular" ? mesh::LatticeType::triangular : mesh::LatticeType::random;
   // Saturated random sequential addition with rejection distance s gives Delaunay edges of mean
-  // length ≈ 1.4 s (measured: 1.41 on 8k–1M points), so s follows from the resolution asked for.
-  constexpr double random_edge_over_spacing = 1.4;
+  // length ≈ 1.45 s (measured 1.45 on 1M points; 1.41 on 15k, where the evenly spaced edge
+  // points weigh more), so s follows from the resolution asked for.
+  constexpr double random_edge_over_spacing = 1.45;
   const double bond_length = d_min / nodes_per_d_min_;
   lp.spacing =
       lp.type == mesh::LatticeType::random ? bond_length / random_edge_over_spacing : bond_length;

@@ -428,6 +428,23 @@ bool holds(const V2& n_a, const V2& n_b) {
   return alpha >= -tolerance && beta >= -tolerance;
 }
 
+// Lowest point of a heap's surface: the minimum over columns `column` wide across [0, width]
+// of the highest disk top (y + r) whose centre lies in the column; empty columns are skipped.
+double heap_surface_minimum(const std::vector<Eigen::Vector2d>& center,
+                            const std::vector<double>& radius, double width, double column) {
+  const std::size_t columns = std::max<std::size_t>(1, std::size_t(width / column));
+  std::vector<double> top(columns, -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < center.size(); ++i) {
+    const std::size_t k =
+        std::min(columns - 1, std::size_t(std::max(0.0, center[i].x()) / width * columns));
+    top[k] = std::max(top[k], center[i].y() + radius[i]);
+  }
+  double lowest = std::numeric_limits<double>::infinity();
+  for (double t : top)
+    if (std::isfinite(t)) lowest = std::min(lowest, t);
+  return lowest;
+}
+
 }  // namespace
 
 template <int dim>
@@ -539,7 +556,12 @@ Packing<dim> sequential_deposition(const SequentialDepositionParameters& p, Rand
     progress.finish();
 
     Packing<2> packing;
-    const double box_top = top - p.trim_top * d_max;
+    // Trimming cuts below the LOWEST point of the heap's surface (the minimum over columns
+    // d_max wide of the highest disk top), so the top face lies in the packing everywhere: a
+    // deposited heap is mounded, several d_max higher in the middle than at the walls.
+    double box_top = top;
+    if (p.trim_top > 0)
+      box_top = heap_surface_minimum(heap.center, heap.radius, width, d_max) - p.trim_top * d_max;
     require_input(box_top > 0, who + ": trim top " + std::to_string(p.trim_top) +
                                    "·d_max exceeds the heap height " + std::to_string(top));
     packing.box.min = V2(0, 0);

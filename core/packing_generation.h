@@ -38,9 +38,11 @@ struct SequentialDepositionParameters {
   std::size_t particles = 1000;
   double width = 0;     // box width W (x) [m]; 0: chosen so the heap is about square, from
                         // the expected solid fraction 0.8
-  double trim_top = 0;  // cut the rough top: box top at H − trim_top·d_max (H = top of the
-                        // heap, max y + r), particles whose centre lies above it are dropped
-                        // (those kept may still stick out of the box by less than a radius)
+  double trim_top = 0;  // cut the rough, mounded top: box top at S − trim_top·d_max, with S the
+                        // LOWEST point of the heap's surface (minimum over columns d_max wide of
+                        // the highest disk top); particles whose centre lies above it are
+                        // dropped (those kept may stick out by less than a radius). 0: no cut,
+                        // the box top is the heap's highest point.
 };
 
 /// Dense packing (2D): each disk, of a diameter drawn from the distribution, enters at a

@@ -335,7 +335,18 @@ TEST(SequentialDeposition, TrimTopCutsTheRoughLayer) {
   const auto full = sequential_deposition<2>(params, a, quiet);
   params.trim_top = 2;
   const auto trimmed = sequential_deposition<2>(params, b, quiet);
-  EXPECT_NEAR(trimmed.box.max.y(), full.box.max.y() - 2 * 3, 1e-12);
+  // The cut is 2 d_max below the lowest point of the surface: columns d_max wide, highest disk
+  // top per column, computed here independently of the generator.
+  const double d_max = 3, width = full.box.max.x();
+  const int columns = std::max(1, int(width / d_max));
+  std::vector<double> column_top(columns, -1e300);
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    const int k = std::min(columns - 1, int(std::max(0.0, full.center[i].x()) / width * columns));
+    column_top[k] = std::max(column_top[k], full.center[i].y() + full.radius[i]);
+  }
+  const double surface = *std::min_element(column_top.begin(), column_top.end());
+  EXPECT_LT(surface, full.box.max.y());
+  EXPECT_NEAR(trimmed.box.max.y(), surface - 2 * d_max, 1e-12);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < full.size(); ++i)
     if (full.center[i].y() <= trimmed.box.max.y()) ++kept;
