@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dem/md_integrator.h"
+#include "linear_collision_reference.h"
 
 using namespace forcechain;
 using namespace forcechain::dem;
@@ -59,20 +60,13 @@ Measured collide(double k, double e, double ri, double rj, double mi, double mj,
 
 template <int dim>
 void linear_collision_matches_cut_law_closed_form() {
-  // The figures of test_normal_laws.cpp.
-  const double k = 2e5, e = 0.9, ri = 1e-3, rj = 1.5e-3, mi = 2e-3, mj = 5e-3, v = 0.3;
-  const double m = mi * mj / (mi + mj);
-  const LinearNormal law = LinearNormal::from_restitution(k, e, m);
-  const double beta = law.damping() / (2 * m), omega = std::sqrt(k / m - beta * beta);
-  const double tc = M_PI / omega;
-  const double dt = tc / 20000;
+  // The collision of test_normal_laws.cpp.
+  const test_reference::LinearCollision ref;
+  const auto& [k, e, ri, rj, mi, mj, v, m, law, beta, omega, tc, dt] = ref;
   const Measured c = collide<dim>(k, e, ri, rj, mi, mj, v, dt);
-  // The law is cut at f_n = 0 (no tension): contact ends at ω t_f = π − α,
-  // tan α = 2βω/(ω² − β²), e_f = −e^{−β t_f}(cos ω t_f − (β/ω) sin ω t_f) (Schwager &
-  // Pöschel 2007). Tolerance 1e-3 as in that test; counting whole steps costs ≤ 2 dt = 1e-4 t_c.
-  const double tf = (M_PI - std::atan2(2 * beta * omega, omega * omega - beta * beta)) / omega;
-  const double ef =
-      -std::exp(-beta * tf) * (std::cos(omega * tf) - beta / omega * std::sin(omega * tf));
+  // The law is cut at f_n = 0 (no tension): compare with the cut-law closed form. Tolerance
+  // 1e-3 as in that test; counting whole steps costs ≤ 2 dt = 1e-4 t_c.
+  const double tf = ref.cut_contact_time(), ef = ref.cut_restitution();
   EXPECT_NEAR(c.contact_time / tf, 1, 1e-3);
   EXPECT_NEAR(c.restitution / ef, 1, 1e-3);
   EXPECT_GT(c.restitution, e);

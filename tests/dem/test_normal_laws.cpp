@@ -7,6 +7,7 @@
 
 #include "dem/contact_geometry.h"
 #include "dem/normal_laws.h"
+#include "linear_collision_reference.h"
 
 using namespace forcechain;
 using namespace forcechain::dem;
@@ -72,12 +73,8 @@ Collision collide(const std::function<double(const ContactGeometry<dim>&)>& forc
 
 template <int dim>
 void linear_collision_matches_closed_forms() {
-  const double k = 2e5, e = 0.9, ri = 1e-3, rj = 1.5e-3, mi = 2e-3, mj = 5e-3, v = 0.3;
-  const double m = mi * mj / (mi + mj);
-  const LinearNormal law = LinearNormal::from_restitution(k, e, m);
-  const double beta = law.damping() / (2 * m), omega = std::sqrt(k / m - beta * beta);
-  const double tc = M_PI / omega;
-  const double dt = tc / 20000;
+  const test_reference::LinearCollision ref;
+  const auto& [k, e, ri, rj, mi, mj, v, m, law, beta, omega, tc, dt] = ref;
 
   // The linear ODE (dashpot allowed to pull): classical t_c = π/ω, e = exp(−γ t_c/(2m*)).
   const Collision ode = collide<dim>(
@@ -89,18 +86,14 @@ void linear_collision_matches_closed_forms() {
   EXPECT_NEAR(ode.restitution / std::exp(-beta * tc), 1, 1e-3);
   EXPECT_NEAR(ode.restitution / e, 1, 1e-3);  // from_restitution inverts that form
 
-  // The law as used (no tension): it ends when f_n reaches 0, at ω t_f = π − α with
-  // tan α = 2βω/(ω² − β²), and e = −e^{−β t_f}(cos ω t_f − (β/ω) sin ω t_f)
-  // (Schwager & Pöschel 2007), a little above the classical e.
+  // The law as used (no tension): the cut-law closed form of linear_collision_reference.h.
   const Collision cut = collide<dim>(
       [&](const ContactGeometry<dim>& g) { return law.force(g); },
       [&](const ContactGeometry<dim>& g) {
         return g.overlap > 0 ? law.viscoelastic_force(g.overlap, g.approach_speed()) : g.overlap;
       },
       ri, rj, mi, mj, v, dt);
-  const double tf = (M_PI - std::atan2(2 * beta * omega, omega * omega - beta * beta)) / omega;
-  const double ef =
-      -std::exp(-beta * tf) * (std::cos(omega * tf) - beta / omega * std::sin(omega * tf));
+  const double tf = ref.cut_contact_time(), ef = ref.cut_restitution();
   EXPECT_NEAR(cut.contact_time / tf, 1, 1e-3);
   EXPECT_NEAR(cut.restitution / ef, 1, 1e-3);
   EXPECT_GT(cut.restitution, e);
