@@ -1,6 +1,7 @@
 #include "dem/md_integrator.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -47,10 +48,12 @@ std::string vector_text(const Eigen::Matrix<double, dim, 1>& v) {
 // ---------------------------------------------------------------------------------------
 // ContactModel
 
-ContactModel::ContactModel(NormalLawKind normal_law, const PairParameters& parameters)
+ContactModel::ContactModel(NormalLawKind normal_law, const PairParameters& parameters,
+                           double damping_rate)
     : normal_law_(normal_law),
       parameters_(parameters),
       damping_ratio_(linear_damping_ratio(parameters.restitution)),
+      damping_rate_(damping_rate),
       hertz_(make_hertz(normal_law, parameters)),
       tangential_(make_tangential(normal_law, parameters)) {
   if (normal_law == NormalLawKind::linear)
@@ -71,9 +74,12 @@ ContactForce<dim> ContactModel::evaluate(const ContactGeometry<dim>& g,
     return out;
   }
   if (normal_law_ == NormalLawKind::linear) {
-    // γ_n = 2 ζ(e) √(k_n m*) with this pair's m* (LinearNormal::from_restitution).
+    // γ_n = 2 ζ(e) √(k_n m*) with this pair's m* (LinearNormal::from_restitution), or a
+    // fixed rate times m*.
     const double k = parameters_.normal_stiffness;
-    const LinearNormal law(k, 2 * damping_ratio_ * std::sqrt(k * g.effective_mass));
+    const double gamma = damping_rate_ > 0 ? damping_rate_ * g.effective_mass
+                                           : 2 * damping_ratio_ * std::sqrt(k * g.effective_mass);
+    const LinearNormal law(k, gamma);
     out.normal_force = law.force(g);
   } else {
     out.normal_force = hertz_.force(g);
@@ -131,14 +137,12 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
       "md: \"max time step factor\" = " + figure(parameters_.max_time_step_factor) +
           " must be positive");
 
-  // Laws per pair of materials and per material–wall pair.
-  const int nm = materials_.materials(), nw = materials_.walls();
-  for (int a = 0; a < nm; ++a)
-    for (int b = 0; b < nm; ++b)
-      pair_models_.emplace_back(parameters_.normal_law, materials_.pair(a, b));
-  for (int a = 0; a < nm; ++a)
-    for (int w = 0; w < nw; ++w)
-      wall_models_.emplace_back(parameters_.normal_law, materials_.wall_pair(a, w));
+  require_input(
+      std::isfinite(parameters_.normal_damping_rate) && parameters_.normal_damping_rate >= 0,
+      "md: \"normal damping rate\" = " + figure(parameters_.normal_damping_rate) +
+          " 1/s must be ≥ 0");
+  build_models();
+  const int nm = materials_.materials();
 
   // Time step: dt = c √(m_min/k_n,max) over the materials present and the walls present.
   double m_min = std::numeric_limits<double>::infinity(), r_min = m_min;
@@ -192,6 +196,89 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
 }
 
 template <int dim>
+void MdSystem<dim>::build_models() {
+  // Laws per pair of materials and per material–wall pair.
+  const int nm = materials_.materials(), nw = materials_.walls();
+  const auto with_friction = [this](PairParameters p) {
+    if (!friction_enabled_) p.friction = p.rolling_friction = 0;
+    return p;
+  };
+  pair_models_.clear();
+  wall_models_.clear();
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b)
+      pair_models_.emplace_back(parameters_.normal_law, with_friction(materials_.pair(a, b)),
+                                parameters_.normal_damping_rate);
+  for (int a = 0; a < nm; ++a)
+    for (int w = 0; w < nw; ++w)
+      wall_models_.emplace_back(parameters_.normal_law, with_friction(materials_.wall_pair(a, w)),
+                                parameters_.normal_damping_rate);
+}
+
+template <int dim>
+void MdSystem<dim>::set_friction_enabled(bool enabled) {
+  if (enabled == friction_enabled_) return;
+  friction_enabled_ = enabled;
+  build_models();
+}
+
+template <int dim>
+void MdSystem<dim>::set_velocity_gradient(const Mat<dim>& L) {
+  require_input(L.allFinite(), "md: non-finite velocity gradient of the cell");
+  for (int a = 0; a < dim; ++a)
+    for (int b = 0; b < dim; ++b) {
+      if (L(a, b) == 0) continue;
+      if (a == b) {
+        require_input(box_.periodic[a], "md: the cell stretches along axis " + std::to_string(a) +
+                                            " (L = " + figure(L(a, b)) +
+                                            " 1/s), which is not periodic");
+      } else {
+        require_input(a == 0 && b == 1, "md: velocity gradient entry (" + std::to_string(a) + ", " +
+                                            std::to_string(b) + ") = " + figure(L(a, b)) +
+                                            " 1/s; only (0, 1), shear of x along y, is supported");
+        require_input(box_.periodic[0] && box_.periodic[1],
+                      "md: shear of the cell (L(0, 1) = " + figure(L(a, b)) +
+                          " 1/s) needs periodic x and y (Lees–Edwards)");
+      }
+    }
+  velocity_gradient_ = L;
+}
+
+template <int dim>
+void MdSystem<dim>::add_interaction(std::unique_ptr<MdInteraction<dim>> interaction) {
+  require_input(interaction != nullptr, "md: null interaction");
+  interactions_.push_back(std::move(interaction));
+  suspended_builds_ = static_cast<std::size_t>(-1);  // recompute the suspended flags
+  refresh_forces();
+}
+
+template <int dim>
+void MdSystem<dim>::update_suspended() {
+  std::size_t revisions = 0;
+  bool any = false;
+  for (const auto& x : interactions_) {
+    revisions += x->suspended_revision();
+    any = any || !x->suspended_contacts().empty();
+  }
+  if (list_.builds() == suspended_builds_ && revisions == suspended_revisions_) return;
+  suspended_builds_ = list_.builds();
+  suspended_revisions_ = revisions;
+  const auto& pairs = list_.pairs();
+  suspended_.assign(pairs.size(), 0);
+  if (!any) return;
+  // Both sorted by (i, j): one merge per interaction.
+  for (const auto& x : interactions_) {
+    const auto& held = x->suspended_contacts();
+    std::size_t q = 0;
+    for (std::size_t k = 0; k < pairs.size() && q < held.size(); ++k) {
+      const std::pair<int, int> key(pairs[k].i, pairs[k].j);
+      while (q < held.size() && held[q] < key) ++q;
+      if (q < held.size() && held[q] == key) suspended_[k] = 1;
+    }
+  }
+}
+
+template <int dim>
 const ContactModel& MdSystem<dim>::pair_model(int a, int b) const {
   return pair_models_[static_cast<std::size_t>(a) * materials_.materials() + b];
 }
@@ -204,7 +291,7 @@ const ContactModel& MdSystem<dim>::wall_model(int a, int w) const {
 template <int dim>
 void MdSystem<dim>::update_neighbours() {
   auto& x = particles_.position;
-  if (!list_.needs_rebuild(x, box_)) return;
+  if (!list_.needs_rebuild(x, box_, offset_)) return;
   const std::size_t n = particles_.size();
   // Wrap the centres into the cell on periodic axes (only here, where the list is rebuilt
   // anyway), remembering by how many cell lengths each moved, so that the histories can be
@@ -212,13 +299,17 @@ void MdSystem<dim>::update_neighbours() {
   // image' = image + s_j − s_i.
   std::vector<std::array<int, dim>> wrapped(n);
   const Vec<dim> length = box_.extent();
+  // y first: crossing the y faces slides x by the Lees–Edwards offset.
+  constexpr std::array<int, 3> order{1, 0, 2};
   for (std::size_t i = 0; i < n; ++i) {
     wrapped[i].fill(0);
-    for (int d = 0; d < dim; ++d) {
+    for (int q = 0; q < dim; ++q) {
+      const int d = order[q];
       if (!box_.periodic[d]) continue;
       const double k = std::floor((x[i][d] - box_.min[d]) / length[d]);
       if (k != 0) {
         x[i][d] -= k * length[d];
+        if (d == 1) x[i][0] -= k * offset_;
         wrapped[i][d] = static_cast<int>(k);
       }
     }
@@ -231,7 +322,7 @@ void MdSystem<dim>::update_neighbours() {
     for (std::size_t i = 0; i <= n; ++i) old_rows[i] = list_.row_begin(static_cast<int>(i));
   }
   std::vector<ContactHistory<dim>> old_history = std::move(history_);
-  list_.build(x, particles_.radius, box_);
+  list_.build(x, particles_.radius, box_, offset_);
   const auto& pairs = list_.pairs();
   history_.assign(pairs.size(), ContactHistory<dim>());
   if (!had_list) return;
@@ -257,34 +348,42 @@ void MdSystem<dim>::compute_forces(double dt) {
   auto& s = particles_;
   const std::size_t n = s.size();
   update_neighbours();
+  update_suspended();
   for (std::size_t i = 0; i < n; ++i) {
     s.force[i] = s.mass[i] * parameters_.gravity;
     s.torque[i].setZero();
   }
   contacts_.clear();
+  Mat<dim> moment_sum = Mat<dim>::Zero();
+  const Mat<dim>& L = velocity_gradient_;
+  const bool deforming = !L.isZero(0);
   const auto& pairs = list_.pairs();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto& p = pairs[k];
     const int i = p.i, j = p.j;
-    const Vec<dim> branch = s.position[j] + image_shift<dim>(p.image, box_) - s.position[i];
+    const Vec<dim> branch =
+        s.position[j] + image_shift<dim>(p.image, box_, offset_) - s.position[i];
     const double reach = s.radius[i] + s.radius[j];
-    if (branch.squaredNorm() >= reach * reach) {
+    if (branch.squaredNorm() >= reach * reach || suspended_[k]) {
       history_[k] = ContactHistory<dim>();  // open: the history is dropped
       continue;
     }
+    const Vec<dim> velocity_j = deforming ? Vec<dim>(s.velocity[j] + L * branch) : s.velocity[j];
     const ContactGeometry<dim> g = pair_geometry<dim>(
-        s.position[i], s.position[i] + branch, s.radius[i], s.radius[j], s.velocity[i],
-        s.velocity[j], s.angular_velocity[i], s.angular_velocity[j], s.mass[i], s.mass[j], dt);
+        s.position[i], s.position[i] + branch, s.radius[i], s.radius[j], s.velocity[i], velocity_j,
+        s.angular_velocity[i], s.angular_velocity[j], s.mass[i], s.mass[j], dt);
     const ContactForce<dim> f = pair_model(s.material[i], s.material[j]).evaluate(g, history_[k]);
     const Vec<dim> fi = f.force_on_i(g.normal);
     s.force[i] += fi;
     s.force[j] -= fi;
     s.torque[i] += moment<dim>(g.lever_i, fi) + f.rolling_moment;
     s.torque[j] += moment<dim>(g.lever_j, Vec<dim>(-fi)) - f.rolling_moment;
+    moment_sum.noalias() += fi * branch.transpose();
     contacts_.push_back({i, j, Vec<dim>(s.position[i] + g.lever_i), g.normal, branch, f});
   }
   wall_contact_force_sum_ = 0;
   wall_contact_count_ = 0;
+  const Vec<dim> middle = 0.5 * (box_.min + box_.max);
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     auto& wall = walls_[w];
     wall.force.setZero();
@@ -295,8 +394,10 @@ void MdSystem<dim>::compute_forces(double dt) {
         wall_history_[w][i] = ContactHistory<dim>();
         continue;
       }
+      const Vec<dim> velocity_i =
+          deforming ? Vec<dim>(s.velocity[i] + L * (s.position[i] - middle)) : s.velocity[i];
       const ContactGeometry<dim> g =
-          wall_geometry<dim>(s.position[i], s.radius[i], s.velocity[i], s.angular_velocity[i],
+          wall_geometry<dim>(s.position[i], s.radius[i], velocity_i, s.angular_velocity[i],
                              s.mass[i], wall.point, into_wall, wall.velocity, dt);
       const ContactForce<dim> f =
           wall_model(s.material[i], wall.material).evaluate(g, wall_history_[w][i]);
@@ -304,11 +405,18 @@ void MdSystem<dim>::compute_forces(double dt) {
       s.force[i] += fi;
       s.torque[i] += moment<dim>(g.lever_i, fi) + f.rolling_moment;
       wall.force -= fi;
+      moment_sum.noalias() += fi * g.lever_i.transpose();
       ++wall.contacts;
       wall_contact_force_sum_ += fi.norm();
       ++wall_contact_count_;
     }
   }
+  if (!interactions_.empty()) {
+    const MdView<dim> view{s.position, s.velocity, s.angular_velocity, s.radius, s.mass,
+                           box_,       offset_,    velocity_gradient_, dt};
+    for (auto& x : interactions_) moment_sum += x->add_forces(view, s.force, s.torque);
+  }
+  stress_moment_ = moment_sum;
 }
 
 template <int dim>
@@ -364,6 +472,18 @@ void MdSystem<dim>::step() {
     s.position[i] += dt_ * s.velocity[i];
   }
   for (auto& wall : walls_) wall.point += dt_ * wall.velocity;
+  if (!velocity_gradient_.isZero(0)) {
+    // Affine map of the centres and the cell about its middle (the cell's own motion).
+    const Mat<dim> F = dt_ * velocity_gradient_;
+    const Vec<dim> middle = 0.5 * (box_.min + box_.max);
+    for (std::size_t i = 0; i < n; ++i) s.position[i] += F * (s.position[i] - middle);
+    const Vec<dim> half = 0.5 * box_.extent();
+    for (int d = 0; d < dim; ++d) {
+      box_.min[d] = middle[d] - half[d] * (1 + F(d, d));
+      box_.max[d] = middle[d] + half[d] * (1 + F(d, d));
+    }
+    offset_ += F(0, 1) * box_.extent()[1];
+  }
   check_finite("drift");  // before the neighbour search, which rejects non-finite input
   compute_forces(dt_);
   for (std::size_t i = 0; i < n; ++i) {
@@ -404,6 +524,7 @@ double MdSystem<dim>::elastic_energy() const {
     const Vec<dim> branch = s.position[p.j] + image_shift<dim>(p.image, box_) - s.position[p.i];
     const double overlap = s.radius[p.i] + s.radius[p.j] - branch.norm();
     const double r = s.radius[p.i] * s.radius[p.j] / (s.radius[p.i] + s.radius[p.j]);
+    if (k < suspended_.size() && suspended_[k]) continue;
     e += pair_model(s.material[p.i], s.material[p.j]).elastic_energy(overlap, r, history_[k]);
   }
   for (std::size_t w = 0; w < walls_.size(); ++w)
@@ -412,6 +533,7 @@ double MdSystem<dim>::elastic_energy() const {
       e += wall_model(s.material[i], walls_[w].material)
                .elastic_energy(overlap, s.radius[i], wall_history_[w][i]);
     }
+  for (const auto& x : interactions_) e += x->energy();
   return e;
 }
 
@@ -441,7 +563,76 @@ ContactNetwork<dim> MdSystem<dim>::contact_network() const {
   for (const auto& c : contacts_)
     network.add(c.i, c.j, c.point, c.normal, c.branch, c.force.force_on_i(c.normal),
                 ContactKind::contact);
+  for (const auto& x : interactions_) x->add_to_network(network);
   return network;
+}
+
+template <int dim>
+MdSnapshot<dim> MdSystem<dim>::snapshot() const {
+  MdSnapshot<dim> s;
+  s.particles = particles_;
+  s.box = box_;
+  s.walls = walls_;
+  s.neighbours = list_.state();
+  s.history = history_;
+  s.wall_history = wall_history_;
+  s.contacts = contacts_;
+  s.wall_contact_force_sum = wall_contact_force_sum_;
+  s.wall_contact_count = wall_contact_count_;
+  s.stress_moment = stress_moment_;
+  s.velocity_gradient = velocity_gradient_;
+  s.lees_edwards_offset = offset_;
+  s.time = time_;
+  s.steps = steps_;
+  s.friction_enabled = friction_enabled_;
+  for (const auto& x : interactions_) s.interaction_states.push_back(x->state());
+  return s;
+}
+
+template <int dim>
+void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
+  const auto count = [](std::size_t k) { return std::to_string(k); };
+  require_input(s.particles.size() == particles_.size(),
+                "md restart: the checkpoint has " + count(s.particles.size()) +
+                    " particles, the scene " + count(particles_.size()));
+  require_input(s.walls.size() == walls_.size(), "md restart: the checkpoint has " +
+                                                     count(s.walls.size()) + " walls, the scene " +
+                                                     count(walls_.size()));
+  require_input(s.interaction_states.size() == interactions_.size(),
+                "md restart: the checkpoint has " + count(s.interaction_states.size()) +
+                    " pair interactions (bonds, bridges), the scene " +
+                    count(interactions_.size()));
+  require_input(s.history.size() == s.neighbours.pairs.size(),
+                "md restart: " + count(s.history.size()) + " contact histories for " +
+                    count(s.neighbours.pairs.size()) + " neighbour pairs");
+  require_input(s.wall_history.size() == walls_.size(),
+                "md restart: wall histories for " + count(s.wall_history.size()) + " walls");
+  for (const auto& h : s.wall_history)
+    require_input(h.size() == particles_.size(),
+                  "md restart: wall history of " + count(h.size()) + " particles");
+  s.particles.validate(materials_);
+  particles_ = s.particles;
+  box_ = s.box;
+  walls_ = s.walls;
+  list_.set_state(s.neighbours);
+  history_ = s.history;
+  wall_history_ = s.wall_history;
+  contacts_ = s.contacts;
+  wall_contact_force_sum_ = s.wall_contact_force_sum;
+  wall_contact_count_ = s.wall_contact_count;
+  stress_moment_ = s.stress_moment;
+  set_velocity_gradient(s.velocity_gradient);
+  offset_ = s.lees_edwards_offset;
+  time_ = s.time;
+  steps_ = s.steps;
+  if (s.friction_enabled != friction_enabled_) {
+    friction_enabled_ = s.friction_enabled;
+    build_models();
+  }
+  for (std::size_t k = 0; k < interactions_.size(); ++k)
+    interactions_[k]->set_state(s.interaction_states[k]);
+  suspended_builds_ = static_cast<std::size_t>(-1);
+  update_suspended();
 }
 
 template ContactForce<2> ContactModel::evaluate<2>(const ContactGeometry<2>&,

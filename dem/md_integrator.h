@@ -14,11 +14,13 @@
 // so c = 0.1 resolves every contact with at least ~22 steps. A larger c is an InputError
 // unless allow_large_time_step.
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "core/contact_network.h"
 #include "dem/contact_geometry.h"
 #include "dem/materials.h"
+#include "dem/md_interaction.h"
 #include "dem/neighbour_search.h"
 #include "dem/normal_laws.h"
 #include "dem/particle_state.h"
@@ -56,7 +58,9 @@ struct ContactForce {
 /// stiffness at the current overlap for Hertz).
 class ContactModel {
  public:
-  ContactModel(NormalLawKind normal_law, const PairParameters& parameters);
+  /// damping_rate > 0: the linear law's dashpot is γ_n = damping_rate·m* (LAMMPS
+  /// gran/hooke's γ_n) instead of the restitution's 2 ζ(e) √(k_n m*).
+  ContactModel(NormalLawKind normal_law, const PairParameters& parameters, double damping_rate = 0);
 
   NormalLawKind normal_law() const noexcept { return normal_law_; }
   const PairParameters& parameters() const noexcept { return parameters_; }
@@ -78,6 +82,7 @@ class ContactModel {
   NormalLawKind normal_law_;
   PairParameters parameters_;
   double damping_ratio_;  // ζ(e) of the linear law
+  double damping_rate_;   // γ_n/m* when > 0
   HertzMindlin hertz_;
   TangentialSpring tangential_;
 };
@@ -94,6 +99,9 @@ struct MdParameters {
   double hertz_reference_overlap = 0.01;
   Vec<dim> gravity = Vec<dim>::Zero();  // [m/s²]
   double skin = 0;                      // Verlet skin [m]; 0: 0.2·r_min
+  /// > 0: linear normal dashpot γ_n = rate·m* [1/s] for every pair (as LAMMPS gran/hooke),
+  /// replacing the restitution coefficients; 0: γ_n from e.
+  double normal_damping_rate = 0;
 };
 
 /// Per contact of the last force evaluation (particle pairs).
@@ -102,6 +110,27 @@ struct MdContact {
   int i, j;
   Vec<dim> point, normal, branch;
   ContactForce<dim> force;
+};
+
+/// The whole dynamic state of an MdSystem, for checkpoints: restore(snapshot()) continues
+/// the run bit for bit (serial).
+template <int dim>
+struct MdSnapshot {
+  ParticleState<dim> particles;
+  Box<dim> box;
+  std::vector<PlaneWall<dim>> walls;
+  typename NeighbourList<dim>::State neighbours;
+  std::vector<ContactHistory<dim>> history;                    // parallel to neighbours.pairs
+  std::vector<std::vector<ContactHistory<dim>>> wall_history;  // [wall][particle]
+  std::vector<MdContact<dim>> contacts;
+  double wall_contact_force_sum = 0;
+  int wall_contact_count = 0;
+  Mat<dim> stress_moment = Mat<dim>::Zero();
+  Mat<dim> velocity_gradient = Mat<dim>::Zero();
+  double lees_edwards_offset = 0, time = 0;
+  long steps = 0;
+  bool friction_enabled = true;
+  std::vector<std::vector<double>> interaction_states;  // in the order they were added
 };
 
 template <int dim>
@@ -154,10 +183,45 @@ class MdSystem {
   /// Recomputes the forces at the current state without advancing any history.
   void refresh_forces();
 
+  /// Homogeneous deformation of the cell, velocity gradient L [1/s]: diagonal entries
+  /// stretch periodic extents (L_dd < 0 compresses); L(0, 1) = γ̇ shears x along y
+  /// (Lees–Edwards; x and y periodic). Each step maps the centres affinely,
+  /// c ← c + dt L (c − c_mid), the extents by dt L_dd L_d and the offset by dt γ̇ L_y;
+  /// velocities stay the fluctuations about u = L x, so contacts see v_j − v_i + L b.
+  /// InputError for an entry on a non-periodic axis or another off-diagonal entry.
+  void set_velocity_gradient(const Mat<dim>& velocity_gradient);
+  const Mat<dim>& velocity_gradient() const { return velocity_gradient_; }
+  double lees_edwards_offset() const { return offset_; }
+
+  /// Friction off (μ = μ_r = 0 for every pair and wall pair: the compaction protocol) or
+  /// restored to the materials' values. Takes effect at the next force evaluation.
+  void set_friction_enabled(bool enabled);
+  bool friction_enabled() const { return friction_enabled_; }
+
+  /// Σ_i V_i σ_i at the last force evaluation: Σ f_on_i ⊗ b_ij over particle contacts,
+  /// Σ f_on_i ⊗ (contact point − c_i) over wall contacts, plus the interactions' share
+  /// (Love–Weber; negative-definite under compression) [N·m in 3D, N in 2D].
+  const Mat<dim>& stress_moment() const { return stress_moment_; }
+  /// stress_moment()/box volume: the contact stress of a periodic cell [Pa].
+  Mat<dim> cell_stress() const { return stress_moment_ / box_.volume(); }
+
+  /// Adds a pair interaction (bonds, bridges), evaluated after the contact laws.
+  void add_interaction(std::unique_ptr<MdInteraction<dim>> interaction);
+  const std::vector<std::unique_ptr<MdInteraction<dim>>>& interactions() const {
+    return interactions_;
+  }
+
+  MdSnapshot<dim> snapshot() const;
+  /// Continues from a snapshot of a system built with the same particles' count, walls,
+  /// materials, parameters and interactions (InputError naming the mismatch otherwise).
+  void restore(const MdSnapshot<dim>& snapshot);
+
  private:
   void compute_forces(double dt);
   void update_neighbours();
   void check_finite(const char* stage) const;
+  void build_models();
+  void update_suspended();
 
   ParticleState<dim> particles_;
   Box<dim> box_;
@@ -174,6 +238,13 @@ class MdSystem {
   int wall_contact_count_ = 0;
   double dt_ = 0, time_scale_ = 0, time_ = 0;
   long steps_ = 0;
+  Mat<dim> velocity_gradient_ = Mat<dim>::Zero();
+  double offset_ = 0;  // Lees–Edwards offset [m]
+  bool friction_enabled_ = true;
+  Mat<dim> stress_moment_ = Mat<dim>::Zero();
+  std::vector<std::unique_ptr<MdInteraction<dim>>> interactions_;
+  std::vector<char> suspended_;  // parallel to list_.pairs(): contact law suspended
+  std::size_t suspended_builds_ = 0, suspended_revisions_ = 0;
 };
 
 }  // namespace forcechain::dem

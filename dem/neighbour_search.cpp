@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "dem/md_interaction.h"
 
 // Hand-written on purpose: none of the listed libraries has a Verlet list for a periodic,
 // sheared cell (CGAL's spatial searching answers one query at a time from a kd-tree, with
@@ -341,6 +342,64 @@ bool NeighbourList<dim>::update(const std::vector<Vec<dim>>& positions,
   return true;
 }
 
+template <int dim>
+typename NeighbourList<dim>::State NeighbourList<dim>::state() const {
+  State s;
+  s.pairs = pairs_;
+  s.row_begin = row_begin_;
+  s.reference_positions = reference_positions_;
+  s.reference_box = reference_box_;
+  s.reference_offset = reference_offset_;
+  s.reference_wrap = reference_wrap_;
+  s.built = built_;
+  s.candidate_checks = candidate_checks_;
+  s.builds = builds_;
+  s.levels = levels_;
+  return s;
+}
+
+template <int dim>
+void NeighbourList<dim>::set_state(const State& s) {
+  const std::size_t n = s.reference_positions.size();
+  require_input(!s.built || (s.row_begin.size() == n + 1 && s.row_begin.back() == s.pairs.size()),
+                "neighbour list: restored state has " + std::to_string(s.pairs.size()) +
+                    " pairs and " + std::to_string(s.row_begin.size()) + " row starts for " +
+                    std::to_string(n) + " particles");
+  for (const auto& p : s.pairs)
+    require_input(p.i >= 0 && p.j >= 0 && static_cast<std::size_t>(p.i) < n &&
+                      static_cast<std::size_t>(p.j) < n,
+                  "neighbour list: restored pair (" + std::to_string(p.i) + ", " +
+                      std::to_string(p.j) + ") outside " + std::to_string(n) + " particles");
+  pairs_ = s.pairs;
+  row_begin_ = s.row_begin;
+  reference_positions_ = s.reference_positions;
+  reference_box_ = s.reference_box;
+  reference_offset_ = s.reference_offset;
+  reference_wrap_ = s.reference_wrap;
+  built_ = s.built;
+  candidate_checks_ = s.candidate_checks;
+  builds_ = s.builds;
+  levels_ = s.levels;
+}
+
+template <int dim>
+Vec<dim> nearest_image_branch(const Vec<dim>& center_i, const Vec<dim>& center_j,
+                              const Box<dim>& box, double offset) {
+  Vec<dim> b = center_j - center_i;
+  const Vec<dim> length = box.extent();
+  // y first: crossing the y faces slides x by the Lees–Edwards offset.
+  if (dim > 1 && box.periodic[1]) {
+    const double n = std::round(b[1] / length[1]);
+    b[1] -= n * length[1];
+    b[0] -= n * offset;
+  }
+  for (int d = 0; d < dim; ++d)
+    if (d != 1 && box.periodic[d]) b[d] -= std::round(b[d] / length[d]) * length[d];
+  return b;
+}
+
+template Vec<2> nearest_image_branch<2>(const Vec<2>&, const Vec<2>&, const Box<2>&, double);
+template Vec<3> nearest_image_branch<3>(const Vec<3>&, const Vec<3>&, const Box<3>&, double);
 template class NeighbourList<2>;
 template class NeighbourList<3>;
 

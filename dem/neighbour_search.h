@@ -102,6 +102,23 @@ class NeighbourList {
   /// Builds since construction.
   std::size_t builds() const { return builds_; }
 
+  /// Everything the list remembers, for checkpoints: a list restored with set_state() makes
+  /// the same rebuild decisions and the same pairs as the one it was taken from.
+  struct State {
+    std::vector<NeighbourPair<dim>> pairs;
+    std::vector<std::size_t> row_begin;
+    std::vector<Vec<dim>> reference_positions;
+    Box<dim> reference_box;
+    double reference_offset = 0;
+    std::array<int, dim> reference_wrap{};
+    bool built = false;
+    std::size_t candidate_checks = 0, builds = 0;
+    int levels = 0;
+  };
+  State state() const;
+  /// InputError when the state is inconsistent (row starts not matching the pairs).
+  void set_state(const State& state);
+
  private:
   Parameters parameters_;
   std::vector<NeighbourPair<dim>> pairs_;
