@@ -1,0 +1,112 @@
+#pragma once
+// An MD sample under quasistatic control (physics.md §3): an MdSystem with its boundary —
+// a deformable periodic cell or a box of rigid walls — the strain rates that drive it, the
+// stress servo, and the figures that tell whether it is quasistatic and in equilibrium.
+//
+// Stresses are Love–Weber averages, σ = (1/V) Σ_i V_i σ_i (MdSystem::stress_moment) with V
+// the cell's volume or the volume between the walls, tension positive; the pressure
+// p = −tr σ/dim and the axial pressures p_d = −σ_dd are compression positive, like f_n.
+//
+// Strain rates ε̇_d (negative in compression) deform the sample: a periodic cell through the
+// velocity gradient L = diag(ε̇) (+ L_xy = γ̇ for 2D simple shear, Lees–Edwards); a wall box
+// by moving each pair of opposite walls apart at ε̇_d L_d, each wall at half of it.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "dem/md_integrator.h"
+
+namespace forcechain::dem {
+
+enum class MdBoundary { periodic, walls };
+
+/// The 2·dim walls of a box, inward normals, named left/right (x), bottom/top (y) in 2D and
+/// left/right (x), front/back (y), bottom/top (z) in 3D, in the order −x, +x, −y, +y, −z, +z.
+template <int dim>
+std::vector<PlaneWall<dim>> box_walls(const Box<dim>& box, int wall_material = 0);
+
+/// Figures of the sample at one instant (physics.md §3, design.md summary keys md.*).
+template <int dim>
+struct MdFigures {
+  double solid_fraction = 0;
+  double pressure = 0;                         // p = −tr σ/dim [Pa]
+  Mat<dim> stress = Mat<dim>::Zero();          // σ, tension positive [Pa]
+  Vec<dim> axial_pressure = Vec<dim>::Zero();  // p_d = −σ_dd [Pa]
+  double coordination = 0;                     // z = 2 C/N over particle contacts
+  double inertial_number = 0;                  // I = γ̇ d √(ρ/p) (0 when p ≤ 0 or at rest)
+  double p_over_kn = 0;                        // p d^(dim−2)/k_n (linear), p/E* (Hertz)
+  double kinetic_energy = 0;                   // [J]
+  double kinetic_energy_ratio = 0;             // E_k/(p_scale V_s): the equilibrium criterion
+  double unbalanced_force_ratio = 0;
+  double volume = 0;  // cell or wall box [m³, m² in 2D]
+  long steps = 0;
+  double time = 0;
+};
+
+template <int dim>
+class MdSample {
+ public:
+  /// For MdBoundary::walls the system's first 2·dim walls must be those of box_walls(); for
+  /// periodic, every axis of its box must be periodic (InputError otherwise).
+  MdSample(MdSystem<dim>& system, MdBoundary boundary);
+
+  MdSystem<dim>& system() { return system_; }
+  const MdSystem<dim>& system() const { return system_; }
+  MdBoundary boundary() const { return boundary_; }
+
+  /// Volume of the cell or between the walls [m³; m² in 2D].
+  double volume() const;
+  Vec<dim> extent() const;
+  Mat<dim> stress() const { return system_.stress_moment() / volume(); }
+  double pressure() const { return -stress().trace() / dim; }
+
+  /// Sets the strain rates ε̇_d [1/s] and, 2D periodic only, the shear rate γ̇ = L_xy.
+  void set_strain_rates(const Vec<dim>& rates, double shear_rate = 0);
+  const Vec<dim>& strain_rates() const { return rates_; }
+  double shear_rate() const { return shear_rate_; }
+
+  /// Mean diameter, mean density (Σm/ΣV_p), particle volume, the k_n (or E*) of the first
+  /// material pair: the scales of I, p/k_n and the kinetic-energy criterion.
+  double mean_diameter() const { return mean_diameter_; }
+  double mean_density() const { return mean_density_; }
+  double particle_volume() const { return particle_volume_; }
+  /// γ̇ that gives inertial number I at pressure p: I/(d √(ρ/p)).
+  double strain_rate_for(double inertial_number, double pressure) const;
+
+  /// pressure_scale: the p of E_k/(p V_s) and of the inertial number when p ≤ 0.
+  MdFigures<dim> figures(double pressure_scale) const;
+
+  /// Applies a background viscous damping v ← v e^(−rate dt), ω likewise, to the particles'
+  /// velocities (fluctuations about the affine field): an operator split after a step.
+  void damp(double rate);
+
+ private:
+  MdSystem<dim>& system_;
+  MdBoundary boundary_;
+  Vec<dim> rates_ = Vec<dim>::Zero();
+  double shear_rate_ = 0;
+  double mean_diameter_ = 0, mean_density_ = 0, particle_volume_ = 0, stiffness_scale_ = 0;
+};
+
+/// Stress servo of one axis (physics.md §3: stress-controlled walls and cells): the strain
+/// rate that drives the axial pressure p_d toward p_target,
+///   ε̇_d = −clamp((p_target − p_d)/(K_d τ), −rate_max, rate_max),
+/// with K_d = (1/V) Σ_c k_n |b|² n_d⁴ the affine (Voigt) estimate of dp_d/dε_d over the
+/// particle contacts (axial_stiffness()). Since the true stiffness is below the affine one,
+/// the pressure error decays no faster than e^(−t/τ): τ of a few hundred steps keeps the
+/// servo stable whatever the contact stiffness, and a sample deformed at rate r elsewhere
+/// holds p_d to within r K_d τ. Without contacts (K = 0) the cell moves at ±rate_max.
+struct StressServo {
+  double target = 0;         // p_target [Pa], compression positive
+  double max_rate = 0;       // rate_max > 0 [1/s]
+  double time_constant = 0;  // τ > 0 [s]
+
+  double strain_rate(double axial_pressure, double axial_stiffness) const;
+};
+
+/// K_d = (1/V) Σ_c k_n(δ_c) |b_c|² (n_c·e_d)⁴ over the particle contacts of the last force
+/// evaluation, per axis d [Pa].
+template <int dim>
+Vec<dim> axial_stiffness(const MdSample<dim>& sample);
+
+}  // namespace forcechain::dem
