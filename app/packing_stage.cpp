@@ -38,7 +38,12 @@ void PackingStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Trim top", "1", Double(0),
                     "Deposition: the rough top layer is cut this many d_max below the heap top.");
   prm.declare_entry("Box size", dim == 2 ? "0.05, 0.05" : "0.05, 0.05, 0.05", Anything(),
-                    "Random sequential addition: box extent [m], one number per axis.");
+                    "Random sequential addition: box extent [m], one number per axis; 0 on "
+                    "every axis: a cube that holds Particles at Solid fraction.");
+  prm.declare_entry("Periodic", "false", Bool(),
+                    "Random sequential addition: periodic on every axis (overlaps checked with "
+                    "the nearest image), e.g. for a periodic MD cell. File: make every axis "
+                    "periodic.");
   prm.declare_entry("Solid fraction", "0.5", Double(0, 0.9),
                     "Random sequential addition: target solid fraction.");
   prm.declare_entry("Allow overlaps", "false", Bool(),
@@ -66,6 +71,7 @@ PackingStage<dim>::PackingStage(dealii::ParameterHandler& prm, const std::string
   const std::string box_size = prm.get("Box size");
   box_size_ = parse_vector<dim>(box_size, entry_name("packing", "Box size"));
   solid_fraction_ = prm.get_double("Solid fraction");
+  periodic_ = prm.get_bool("Periodic");
   allow_overlaps_ = prm.get_bool("Allow overlaps");
   overlap_tolerance_ = prm.get_double("Overlap tolerance");
   contact_tolerance_ = prm.get_double("Contact tolerance");
@@ -84,8 +90,11 @@ PackingStage<dim>::PackingStage(dealii::ParameterHandler& prm, const std::string
                   "an existing file");
   }
   if (source_ == "random sequential addition")
-    require_entry((box_size_.array() > 0).all(), entry_name("packing", "Box size"), box_size,
-                  "positive extents");
+    require_entry((box_size_.array() > 0).all() || (box_size_.array() == 0).all(),
+                  entry_name("packing", "Box size"), box_size,
+                  "positive extents, or 0 on every axis (a cube for Particles at Solid fraction)");
+  require_entry(!(periodic_ && source_ == "deposition"), entry_name("packing", "Periodic"), "true",
+                "false with Source = deposition (a heap on a floor)");
 }
 
 template <int dim>
@@ -107,6 +116,13 @@ Packing<dim> PackingStage<dim>::make(RunContext<dim>& ctx) const {
     Box<dim> box;
     box.min.setZero();
     box.max = box_size_;
+    if ((box_size_.array() == 0).all()) {
+      // ⟨V⟩ = c ⟨d^dim⟩ with V = π d²/4 (2D) or π d³/6 (3D).
+      const double mean_volume =
+          (dim == 2 ? M_PI / 4 : M_PI / 6) * sizes_.mean_diameter_power(dim, dim);
+      box.max.setConstant(std::pow(particles_ * mean_volume / solid_fraction_, 1.0 / dim));
+    }
+    box.periodic.fill(periodic_);
     return random_sequential_addition<dim>(box, p, random, ctx.reporter);
   }
   const std::string ext = std::filesystem::path(file_).extension().string();
@@ -121,6 +137,7 @@ Packing<dim> PackingStage<dim>::make(RunContext<dim>& ctx) const {
                        ": a LAMMPS dump holds spheres; set Dimension = 3");
   } else
     packing = io::read_packing_csv<dim>(file_, std::nullopt);
+  if (periodic_) packing.box.periodic.fill(true);
   const auto overlaps = find_overlaps(packing, overlap_tolerance_);
   ctx.summary.set("packing.overlapping_pairs", overlaps.overlapping_pairs);
   ctx.summary.set("packing.max_relative_overlap", overlaps.max_relative_overlap);

@@ -33,6 +33,7 @@ class PackingStage {
   Vec<dim> box_size_;
   double solid_fraction_ = 0;
   bool allow_overlaps_ = false;
+  bool periodic_ = false;
   double overlap_tolerance_ = 0;
   double contact_tolerance_ = 0;
 };

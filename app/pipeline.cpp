@@ -9,6 +9,7 @@
 #include "app/analysis_stage.h"
 #include "app/lattice_stage.h"
 #include "app/lem_stage.h"
+#include "app/md_stage.h"
 #include "app/output_stage.h"
 #include "app/packing_stage.h"
 #include "app/parameters.h"
@@ -18,7 +19,8 @@
 namespace forcechain::app {
 
 const std::vector<std::string>& known_stages() {
-  static const std::vector<std::string> stages{"packing", "lattice", "lem", "analysis", "output"};
+  static const std::vector<std::string> stages{"packing", "lattice",  "lem",
+                                               "md",      "analysis", "output"};
   return stages;
 }
 
@@ -26,11 +28,9 @@ namespace {
 
 // Stage → the stages whose output it reads (one of them must run before it).
 const std::map<std::string, std::vector<std::string>>& stage_inputs() {
-  static const std::map<std::string, std::vector<std::string>> inputs{{"packing", {}},
-                                                                      {"lattice", {"packing"}},
-                                                                      {"lem", {"lattice"}},
-                                                                      {"analysis", {}},
-                                                                      {"output", {}}};
+  static const std::map<std::string, std::vector<std::string>> inputs{
+      {"packing", {}},     {"lattice", {"packing"}}, {"lem", {"lattice"}},
+      {"md", {"packing"}}, {"analysis", {}},         {"output", {}}};
   return inputs;
 }
 
@@ -54,6 +54,7 @@ void declare_stages(dealii::ParameterHandler& prm, const std::vector<std::string
   if (wanted("packing")) PackingStage<dim>::declare_parameters(prm);
   if (wanted("lattice")) LatticeStage<dim>::declare_parameters(prm);
   if (wanted("lem")) LemStage<dim>::declare_parameters(prm);
+  if (wanted("md")) MdStage<dim>::declare_parameters(prm);
   if (wanted("analysis")) AnalysisStage<dim>::declare_parameters(prm);
   if (wanted("output")) OutputStage<dim>::declare_parameters(prm);
 }
@@ -85,6 +86,13 @@ std::string lem_input(dealii::ParameterHandler& prm) {
   return input;
 }
 
+std::string md_restart(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("MD");
+  const std::string restart = prm.get("Restart");
+  prm.leave_subsection();
+  return restart;
+}
+
 template <int dim>
 struct Pipeline {
   dealii::ParameterHandler prm;
@@ -92,6 +100,7 @@ struct Pipeline {
   std::optional<PackingStage<dim>> packing;
   std::optional<LatticeStage<dim>> lattice;
   std::optional<LemStage<dim>> lem;
+  std::optional<MdStage<dim>> md;
   std::optional<AnalysisStage<dim>> analysis;
   std::optional<OutputStage<dim>> output;
 
@@ -106,6 +115,7 @@ struct Pipeline {
       for (std::size_t l = 0; l < k; ++l)
         require_input(stages[l] != s, "scene " + scene + ": \"Stages\" names " + s + " twice");
       if (s == "lem" && !lem_input(prm).empty()) continue;  // reads an earlier run's lattice
+      if (s == "md" && !md_restart(prm).empty()) continue;  // continues from a checkpoint
       for (const auto& input : stage_inputs().at(s)) {
         const bool before =
             std::find(stages.begin(), stages.begin() + k, input) != stages.begin() + k;
@@ -121,6 +131,7 @@ struct Pipeline {
       if (runs("packing")) packing.emplace(prm, dir);
       if (runs("lattice")) lattice.emplace(prm, dir);
       if (runs("lem")) lem.emplace(prm, dir);
+      if (runs("md")) md.emplace(prm, dir);
       if (runs("analysis")) analysis.emplace(prm, dir);
       if (runs("output")) output.emplace(prm, dir);
     } catch (const InputError& e) {
@@ -134,6 +145,7 @@ struct Pipeline {
       if (s == "packing") packing->run(ctx);
       if (s == "lattice") lattice->run(ctx);
       if (s == "lem") lem->run(ctx);
+      if (s == "md") md->run(ctx);
       if (s == "analysis") analysis->run(ctx);
       if (s == "output") output->run(ctx);
     }

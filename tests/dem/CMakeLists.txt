@@ -25,3 +25,9 @@ forcechain_test(NAME test_dem_md_boundaries SOURCES test_md_boundaries.cpp
 # MD protocols and sample control (dem/md_protocols, md_sample).
 forcechain_test(NAME test_dem_md_protocols SOURCES test_md_protocols.cpp
                 LIBS forcechain_dem LABEL verification)
+
+# Cohesive bonds and capillary bridges in MD runs (dem/md_bonds, md_capillary; physics.md §3, §5).
+forcechain_test(NAME test_dem_md_bonds SOURCES test_md_bonds.cpp
+                LIBS forcechain_dem LABEL verification)
+forcechain_test(NAME test_dem_md_capillary SOURCES test_md_capillary.cpp
+                LIBS forcechain_dem LABEL verification)

@@ -1,0 +1,134 @@
+// The md stage end to end: isotropic compaction of a periodic 2D cell reaches its target
+// pressure within 1% and writes the md keys, results.h5 /contacts/md and the VTK series; a
+// run split by a checkpoint and continued with `set Restart` ends exactly where the unsplit
+// run ends; bad input (a periodic cell on a non-periodic packing) is exit 2 with no results.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/summary.h"
+#include "io/hdf5_file.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("forcechain-md-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+// Runs the test scene with extra lines appended to its MD subsection; returns the exit code.
+int run(const fs::path& out, const std::string& md_lines, const std::string& scene_name) {
+  fs::create_directories(out);
+  std::ifstream in(std::string(TEST_SCENES) + "/small-md2d.prm");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scene = text.str();
+  scene += "subsection MD\n" + md_lines + "end\n";
+  const fs::path path = out.parent_path() / (scene_name + ".prm");
+  std::ofstream(path) << scene;
+  const std::string command =
+      std::string(FORCECHAIN_BIN) + " run " + path.string() + " --quiet --output " + out.string();
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+forcechain::Summary summary(const fs::path& out) {
+  std::ifstream in(out / "summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  return forcechain::Summary::from_json(text.str());
+}
+
+}  // namespace
+
+TEST(MdStage, CompactionReachesTargetPressure) {
+  const fs::path out = temp_dir("compaction");
+  ASSERT_EQ(run(out, "  set Output interval = 5000\n", "md-compaction"), 0);
+  const auto s = summary(out);
+  EXPECT_NEAR(s.number("md.pressure") / 100, 1, 0.01);
+  std::ifstream json(out / "summary.json");
+  std::stringstream json_text;
+  json_text << json.rdbuf();
+  EXPECT_NE(json_text.str().find("\"converged\": true"), std::string::npos);
+  EXPECT_GT(s.number("md.solid_fraction"), 0.8);  // 2D random close packing ≈ 0.84
+  EXPECT_GT(s.number("md.coordination"), 3.0);
+  EXPECT_LE(s.number("md.unbalanced_force_ratio"), 1e-3);
+  EXPECT_GT(s.number("md.steps"), 0);
+  EXPECT_LT(s.number("md.inertial_number"), 1e-2);
+  EXPECT_GT(s.number("md.p_over_kn"), 0);
+  EXPECT_EQ(s.numbers("md.stress").size(), 4u);
+  const auto file = forcechain::io::H5File::open_read((out / "results.h5").string());
+  const auto fn = file.read<double>("/contacts/md/normal_force");
+  EXPECT_EQ(static_cast<double>(fn.values.size()), s.number("md.contacts"));
+  EXPECT_TRUE(fs::exists(out / "md.pvd"));
+  EXPECT_TRUE(fs::exists(out / "md" / "particles_00000.vtp"));
+  fs::remove_all(out.parent_path() / "md-compaction.prm");
+  fs::remove_all(out);
+}
+
+TEST(MdStage, RestartFromCheckpointEqualsUnsplitRun) {
+  // Both stop at Max steps (Allow unconverged): 6000 steps straight, or 3000 steps with a
+  // checkpoint and 3000 more after restarting from it.
+  const std::string common =
+      "  set Allow unconverged = true\n  set Protocols = isotropic compaction\n";
+  const fs::path whole = temp_dir("whole"), first = temp_dir("first"), second = temp_dir("second");
+  ASSERT_EQ(run(whole, common + "  set Max steps = 6000\n", "md-whole"), 0);
+  ASSERT_EQ(
+      run(first, common + "  set Max steps = 3000\n  set Checkpoint interval = 3000\n", "md-first"),
+      0);
+  ASSERT_TRUE(fs::exists(first / "md_checkpoint.h5"));
+  ASSERT_EQ(run(second,
+                common + "  set Max steps = 6000\n  set Restart = " +
+                    (first / "md_checkpoint.h5").string() + "\n",
+                "md-second"),
+            0);
+  const auto a = summary(whole), b = summary(second);
+  EXPECT_EQ(a.number("md.steps"), 6000);
+  EXPECT_EQ(b.number("md.steps"), 6000);
+  for (const char* key : {"md.pressure", "md.solid_fraction", "md.kinetic_energy",
+                          "md.unbalanced_force_ratio", "md.coordination"})
+    EXPECT_EQ(a.number(key), b.number(key)) << key;  // bit for bit
+  const auto fa = forcechain::io::H5File::open_read((whole / "results.h5").string());
+  const auto fb = forcechain::io::H5File::open_read((second / "results.h5").string());
+  EXPECT_EQ(fa.read<double>("/packing/center").values, fb.read<double>("/packing/center").values);
+  for (const auto* name : {"md-whole.prm", "md-first.prm", "md-second.prm"})
+    fs::remove_all(whole.parent_path() / name);
+  fs::remove_all(whole);
+  fs::remove_all(first);
+  fs::remove_all(second);
+}
+
+TEST(MdStage, PeriodicCellOnNonPeriodicPackingIsExit2) {
+  const fs::path out = temp_dir("bad");
+  fs::create_directories(out);
+  std::ifstream in(std::string(TEST_SCENES) + "/small-md2d.prm");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scene = text.str();
+  scene.replace(scene.find("set Periodic          = true"), 28, "set Periodic          = false");
+  const fs::path path = out.parent_path() / "md-bad.prm";
+  std::ofstream(path) << scene;
+  const std::string command = std::string(FORCECHAIN_BIN) + " run " + path.string() +
+                              " --quiet --output " + out.string() + " 2> " +
+                              (out / "stderr.txt").string();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream err(out / "stderr.txt");
+  std::stringstream message;
+  message << err.rdbuf();
+  EXPECT_NE(message.str().find("Periodic"), std::string::npos) << message.str();
+  EXPECT_FALSE(fs::exists(out / "results.h5"));
+  fs::remove_all(path);
+  fs::remove_all(out);
+}
