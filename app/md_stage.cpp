@@ -42,7 +42,7 @@ struct MdStageParameters {
   bool bonds = false;
   dem::BondLaw bond_law;
   double bond_formation_tolerance = 0;
-  double water_content = 0, surface_tension = 0, contact_angle = 0;
+  double water_content = 0, surface_tension = 0, contact_angle = 0, capillary_reach = 0;
 };
 
 namespace {
@@ -158,7 +158,10 @@ void MdStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Water content", "0", Double(0, 1),
                     "Gravimetric water content w (> 0: capillary bridges, physics.md §5).");
   prm.declare_entry("Surface tension", "0.0728", Double(0), "γ_s [N/m] (water: 0.0728).");
-  prm.declare_entry("Contact angle", "0", Double(0, 1.5707963), "θ [rad]; 0: perfect wetting.");
+  prm.declare_entry("Contact angle", "0", Double(0, 1.5707963), "θ [rad], 0: perfect wetting.");
+  prm.declare_entry("Capillary max reach", "0.25", Double(0),
+                    "Largest gap a bridge may span, in mean diameters (keeps the candidate list "
+                    "short: a bridge of V_b spans at most δ_max = (1 + θ/2) V_b^(1/3)).");
   prm.leave_subsection();
 }
 
@@ -234,6 +237,7 @@ MdStage<dim>::MdStage(dealii::ParameterHandler& prm, const std::string& scene_di
   p.water_content = prm.get_double("Water content");
   p.surface_tension = prm.get_double("Surface tension");
   p.contact_angle = prm.get_double("Contact angle");
+  p.capillary_reach = prm.get_double("Capillary max reach");
   require_entry(!(p.bonds && p.water_content > 0), where("Cohesive bonds"), "true",
                 "either cohesive bonds or capillary bridges (Water content > 0), not both");
   prm.leave_subsection();
@@ -349,10 +353,14 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
     double solid_mass = 0;
     for (double m : system.particles().mass) solid_mass += m;
     const double volume = dem::liquid_volume_from_water_content(p.water_content, solid_mass);
+    double diameter = 0;
+    for (double r : system.particles().radius) diameter += 2 * r;
+    dem::CapillaryParameters capillary;
+    capillary.max_reach = p.capillary_reach * diameter / system.particles().size();
     system.add_interaction(std::make_unique<dem::CapillaryBridges<dim>>(
         system.particles().position, system.particles().radius, system.box(),
-        system.lees_edwards_offset(), dem::CapillaryLaw(p.surface_tension, p.contact_angle),
-        volume));
+        system.lees_edwards_offset(), dem::CapillaryLaw(p.surface_tension, p.contact_angle), volume,
+        capillary));
     ctx.summary.set("md.liquid_volume", volume);
   }
   std::size_t first_protocol = 0;

@@ -37,4 +37,5 @@ forcechain_test(NAME test_app_md_stage SOURCES test_md_stage.cpp
   LIBS forcechain_core forcechain_io LABEL verification)
 add_dependencies(test_app_md_stage forcechain)
 target_compile_definitions(test_app_md_stage PRIVATE
-  FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+  FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+  SHIPPED_SCENES="${PROJECT_SOURCE_DIR}/scenes")

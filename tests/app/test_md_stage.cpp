@@ -132,3 +132,32 @@ TEST(MdStage, PeriodicCellOnNonPeriodicPackingIsExit2) {
   fs::remove_all(path);
   fs::remove_all(out);
 }
+
+// Every shipped MD scene is read, checked and starts: 20 steps on a few hundred particles.
+TEST(MdStage, ShippedScenesStart) {
+  int scenes = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(SHIPPED_SCENES) / "paper")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("md-", 0) != 0) continue;
+    ++scenes;
+    const fs::path out = temp_dir("scene-" + entry.path().stem().string());
+    fs::create_directories(out);
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string scene = text.str() +
+                        "set Stages = packing, md\nsubsection Packing\n  set Particles = 300\nend\n"
+                        "subsection MD\n  set Max steps = 20\n  set Allow unconverged = true\n"
+                        "  set Output interval = 0\n  set Checkpoint interval = 0\nend\n";
+    const fs::path path = out.parent_path() / (entry.path().stem().string() + "-short.prm");
+    std::ofstream(path) << scene;
+    const std::string command =
+        std::string(FORCECHAIN_BIN) + " run " + path.string() + " --quiet --output " + out.string();
+    const int status = std::system(command.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << name;
+    EXPECT_GE(summary(out).number("md.steps"), 20) << name;
+    fs::remove_all(path);
+    fs::remove_all(out);
+  }
+  EXPECT_GE(scenes, 10);
+}
