@@ -1,6 +1,7 @@
 #include "dem/md_protocols.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -44,6 +45,26 @@ std::vector<StrainSample> load_series(const std::map<std::string, double>& s) {
                  get(s, p + "pressure"), get(s, p + "coordination")};
   }
   return series;
+}
+
+template <int dim>
+StressServo make_servo(const MdSample<dim>& sample, const QuasistaticControl& control,
+                       double target, double max_rate) {
+  const double tau = control.servo_time_steps * sample.system().time_step();
+  return StressServo{target, max_rate, tau, 4 * tau};
+}
+
+template <int dim>
+double control_time(const MdSample<dim>& sample, const QuasistaticControl& control) {
+  return control.control_interval * sample.system().time_step();
+}
+
+void store_integrals(const std::array<double, 3>& j, std::map<std::string, double>& s) {
+  for (int d = 0; d < 3; ++d) s["servo_integral." + std::to_string(d)] = j[d];
+}
+
+void load_integrals(const std::map<std::string, double>& s, std::array<double, 3>& j) {
+  for (int d = 0; d < 3; ++d) j[d] = get(s, "servo_integral." + std::to_string(d));
 }
 
 void check_control(const QuasistaticControl& c) {
@@ -131,11 +152,13 @@ class IsotropicProtocol : public MdProtocol<dim> {
       sample.system().set_friction_enabled(true);
     }
     const double inertial = phase_ == 0 ? compaction_inertial_number_ : control_.inertial_number;
-    StressServo servo{pressure_, sample.strain_rate_for(inertial, scale),
-                      control_.servo_time_steps * sample.system().time_step()};
+    const StressServo servo =
+        make_servo(sample, control_, pressure_, sample.strain_rate_for(inertial, scale));
     const Vec<dim> k = axial_stiffness(sample);
     Vec<dim> rates;
-    for (int d = 0; d < dim; ++d) rates[d] = servo.strain_rate(f.axial_pressure[d], k[d]);
+    for (int d = 0; d < dim; ++d)
+      rates[d] = servo.strain_rate(f.axial_pressure[d], k[d], integral_[d],
+                                   control_time(sample, control_));
     sample.set_strain_rates(rates);
     return false;
   }
@@ -149,9 +172,14 @@ class IsotropicProtocol : public MdProtocol<dim> {
            figure(last_.unbalanced_force_ratio, 2) + ", E_k ratio " +
            figure(last_.kinetic_energy_ratio, 2);
   }
-  std::map<std::string, double> state() const override { return {{"phase", phase_}}; }
+  std::map<std::string, double> state() const override {
+    std::map<std::string, double> s{{"phase", phase_}};
+    store_integrals(integral_, s);
+    return s;
+  }
   void set_state(const std::map<std::string, double>& s) override {
     phase_ = static_cast<int>(get(s, "phase"));
+    load_integrals(s, integral_);
   }
 
  private:
@@ -160,6 +188,7 @@ class IsotropicProtocol : public MdProtocol<dim> {
   QuasistaticControl control_;
   int phase_;  // 0 frictionless, 1 frictional, 2 done
   MdFigures<dim> last_;
+  std::array<double, 3> integral_{};  // servo integrals per axis [Pa·s]
 };
 
 // ---------------------------------------------------------------------------------------
@@ -219,6 +248,7 @@ class CriticalStateProtocol : public MdProtocol<dim> {
     std::map<std::string, double> s{
         {"started", started_}, {"done", done_}, {"reference", reference_}, {"rate", rate_}};
     store_series(series_, s);
+    store_integrals(integral_, s);
     return s;
   }
   void set_state(const std::map<std::string, double>& s) override {
@@ -227,6 +257,7 @@ class CriticalStateProtocol : public MdProtocol<dim> {
     reference_ = get(s, "reference");
     rate_ = get(s, "rate");
     series_ = load_series(s);
+    load_integrals(s, integral_);
     test_ = test_steadiness(series_, criterion_);
   }
 
@@ -244,6 +275,7 @@ class CriticalStateProtocol : public MdProtocol<dim> {
   double rate_ = 0;       // shear: γ̇
   std::vector<StrainSample> series_;
   SteadinessTest test_;
+  std::array<double, 3> integral_{};  // servo integrals per axis [Pa·s]
 };
 
 template <int dim>
@@ -272,11 +304,12 @@ class TriaxialProtocol : public CriticalStateProtocol<dim> {
     const double rate = sample.strain_rate_for(this->control_.inertial_number, this->pressure_);
     const MdFigures<dim> f = sample.figures(this->pressure_);
     // Lateral servos may need to follow dilatancy at a few times the axial rate.
-    StressServo servo{this->pressure_, 4 * rate,
-                      this->control_.servo_time_steps * sample.system().time_step()};
+    const StressServo servo = make_servo(sample, this->control_, this->pressure_, 4 * rate);
     const Vec<dim> k = axial_stiffness(sample);
     Vec<dim> rates;
-    for (int d = 0; d < axial; ++d) rates[d] = servo.strain_rate(f.axial_pressure[d], k[d]);
+    for (int d = 0; d < axial; ++d)
+      rates[d] = servo.strain_rate(f.axial_pressure[d], k[d], this->integral_[d],
+                                   control_time(sample, this->control_));
     rates[axial] = -rate;
     sample.set_strain_rates(rates);
   }
@@ -306,9 +339,11 @@ class SimpleShearProtocol : public CriticalStateProtocol<2> {
   }
   void drive(MdSample<2>& sample) override {
     const MdFigures<2> f = sample.figures(pressure_);
-    StressServo servo{pressure_, rate_, control_.servo_time_steps * sample.system().time_step()};
+    const StressServo servo = make_servo(sample, control_, pressure_, rate_);
     const Vec<2> k = axial_stiffness(sample);
-    sample.set_strain_rates(Vec<2>(0, servo.strain_rate(f.axial_pressure[1], k[1])), rate_);
+    const double normal_rate =
+        servo.strain_rate(f.axial_pressure[1], k[1], integral_[1], control_time(sample, control_));
+    sample.set_strain_rates(Vec<2>(0, normal_rate), rate_);
   }
 };
 

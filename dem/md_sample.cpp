@@ -157,11 +157,18 @@ void MdSample<dim>::damp(double rate) {
   }
 }
 
-double StressServo::strain_rate(double axial_pressure, double axial_stiffness) const {
+double StressServo::strain_rate(double axial_pressure, double axial_stiffness, double& integral,
+                                double interval) const {
   const double resistance = axial_stiffness * time_constant;
   const double error = target - axial_pressure;
   if (!(resistance > 0)) return error > 0 ? -max_rate : (error < 0 ? max_rate : 0.0);
-  return -std::clamp(error / resistance, -max_rate, max_rate);
+  const double integral_term = integral_time > 0 ? integral / integral_time : 0.0;
+  const double rate = (error + integral_term) / resistance;
+  if (std::abs(rate) < max_rate) {
+    if (integral_time > 0) integral += error * interval;
+    return -rate;
+  }
+  return rate > 0 ? -max_rate : max_rate;
 }
 
 template <int dim>

@@ -88,20 +88,25 @@ class MdSample {
   double mean_diameter_ = 0, mean_density_ = 0, particle_volume_ = 0, stiffness_scale_ = 0;
 };
 
-/// Stress servo of one axis (physics.md §3: stress-controlled walls and cells): the strain
-/// rate that drives the axial pressure p_d toward p_target,
-///   ε̇_d = −clamp((p_target − p_d)/(K_d τ), −rate_max, rate_max),
+/// Stress servo of one axis (physics.md §3: stress-controlled walls and cells), a PI
+/// controller on the strain rate that drives the axial pressure p_d toward p_target:
+///   e = p_target − p_d,  ε̇_d = −clamp((e + J/τ_i)/(K_d τ), −rate_max, rate_max),  J = ∫ e dt,
 /// with K_d = (1/V) Σ_c k_n |b|² n_d⁴ the affine (Voigt) estimate of dp_d/dε_d over the
-/// particle contacts (axial_stiffness()). Since the true stiffness is below the affine one,
-/// the pressure error decays no faster than e^(−t/τ): τ of a few hundred steps keeps the
-/// servo stable whatever the contact stiffness, and a sample deformed at rate r elsewhere
-/// holds p_d to within r K_d τ. Without contacts (K = 0) the cell moves at ±rate_max.
+/// particle contacts (axial_stiffness()). The true stiffness K is a fraction a ≤ 1 of it, so
+/// the loop de/dt = −(a/τ)(e + J/τ_i) is stable for any contact stiffness, critically damped
+/// at a = 1 with τ_i = 4τ (ζ = ½√(a τ_i/τ)); the integral removes the offset r K τ a
+/// proportional servo leaves under a driven rate r. J is integrated only while the rate is
+/// not clamped (no wind-up during the gas phase of a compaction, when K = 0 and the cell
+/// moves at ±rate_max).
 struct StressServo {
   double target = 0;         // p_target [Pa], compression positive
   double max_rate = 0;       // rate_max > 0 [1/s]
   double time_constant = 0;  // τ > 0 [s]
+  double integral_time = 0;  // τ_i [s]; 0: proportional only
 
-  double strain_rate(double axial_pressure, double axial_stiffness) const;
+  /// The rate for this interval; advances `integral` (J, owned by the caller) by e·interval.
+  double strain_rate(double axial_pressure, double axial_stiffness, double& integral,
+                     double interval) const;
 };
 
 /// K_d = (1/V) Σ_c k_n(δ_c) |b_c|² (n_c·e_d)⁴ over the particle contacts of the last force

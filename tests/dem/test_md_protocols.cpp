@@ -128,4 +128,104 @@ TEST(MdProtocols, IsotropicCompactionWalls3d) {
   compaction_reaches_target<3>(MdBoundary::walls, 300);
 }
 
+// Steadiness on synthetic series: a ramp is not steady, a plateau with noise is, and the
+// fitted change over the window is the ramp's slope × window.
+TEST(MdProtocols, SteadinessTestOnSyntheticSeries) {
+  CriticalStateCriterion c;
+  c.min_strain = 0.1;
+  c.window = 0.2;
+  c.solid_fraction_tolerance = 0.003;
+  c.stress_ratio_tolerance = 0.03;
+  std::vector<StrainSample> ramp, plateau;
+  for (int k = 0; k <= 200; ++k) {
+    const double e = 0.002 * k;
+    ramp.push_back({e, 0.80 - 0.05 * e, 0.2 + 0.5 * e, 1, 4});
+    const double noise = 0.002 * std::sin(7.1 * k);
+    plateau.push_back({e, 0.80 + 0.3 * noise, 0.3 + noise, 1, 4});
+  }
+  const SteadinessTest r = test_steadiness(ramp, c);
+  EXPECT_FALSE(r.steady);
+  EXPECT_NEAR(r.solid_fraction_change, -0.05 * c.window, 1e-12);
+  EXPECT_NEAR(r.stress_ratio_change, 0.5 * c.window, 1e-12);
+  const SteadinessTest p = test_steadiness(plateau, c);
+  EXPECT_TRUE(p.steady);
+  EXPECT_NEAR(p.mean.stress_ratio, 0.3, 0.002);
+  // Too early: before min strain + window nothing is steady.
+  std::vector<StrainSample> early(plateau.begin(), plateau.begin() + 100);  // to ε = 0.198
+  EXPECT_FALSE(test_steadiness(early, c).steady);
+}
+
+// Compacts a 2D periodic cell, then drives it with `protocol` for `steps`, handing the figures
+// of each interval (after the first 200, when the servo has settled) to `check`.
+template <typename Check>
+void drive_after_compaction(MdProtocol<2>& protocol, long steps, const Check& check) {
+  const Packing<2> packing = loose_packing<2>(250, true, 5);
+  MdSystem<2> system = make_system<2>(packing, MdBoundary::periodic, 0.4);
+  MdSample<2> sample(system, MdBoundary::periodic);
+  QuasistaticControl control = quick_control();
+  auto compaction =
+      make_isotropic_protocol<2>("isotropic compaction", kPressure2d, 0, true, 3e-2, control);
+  ASSERT_TRUE(run_protocol<2>(sample, *compaction, control, nullptr).converged);
+  control.max_steps = steps;
+  long intervals = 0;
+  run_protocol<2>(sample, protocol, control, [&](const MdSample<2>& s, const MdProtocol<2>&) {
+    if (++intervals > 200) check(s.figures(kPressure2d));  // after the servo has settled
+  });
+}
+
+TEST(MdProtocols, BiaxialHoldsLateralStress) {
+  QuasistaticControl control = quick_control();
+  CriticalStateCriterion criterion;
+  criterion.max_strain = 0.03;
+  auto biaxial = make_triaxial_protocol<2>(kPressure2d, control, criterion);
+  // A small sample's stress fluctuates by a few % with its plastic events, faster than a
+  // servo can follow: the servo must hold the mean to 1% and bound the excursions.
+  double worst = 0, mean = 0;
+  int n = 0;
+  drive_after_compaction(*biaxial, 60000, [&](const MdFigures<2>& f) {
+    worst = std::max(worst, std::abs(f.axial_pressure[0] / kPressure2d - 1));
+    mean += f.axial_pressure[0] / kPressure2d - 1;
+    ++n;
+  });
+  mean /= n;
+  std::printf("biaxial: lateral stress error mean %.4f worst %.4f, %s\n", mean, worst,
+              biaxial->status().c_str());
+  EXPECT_LT(std::abs(mean), 0.01);
+  EXPECT_LT(worst, 0.1);
+  // Loaded axially: the deviator q/p grows from 0 (isotropic) to a positive value.
+  double strain = 0;
+  for (const auto& [name, value] : biaxial->figures())
+    if (name == "strain") strain = value;
+  const double ratio = std::stod(biaxial->status().substr(biaxial->status().find("ratio = ") + 8));
+  EXPECT_GT(strain, 0.01);
+  EXPECT_GT(ratio, 0.1);
+}
+
+TEST(MdProtocols, SimpleShearHoldsNormalStress) {
+  QuasistaticControl control = quick_control();
+  CriticalStateCriterion criterion;
+  criterion.max_strain = 0.2;
+  auto shear = make_simple_shear_protocol(kPressure2d, control, criterion);
+  double worst = 0, mean = 0;
+  std::vector<double> ratios;
+  drive_after_compaction(*shear, 150000, [&](const MdFigures<2>& f) {
+    worst = std::max(worst, std::abs(f.axial_pressure[1] / kPressure2d - 1));
+    mean += f.axial_pressure[1] / kPressure2d - 1;
+    ratios.push_back(f.stress(0, 1) / f.axial_pressure[1]);
+  });
+  mean /= ratios.size();
+  std::printf("shear: normal stress error mean %.4f worst %.4f, %s\n", mean, worst,
+              shear->status().c_str());
+  EXPECT_LT(std::abs(mean), 0.01);
+  EXPECT_LT(worst, 0.1);
+  // Sheared at positive γ̇ the packing resists: σ_xy/σ_yy > 0 once the shear is developed,
+  // of the order of the quasistatic μ* ≈ 0.2–0.3 of frictional disks (GDR MiDi 2004).
+  ASSERT_GT(ratios.size(), 10u);
+  double late = 0;
+  for (std::size_t k = ratios.size() / 2; k < ratios.size(); ++k) late += ratios[k];
+  late /= ratios.size() - ratios.size() / 2;
+  EXPECT_GT(late, 0.1);
+  EXPECT_LT(late, 0.5);
+}
+
 }  // namespace
