@@ -34,6 +34,7 @@ struct MdStageParameters {
   dem::WallMaterial wall;
   double normal_damping_rate = 0, time_step = 0, time_step_factor = 0;
   double pressure = 0, reference_pressure = 0, compaction_inertial_number = 0;
+  double vertical_strain = 0;
   dem::QuasistaticControl control;
   dem::CriticalStateCriterion criterion;
   long output_interval = 0, checkpoint_interval = 0;
@@ -69,15 +70,20 @@ void MdStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection(kSection);
   prm.declare_entry("Boundary", "periodic", Selection("periodic|walls"),
                     "periodic: a deformable periodic cell (the packing must be periodic); walls: "
-                    "the packing's box bounded by 2·dim rigid walls (stress-controlled).");
+                    "2·dim rigid walls (stress- or strain-controlled) on the faces of the "
+                    "packing's box, moved out where particles stick out of it.");
   prm.declare_entry(
       "Protocols", "isotropic compaction",
-      List(Selection("isotropic compaction|relaxation|triaxial|biaxial|simple shear"), 1),
+      List(Selection("isotropic compaction|relaxation|triaxial|biaxial|simple shear|"
+                     "vertical compression"),
+           1),
       "Run in order (physics.md §3): isotropic compaction to Pressure with friction off, then "
       "restored; relaxation at Pressure (0 allowed: a wet packing at zero confinement); "
       "triaxial (3D) / biaxial (2D): axial compression along the last axis at constant lateral "
       "Pressure to the critical state; simple shear (2D, periodic) at constant normal Pressure "
-      "to the critical state.");
+      "to the critical state; vertical compression: the last axis shortened to Vertical strain "
+      "(as the LEM's loading) with the lateral walls at Pressure (0: free), then held until "
+      "equilibrium.");
   prm.declare_entry("Normal law", "linear", Selection("linear|hertz-mindlin"),
                     "Linear spring-dashpot (k_n, e) or Hertz–Mindlin (E, ν, e).");
   prm.declare_entry("Normal stiffness", "1e5", Double(0),
@@ -102,6 +108,9 @@ void MdStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Pressure", "1e4", Double(0),
                     "Target pressure of compaction and relaxation, lateral stress of triaxial, "
                     "normal stress of shear [Pa].");
+  prm.declare_entry("Vertical strain", "1e-4", Double(0, 0.5),
+                    "Vertical compression: engineering strain of the last axis (positive "
+                    "shortens).");
   prm.declare_entry("Reference pressure", "0", Double(0),
                     "Scale of the tolerances and inertial number when Pressure = 0 [Pa].");
   prm.declare_entry("Inertial number", "1e-3", Double(0),
@@ -149,8 +158,11 @@ void MdStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
                     "k_n of the bonds [N/m]; 0: the contacts' Normal stiffness.");
   prm.declare_entry("Bond tangential stiffness", "0", Double(0),
                     "k_t of the bonds [N/m]; 0: Tangential stiffness ratio·k_n.");
-  prm.declare_entry("Bond bending stiffness", "0", Double(0),
-                    "k_b of the bonds [N·m/rad]; 0: k_n R*² (a bond as wide as R*).");
+  prm.declare_entry(
+      "Bond bending stiffness", "0", Double(0),
+      "k_b of the bonds [N·m/rad]; 0: k_n R*² (a bond as wide as R*; then every bond's "
+      "stiffnesses scale with its R*/⟨R*⟩ as in md_bonds.h, the values given being "
+      "those at ⟨R*⟩).");
   prm.declare_entry("Bond tensile strength", "0", Double(0), "[N]; 0: unbreakable.");
   prm.declare_entry("Bond shear strength", "0", Double(0), "[N]; 0: unbreakable.");
   prm.declare_entry("Bond formation tolerance", "1e-3", Double(0),
@@ -198,6 +210,7 @@ MdStage<dim>::MdStage(dealii::ParameterHandler& prm, const std::string& scene_di
   p.time_step_factor = prm.get_double("Time step factor");
   p.pressure = prm.get_double("Pressure");
   p.reference_pressure = prm.get_double("Reference pressure");
+  p.vertical_strain = prm.get_double("Vertical strain");
   p.compaction_inertial_number = prm.get_double("Compaction inertial number");
   auto& c = p.control;
   c.inertial_number = prm.get_double("Inertial number");
@@ -271,6 +284,9 @@ std::unique_ptr<dem::MdProtocol<dim>> make_protocol(const MdStageParameters& p,
   if (name == "relaxation")
     return dem::make_isotropic_protocol<dim>(name, p.pressure, p.reference_pressure, false,
                                              p.compaction_inertial_number, p.control);
+  if (name == "vertical compression")
+    return dem::make_vertical_compression_protocol<dim>(p.vertical_strain, p.pressure,
+                                                        p.reference_pressure, p.control);
   if (name == "triaxial" || name == "biaxial")
     return dem::make_triaxial_protocol<dim>(p.pressure, p.control, p.criterion);
   if constexpr (dim == 2) {
@@ -339,12 +355,32 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
     particles = dem::ParticleState<dim>::from_packing(plain, materials);
   }
   std::vector<dem::PlaneWall<dim>> walls;
-  if (!periodic) walls = dem::box_walls<dim>(box);
+  if (!periodic) {
+    // The walls enclose the box and every particle: a trimmed deposition keeps particles
+    // that stick out of its top by less than a radius, which must not start overlapping a
+    // wall.
+    Box<dim> enclosing = box;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      for (int d = 0; d < dim; ++d) {
+        enclosing.min[d] =
+            std::min(enclosing.min[d], particles.position[i][d] - particles.radius[i]);
+        enclosing.max[d] =
+            std::max(enclosing.max[d], particles.position[i][d] + particles.radius[i]);
+      }
+    walls = dem::box_walls<dim>(enclosing);
+  }
   if (checkpoint) walls = checkpoint->snapshot.walls;
 
   dem::MdSystem<dim> system(particles, box, walls, materials, parameters);
   if (p.bonds) {
     dem::BondLaw law = p.bond_law;
+    if (law.stiffness.bending == 0) {
+      // A bond as wide as R*: k_b = k_n R*², each bond scaled by R*/⟨R*⟩ (md_bonds.h).
+      double radius = 0;
+      for (double r : system.particles().radius) radius += r;
+      law.reference_radius = 0.5 * radius / system.particles().size();
+      law.stiffness.bending = law.stiffness.normal * law.reference_radius * law.reference_radius;
+    }
     system.add_interaction(std::make_unique<dem::CohesiveBonds<dim>>(
         system.particles().position, system.particles().radius, system.box(),
         system.lees_edwards_offset(), law, p.bond_formation_tolerance));

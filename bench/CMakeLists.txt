@@ -6,3 +6,7 @@ target_link_libraries(bench_poisson_baseline PRIVATE forcechain_lattice)
 find_package(benchmark REQUIRED)
 add_executable(bench_dem_neighbour dem_neighbour_bench.cpp)
 target_link_libraries(bench_dem_neighbour PRIVATE forcechain_dem benchmark::benchmark)
+
+# forcechain's side of the MD peer comparison (bench/md-peers, ../shared/bench/peers/).
+add_executable(bench_md_peers md_peers.cpp)
+target_link_libraries(bench_md_peers PRIVATE forcechain_dem OpenMP::OpenMP_CXX)

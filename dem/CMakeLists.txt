@@ -10,4 +10,5 @@ foreach(source contact_geometry.cpp normal_laws.cpp tangential_spring.cpp
   endif()
 endforeach()
 add_library(forcechain_dem ${dem_sources})
-target_link_libraries(forcechain_dem PUBLIC forcechain_core)
+# OpenMP: the threaded MD pair loop (md_integrator.cpp; results do not depend on threads).
+target_link_libraries(forcechain_dem PUBLIC forcechain_core OpenMP::OpenMP_CXX)

@@ -7,33 +7,13 @@
 
 namespace forcechain::dem {
 
-template <int dim>
-ContactGeometry<dim> pair_geometry(const Vec<dim>& center_i, const Vec<dim>& center_j,
-                                   double radius_i, double radius_j, const Vec<dim>& velocity_i,
-                                   const Vec<dim>& velocity_j,
-                                   const AngularVec<dim>& angular_velocity_i,
-                                   const AngularVec<dim>& angular_velocity_j, double mass_i,
-                                   double mass_j, double dt) {
-  const Vec<dim> branch = center_j - center_i;
-  const double distance = branch.norm();
-  detail::check(distance > 0, "pair_geometry", "centre distance", distance,
-                "must be positive (coincident centres have no normal)");
-  ContactGeometry<dim> g;
-  g.normal = branch / distance;
-  g.overlap = radius_i + radius_j - distance;
-  g.lever_i = (radius_i - 0.5 * g.overlap) * g.normal;
-  g.lever_j = g.lever_i - branch;  // the same contact point seen from c_j
-  g.relative_velocity = velocity_i + cross<dim>(angular_velocity_i, g.lever_i) -
-                        (velocity_j + cross<dim>(angular_velocity_j, g.lever_j));
-  g.relative_angular_velocity = angular_velocity_i - angular_velocity_j;
-  g.mean_angular_velocity = 0.5 * (angular_velocity_i + angular_velocity_j);
-  g.radius_i = radius_i;
-  g.radius_j = radius_j;
-  g.effective_radius = radius_i * radius_j / (radius_i + radius_j);
-  g.effective_mass = mass_i * mass_j / (mass_i + mass_j);
-  g.dt = dt;
-  return g;
+namespace detail {
+void reject_centre_distance(double distance) {
+  check(false, "pair_geometry", "centre distance", distance,
+        "must be positive (coincident centres have no normal)");
+  throw InputError("pair_geometry: coincident centres");  // not reached
 }
+}  // namespace detail
 
 template <int dim>
 ContactGeometry<dim> wall_geometry(const Vec<dim>& center_i, double radius_i,
@@ -64,9 +44,6 @@ ContactGeometry<dim> wall_geometry(const Vec<dim>& center_i, double radius_i,
 }
 
 #define FORCECHAIN_INSTANTIATE(dim)                                                              \
-  template ContactGeometry<dim> pair_geometry<dim>(                                              \
-      const Vec<dim>&, const Vec<dim>&, double, double, const Vec<dim>&, const Vec<dim>&,        \
-      const AngularVec<dim>&, const AngularVec<dim>&, double, double, double);                   \
   template ContactGeometry<dim> wall_geometry<dim>(                                              \
       const Vec<dim>&, double, const Vec<dim>&, const AngularVec<dim>&, double, const Vec<dim>&, \
       const Vec<dim>&, const Vec<dim>&, double);

@@ -70,16 +70,41 @@ struct ContactGeometry {
   }
 };
 
+namespace detail {
+/// InputError for coincident centres (out of line: the check stays off the hot path).
+[[noreturn]] void reject_centre_distance(double distance);
+}  // namespace detail
+
 /// The view of particles i and j (centres, radii, velocities, angular velocities, masses).
 /// The contact point sits in the middle of the overlap: c_i + (R_i − δ/2) n. For periodic
 /// cells pass the image of c_j nearest to c_i. Coincident centres throw InputError.
+/// Inline: the MD force loop builds one per contact and step.
 template <int dim>
-ContactGeometry<dim> pair_geometry(const Vec<dim>& center_i, const Vec<dim>& center_j,
-                                   double radius_i, double radius_j, const Vec<dim>& velocity_i,
-                                   const Vec<dim>& velocity_j,
-                                   const AngularVec<dim>& angular_velocity_i,
-                                   const AngularVec<dim>& angular_velocity_j, double mass_i,
-                                   double mass_j, double dt);
+inline ContactGeometry<dim> pair_geometry(const Vec<dim>& center_i, const Vec<dim>& center_j,
+                                          double radius_i, double radius_j,
+                                          const Vec<dim>& velocity_i, const Vec<dim>& velocity_j,
+                                          const AngularVec<dim>& angular_velocity_i,
+                                          const AngularVec<dim>& angular_velocity_j, double mass_i,
+                                          double mass_j, double dt) {
+  const Vec<dim> branch = center_j - center_i;
+  const double distance = branch.norm();
+  if (!(distance > 0)) detail::reject_centre_distance(distance);
+  ContactGeometry<dim> g;
+  g.normal = branch / distance;
+  g.overlap = radius_i + radius_j - distance;
+  g.lever_i = (radius_i - 0.5 * g.overlap) * g.normal;
+  g.lever_j = g.lever_i - branch;  // the same contact point seen from c_j
+  g.relative_velocity = velocity_i + cross<dim>(angular_velocity_i, g.lever_i) -
+                        (velocity_j + cross<dim>(angular_velocity_j, g.lever_j));
+  g.relative_angular_velocity = angular_velocity_i - angular_velocity_j;
+  g.mean_angular_velocity = 0.5 * (angular_velocity_i + angular_velocity_j);
+  g.radius_i = radius_i;
+  g.radius_j = radius_j;
+  g.effective_radius = radius_i * radius_j / (radius_i + radius_j);
+  g.effective_mass = mass_i * mass_j / (mass_i + mass_j);
+  g.dt = dt;
+  return g;
+}
 
 /// The view of particle i against a rigid planar wall through `wall_point` with unit normal
 /// `wall_normal` pointing from the particle side into the wall (so it is n, i → wall),

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <utility>
+
+#include <omp.h>
 
 #include "core/errors.h"
 
@@ -49,11 +52,12 @@ std::string vector_text(const Eigen::Matrix<double, dim, 1>& v) {
 // ContactModel
 
 ContactModel::ContactModel(NormalLawKind normal_law, const PairParameters& parameters,
-                           double damping_rate)
+                           double damping_rate, double tangential_damping_rate)
     : normal_law_(normal_law),
       parameters_(parameters),
       damping_ratio_(linear_damping_ratio(parameters.restitution)),
       damping_rate_(damping_rate),
+      tangential_damping_rate_(tangential_damping_rate),
       hertz_(make_hertz(normal_law, parameters)),
       tangential_(make_tangential(normal_law, parameters)) {
   if (normal_law == NormalLawKind::linear)
@@ -84,7 +88,10 @@ ContactForce<dim> ContactModel::evaluate(const ContactGeometry<dim>& g,
   } else {
     out.normal_force = hertz_.force(g);
   }
-  out.tangential_force = tangential_.force(g, out.normal_force, history.tangential);
+  out.tangential_force = tangential_damping_rate_ > 0
+                             ? tangential_.force(g, out.normal_force, history.tangential,
+                                                 tangential_damping_rate_ * g.effective_mass)
+                             : tangential_.force(g, out.normal_force, history.tangential);
   if (has_rolling_resistance()) {
     const double kn = normal_stiffness(g.overlap, g.effective_radius);
     const double mu_r = parameters_.rolling_friction;
@@ -141,6 +148,10 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
       std::isfinite(parameters_.normal_damping_rate) && parameters_.normal_damping_rate >= 0,
       "md: \"normal damping rate\" = " + figure(parameters_.normal_damping_rate) +
           " 1/s must be ≥ 0");
+  require_input(std::isfinite(parameters_.tangential_damping_rate) &&
+                    parameters_.tangential_damping_rate >= 0,
+                "md: \"tangential damping rate\" = " + figure(parameters_.tangential_damping_rate) +
+                    " 1/s must be ≥ 0");
   build_models();
   const int nm = materials_.materials();
 
@@ -208,11 +219,13 @@ void MdSystem<dim>::build_models() {
   for (int a = 0; a < nm; ++a)
     for (int b = 0; b < nm; ++b)
       pair_models_.emplace_back(parameters_.normal_law, with_friction(materials_.pair(a, b)),
-                                parameters_.normal_damping_rate);
+                                parameters_.normal_damping_rate,
+                                parameters_.tangential_damping_rate);
   for (int a = 0; a < nm; ++a)
     for (int w = 0; w < nw; ++w)
       wall_models_.emplace_back(parameters_.normal_law, with_friction(materials_.wall_pair(a, w)),
-                                parameters_.normal_damping_rate);
+                                parameters_.normal_damping_rate,
+                                parameters_.tangential_damping_rate);
 }
 
 template <int dim>
@@ -325,6 +338,7 @@ void MdSystem<dim>::update_neighbours() {
   list_.build(x, particles_.radius, box_, offset_);
   const auto& pairs = list_.pairs();
   history_.assign(pairs.size(), ContactHistory<dim>());
+  history_set_.assign(pairs.size(), 0);
   if (!had_list) return;
   // Match by (i, j, image): both lists are grouped by i, so only row i is scanned.
   for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -337,11 +351,50 @@ void MdSystem<dim>::update_neighbours() {
         same = same && o.image[d] + wrapped[p.j][d] - wrapped[p.i][d] == p.image[d];
       if (same) {
         history_[k] = old_history[q];
+        history_set_[k] = 1;
         break;
       }
     }
   }
 }
+
+namespace {
+
+// The pair loop's geometry, shared by the force loop and the contacts built from it later, so
+// that both compute the same bits. Written component by component: Eigen's packet code for
+// 3-vectors costs about twice the instructions.
+
+/// branch = c_j + image_shift(image) − c_i.
+template <int dim>
+inline void pair_branch(const NeighbourPair<dim>& p, const Vec<dim>& xi, const Vec<dim>& xj,
+                        const Vec<dim>& length, double offset, Vec<dim>& branch) {
+  for (int d = 0; d < dim; ++d) {
+    double shift = p.image[d] * length[d];
+    if (d == 0) shift += p.image[1] * offset;
+    branch[d] = xj[d] + shift - xi[d];
+  }
+}
+
+/// pair_geometry's normal, overlap and levers from the branch (|branch|² = distance_squared).
+template <int dim>
+inline void pair_frame(const Vec<dim>& branch, double distance_squared, double ri, double rj,
+                       ContactGeometry<dim>& g) {
+  const double distance = std::sqrt(distance_squared);
+  if (!(distance > 0)) detail::reject_centre_distance(distance);
+  const double inverse_distance = 1 / distance;
+  for (int d = 0; d < dim; ++d) g.normal[d] = branch[d] * inverse_distance;
+  g.overlap = ri + rj - distance;
+  const double arm_i = ri - 0.5 * g.overlap;
+  for (int d = 0; d < dim; ++d) {
+    g.lever_i[d] = arm_i * g.normal[d];
+    g.lever_j[d] = g.lever_i[d] - branch[d];
+  }
+}
+
+// Pairs below this count run serially (threads cost more than they save).
+constexpr std::size_t kThreadedPairs = 4096;
+
+}  // namespace
 
 template <int dim>
 void MdSystem<dim>::compute_forces(double dt) {
@@ -353,34 +406,12 @@ void MdSystem<dim>::compute_forces(double dt) {
     s.force[i] = s.mass[i] * parameters_.gravity;
     s.torque[i].setZero();
   }
-  contacts_.clear();
+  compute_pair_forces(dt);
+  contacts_current_ = false;
+
   Mat<dim> moment_sum = Mat<dim>::Zero();
   const Mat<dim>& L = velocity_gradient_;
   const bool deforming = !L.isZero(0);
-  const auto& pairs = list_.pairs();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const auto& p = pairs[k];
-    const int i = p.i, j = p.j;
-    const Vec<dim> branch =
-        s.position[j] + image_shift<dim>(p.image, box_, offset_) - s.position[i];
-    const double reach = s.radius[i] + s.radius[j];
-    if (branch.squaredNorm() >= reach * reach || suspended_[k]) {
-      history_[k] = ContactHistory<dim>();  // open: the history is dropped
-      continue;
-    }
-    const Vec<dim> velocity_j = deforming ? Vec<dim>(s.velocity[j] + L * branch) : s.velocity[j];
-    const ContactGeometry<dim> g = pair_geometry<dim>(
-        s.position[i], s.position[i] + branch, s.radius[i], s.radius[j], s.velocity[i], velocity_j,
-        s.angular_velocity[i], s.angular_velocity[j], s.mass[i], s.mass[j], dt);
-    const ContactForce<dim> f = pair_model(s.material[i], s.material[j]).evaluate(g, history_[k]);
-    const Vec<dim> fi = f.force_on_i(g.normal);
-    s.force[i] += fi;
-    s.force[j] -= fi;
-    s.torque[i] += moment<dim>(g.lever_i, fi) + f.rolling_moment;
-    s.torque[j] += moment<dim>(g.lever_j, Vec<dim>(-fi)) - f.rolling_moment;
-    moment_sum.noalias() += fi * branch.transpose();
-    contacts_.push_back({i, j, Vec<dim>(s.position[i] + g.lever_i), g.normal, branch, f});
-  }
   wall_contact_force_sum_ = 0;
   wall_contact_count_ = 0;
   const Vec<dim> middle = 0.5 * (box_.min + box_.max);
@@ -416,7 +447,184 @@ void MdSystem<dim>::compute_forces(double dt) {
                            box_,       offset_,    velocity_gradient_, dt};
     for (auto& x : interactions_) moment_sum += x->add_forces(view, s.force, s.torque);
   }
-  stress_moment_ = moment_sum;
+  other_stress_moment_ = moment_sum;
+}
+
+template <int dim>
+void MdSystem<dim>::compute_pair_forces(double dt) {
+  auto& s = particles_;
+  const auto& pairs = list_.pairs();
+  const std::size_t np = pairs.size();
+  if (history_set_.size() != np) history_set_.assign(np, 1);
+  pair_contact_.resize(np);
+  pair_force_.resize(np);
+  const Mat<dim>& L = velocity_gradient_;
+  const bool deforming = !L.isZero(0);
+  const Vec<dim> length = box_.extent();
+  const int nm = materials_.materials();
+  const ContactModel* single_model = nm == 1 ? &pair_models_[0] : nullptr;
+  const double offset = offset_;
+
+  // One pair: false when it is not a contact; otherwise the force on i and the torques on i
+  // (added) and j (subtracted), the pair's history and stored force updated.
+  const auto evaluate = [&](std::size_t k, Vec<dim>& fi, AngularVec<dim>& ti,
+                            AngularVec<dim>& tj) -> bool {
+    const auto& p = pairs[k];
+    const int i = p.i, j = p.j;
+    Vec<dim> branch;
+    pair_branch<dim>(p, s.position[i], s.position[j], length, offset, branch);
+    const double distance_squared = detail::dot<dim>(branch, branch);
+    const double ri = s.radius[i], rj = s.radius[j];
+    const double reach = ri + rj;
+    if (distance_squared >= reach * reach || suspended_[k]) {
+      if (history_set_[k]) {
+        history_[k] = ContactHistory<dim>();  // open: the history is dropped
+        history_set_[k] = 0;
+      }
+      pair_contact_[k] = 0;
+      return false;
+    }
+    history_set_[k] = 1;
+    pair_contact_[k] = 1;
+    ContactGeometry<dim> g;
+    pair_frame<dim>(branch, distance_squared, ri, rj, g);
+    const AngularVec<dim>& wi = s.angular_velocity[i];
+    const AngularVec<dim>& wj = s.angular_velocity[j];
+    const Vec<dim> spin_i = cross<dim>(wi, g.lever_i), spin_j = cross<dim>(wj, g.lever_j);
+    const Vec<dim>& vi = s.velocity[i];
+    const Vec<dim>& vj = s.velocity[j];
+    if (deforming) {
+      const Vec<dim> affine = L * branch;
+      for (int d = 0; d < dim; ++d)
+        g.relative_velocity[d] = vi[d] + spin_i[d] - (vj[d] + affine[d] + spin_j[d]);
+    } else {
+      for (int d = 0; d < dim; ++d)
+        g.relative_velocity[d] = vi[d] + spin_i[d] - (vj[d] + spin_j[d]);
+    }
+    for (int d = 0; d < angular_dim<dim>; ++d) {
+      g.relative_angular_velocity[d] = wi[d] - wj[d];
+      g.mean_angular_velocity[d] = 0.5 * (wi[d] + wj[d]);
+    }
+    g.radius_i = ri;
+    g.radius_j = rj;
+    g.effective_radius = ri * rj / reach;
+    const double mi = s.mass[i], mj = s.mass[j];
+    g.effective_mass = mi * mj / (mi + mj);
+    g.dt = dt;
+    const ContactModel& model =
+        single_model ? *single_model : pair_models_[s.material[i] * nm + s.material[j]];
+    const ContactForce<dim> f = model.evaluate(g, history_[k]);
+    pair_force_[k] = f;
+    for (int d = 0; d < dim; ++d) fi[d] = f.tangential_force[d] - f.normal_force * g.normal[d];
+    ti = moment<dim>(g.lever_i, fi);
+    tj = moment<dim>(g.lever_j, fi);
+    for (int d = 0; d < angular_dim<dim>; ++d) {
+      ti[d] += f.rolling_moment[d];
+      tj[d] += f.rolling_moment[d];
+    }
+    return true;
+  };
+
+  const int threads = omp_get_max_threads();
+  if (threads <= 1 || np < kThreadedPairs || omp_in_parallel()) {
+    for (std::size_t k = 0; k < np; ++k) {
+      Vec<dim> fi;
+      AngularVec<dim> ti, tj;
+      if (!evaluate(k, fi, ti, tj)) continue;
+      const int i = pairs[k].i, j = pairs[k].j;
+      for (int d = 0; d < dim; ++d) {
+        s.force[i][d] += fi[d];
+        s.force[j][d] -= fi[d];
+      }
+      for (int d = 0; d < angular_dim<dim>; ++d) {
+        s.torque[i][d] += ti[d];
+        s.torque[j][d] -= tj[d];
+      }
+    }
+    return;
+  }
+
+  // Threaded: the pairs into pair_load_, then per particle the same sums in the same order
+  // as the serial loop (a particle's pairs as j all come before its own row, in pair order).
+  const std::size_t n = s.size();
+  if (by_j_builds_ != list_.builds() || by_j_start_.size() != n + 1 || by_j_pair_.size() != np) {
+    by_j_start_.assign(n + 1, 0);
+    for (const auto& p : pairs) ++by_j_start_[p.j + 1];
+    for (std::size_t q = 0; q < n; ++q) by_j_start_[q + 1] += by_j_start_[q];
+    by_j_pair_.resize(np);
+    std::vector<std::size_t> fill(by_j_start_.begin(), by_j_start_.end() - 1);
+    for (std::size_t k = 0; k < np; ++k) by_j_pair_[fill[pairs[k].j]++] = k;
+    by_j_builds_ = list_.builds();
+  }
+  pair_load_.resize(np);
+  const long count = static_cast<long>(np);
+  std::exception_ptr failure;  // an exception must not leave the parallel region
+  bool failed = false;
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (long k = 0; k < count; ++k) {
+      try {
+        PairLoad& load = pair_load_[k];
+        if (!evaluate(k, load.force, load.torque_i, load.torque_j)) pair_contact_[k] = 0;
+      } catch (...) {
+#pragma omp critical(forcechain_md_failure)
+        {
+          if (!failure) failure = std::current_exception();
+          failed = true;
+        }
+      }
+    }
+    // The implicit barrier of the loop above makes `failed` visible to every thread.
+    if (!failed) {
+#pragma omp for schedule(static)
+      for (long q = 0; q < static_cast<long>(n); ++q) {
+        Vec<dim>& force = s.force[q];
+        AngularVec<dim>& torque = s.torque[q];
+        for (std::size_t e = by_j_start_[q]; e < by_j_start_[q + 1]; ++e) {
+          const std::size_t k = by_j_pair_[e];
+          if (!pair_contact_[k]) continue;
+          const PairLoad& load = pair_load_[k];
+          for (int d = 0; d < dim; ++d) force[d] -= load.force[d];
+          for (int d = 0; d < angular_dim<dim>; ++d) torque[d] -= load.torque_j[d];
+        }
+        for (std::size_t k = list_.row_begin(static_cast<int>(q));
+             k < list_.row_begin(static_cast<int>(q) + 1); ++k) {
+          if (!pair_contact_[k]) continue;
+          const PairLoad& load = pair_load_[k];
+          for (int d = 0; d < dim; ++d) force[d] += load.force[d];
+          for (int d = 0; d < angular_dim<dim>; ++d) torque[d] += load.torque_i[d];
+        }
+      }
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+template <int dim>
+void MdSystem<dim>::update_contacts() const {
+  if (contacts_current_) return;
+  const auto& s = particles_;
+  const auto& pairs = list_.pairs();
+  const Vec<dim> length = box_.extent();
+  contacts_.clear();
+  Mat<dim> moment_sum = Mat<dim>::Zero();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!pair_contact_[k]) continue;
+    const auto& p = pairs[k];
+    Vec<dim> branch;
+    pair_branch<dim>(p, s.position[p.i], s.position[p.j], length, offset_, branch);
+    ContactGeometry<dim> g;
+    pair_frame<dim>(branch, detail::dot<dim>(branch, branch), s.radius[p.i], s.radius[p.j], g);
+    const ContactForce<dim>& f = pair_force_[k];
+    Vec<dim> fi;
+    for (int d = 0; d < dim; ++d) fi[d] = f.tangential_force[d] - f.normal_force * g.normal[d];
+    for (int b = 0; b < dim; ++b)
+      for (int a = 0; a < dim; ++a) moment_sum(a, b) += fi[a] * branch[b];
+    contacts_.push_back({p.i, p.j, Vec<dim>(s.position[p.i] + g.lever_i), g.normal, branch, f});
+  }
+  stress_moment_ = moment_sum + other_stress_moment_;
+  contacts_current_ = true;
 }
 
 template <int dim>
@@ -459,6 +667,21 @@ void MdSystem<dim>::check_finite(const char* stage) const {
   }
 }
 
+namespace {
+
+/// x − x is 0 for every finite x and NaN otherwise: folded into the kick loops, this flags a
+/// non-finite value (a sum that overflows only costs the full check_finite scan).
+inline bool not_finite(double sum) { return !(sum - sum == 0); }
+
+template <int n>
+inline double component_sum(const Eigen::Matrix<double, n, 1>& v) {
+  double s = v[0];
+  for (int d = 1; d < n; ++d) s += v[d];
+  return s;
+}
+
+}  // namespace
+
 template <int dim>
 void MdSystem<dim>::step() {
   auto& s = particles_;
@@ -466,10 +689,15 @@ void MdSystem<dim>::step() {
   const double h = 0.5 * dt_;
   ++steps_;
   time_ += dt_;
+  // The forces and torques were checked when they were computed.
+  bool bad = false;
   for (std::size_t i = 0; i < n; ++i) {
     s.velocity[i] += (h / s.mass[i]) * s.force[i];
     s.angular_velocity[i] += (h / s.inertia[i]) * s.torque[i];
     s.position[i] += dt_ * s.velocity[i];
+    bad |= not_finite(component_sum<dim>(s.velocity[i]) +
+                      component_sum<angular_dim<dim>>(s.angular_velocity[i]) +
+                      component_sum<dim>(s.position[i]));
   }
   for (auto& wall : walls_) wall.point += dt_ * wall.velocity;
   if (!velocity_gradient_.isZero(0)) {
@@ -483,14 +711,21 @@ void MdSystem<dim>::step() {
       box_.max[d] = middle[d] + half[d] * (1 + F(d, d));
     }
     offset_ += F(0, 1) * box_.extent()[1];
+    bad = true;  // the map can overflow: the full scan
   }
-  check_finite("drift");  // before the neighbour search, which rejects non-finite input
+  // Before the neighbour search, which rejects non-finite input.
+  if (bad) check_finite("drift");
   compute_forces(dt_);
+  bad = false;
   for (std::size_t i = 0; i < n; ++i) {
     s.velocity[i] += (h / s.mass[i]) * s.force[i];
     s.angular_velocity[i] += (h / s.inertia[i]) * s.torque[i];
+    bad |= not_finite(
+        component_sum<dim>(s.force[i]) + component_sum<angular_dim<dim>>(s.torque[i]) +
+        component_sum<dim>(s.velocity[i]) + component_sum<angular_dim<dim>>(s.angular_velocity[i]));
   }
-  check_finite("kick");
+  // The positions were checked after the drift; the interactions and the list leave them finite.
+  if (bad) check_finite("kick");
 }
 
 template <int dim>
@@ -521,7 +756,8 @@ double MdSystem<dim>::elastic_energy() const {
   const auto& pairs = list_.pairs();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto& p = pairs[k];
-    const Vec<dim> branch = s.position[p.j] + image_shift<dim>(p.image, box_) - s.position[p.i];
+    const Vec<dim> branch =
+        s.position[p.j] + image_shift<dim>(p.image, box_, offset_) - s.position[p.i];
     const double overlap = s.radius[p.i] + s.radius[p.j] - branch.norm();
     const double r = s.radius[p.i] * s.radius[p.j] / (s.radius[p.i] + s.radius[p.j]);
     if (k < suspended_.size() && suspended_[k]) continue;
@@ -547,10 +783,17 @@ double MdSystem<dim>::gravitational_energy() const {
 
 template <int dim>
 double MdSystem<dim>::unbalanced_force_ratio() const {
-  const std::size_t contacts = contacts_.size() + wall_contact_count_;
+  update_contacts();
+  // Pairs held by interactions (bonds, bridges) carry forces as contacts do.
+  ContactNetwork<dim> held;
+  for (const auto& x : interactions_) x->add_to_network(held);
+  const std::size_t contacts = contacts_.size() + wall_contact_count_ + held.size();
   if (contacts == 0) return std::numeric_limits<double>::infinity();
   double contact_sum = wall_contact_force_sum_;
   for (const auto& c : contacts_) contact_sum += c.force.force_on_i(c.normal).norm();
+  for (std::size_t k = 0; k < held.size(); ++k)
+    contact_sum += std::hypot(held.normal_force[k], held.tangential_force[k].norm());
+  if (!(contact_sum > 0)) return std::numeric_limits<double>::infinity();
   double resultant_sum = 0;
   for (const auto& f : particles_.force) resultant_sum += f.norm();
   return (resultant_sum / particles_.size()) / (contact_sum / contacts);
@@ -560,7 +803,7 @@ template <int dim>
 ContactNetwork<dim> MdSystem<dim>::contact_network() const {
   ContactNetwork<dim> network;
   network.method = "md";
-  for (const auto& c : contacts_)
+  for (const auto& c : contacts())
     network.add(c.i, c.j, c.point, c.normal, c.branch, c.force.force_on_i(c.normal),
                 ContactKind::contact);
   for (const auto& x : interactions_) x->add_to_network(network);
@@ -576,10 +819,10 @@ MdSnapshot<dim> MdSystem<dim>::snapshot() const {
   s.neighbours = list_.state();
   s.history = history_;
   s.wall_history = wall_history_;
-  s.contacts = contacts_;
+  s.contacts = contacts();
   s.wall_contact_force_sum = wall_contact_force_sum_;
   s.wall_contact_count = wall_contact_count_;
-  s.stress_moment = stress_moment_;
+  s.stress_moment = stress_moment();
   s.velocity_gradient = velocity_gradient_;
   s.lees_edwards_offset = offset_;
   s.time = time_;
@@ -616,8 +859,11 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
   walls_ = s.walls;
   list_.set_state(s.neighbours);
   history_ = s.history;
+  history_set_.assign(history_.size(), 1);
+  by_j_builds_ = static_cast<std::size_t>(-1);  // the restored list may have other pairs
   wall_history_ = s.wall_history;
   contacts_ = s.contacts;
+  contacts_current_ = true;
   wall_contact_force_sum_ = s.wall_contact_force_sum;
   wall_contact_count_ = s.wall_contact_count;
   stress_moment_ = s.stress_moment;

@@ -13,6 +13,10 @@
 // lightest undamped pair is t_c = π√(m*/k_n) ≥ π√(m_min/(2 k_n,max)) ≈ 2.2·√(m_min/k_n,max),
 // so c = 0.1 resolves every contact with at least ~22 steps. A larger c is an InputError
 // unless allow_large_time_step.
+//
+// Threads: the pair loop runs on the OpenMP threads (omp_get_max_threads()) when the list has
+// at least 4096 pairs: forces per pair in parallel, then summed per particle in pair order,
+// the same sums as the serial loop, so the results do not depend on the thread count.
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -60,7 +64,10 @@ class ContactModel {
  public:
   /// damping_rate > 0: the linear law's dashpot is γ_n = damping_rate·m* (LAMMPS
   /// gran/hooke's γ_n) instead of the restitution's 2 ζ(e) √(k_n m*).
-  ContactModel(NormalLawKind normal_law, const PairParameters& parameters, double damping_rate = 0);
+  /// tangential_damping_rate > 0: a tangential dashpot γ_t = rate·m* (LAMMPS
+  /// gran/hooke/history's γ_t) on top of the spring.
+  ContactModel(NormalLawKind normal_law, const PairParameters& parameters, double damping_rate = 0,
+               double tangential_damping_rate = 0);
 
   NormalLawKind normal_law() const noexcept { return normal_law_; }
   const PairParameters& parameters() const noexcept { return parameters_; }
@@ -81,8 +88,9 @@ class ContactModel {
  private:
   NormalLawKind normal_law_;
   PairParameters parameters_;
-  double damping_ratio_;  // ζ(e) of the linear law
-  double damping_rate_;   // γ_n/m* when > 0
+  double damping_ratio_;            // ζ(e) of the linear law
+  double damping_rate_;             // γ_n/m* when > 0
+  double tangential_damping_rate_;  // γ_t/m* when > 0
   HertzMindlin hertz_;
   TangentialSpring tangential_;
 };
@@ -102,6 +110,9 @@ struct MdParameters {
   /// > 0: linear normal dashpot γ_n = rate·m* [1/s] for every pair (as LAMMPS gran/hooke),
   /// replacing the restitution coefficients; 0: γ_n from e.
   double normal_damping_rate = 0;
+  /// > 0: tangential dashpot γ_t = rate·m* [1/s] for every pair and wall pair (LAMMPS
+  /// gran/hooke/history: γ_n/2 by default); 0: no tangential dashpot.
+  double tangential_damping_rate = 0;
 };
 
 /// Per contact of the last force evaluation (particle pairs).
@@ -146,7 +157,10 @@ class MdSystem {
   void run(long steps);
 
   /// After changing positions (not velocities) by hand, call refresh_forces().
-  ParticleState<dim>& particles() { return particles_; }
+  ParticleState<dim>& particles() {
+    update_contacts();  // the contacts of the last evaluation, before the positions change
+    return particles_;
+  }
   const ParticleState<dim>& particles() const { return particles_; }
   std::vector<PlaneWall<dim>>& walls() { return walls_; }
   const std::vector<PlaneWall<dim>>& walls() const { return walls_; }
@@ -173,12 +187,18 @@ class MdSystem {
   /// Σ −m g·x [J] (0 without gravity).
   double gravitational_energy() const;
   /// mean_i |F_i| / mean_c |f_c| over the contacts of the last force evaluation
-  /// (particles and walls); +∞ when there is no contact.
+  /// (particles, walls and the pairs held by interactions); +∞ when no contact carries a
+  /// force.
   double unbalanced_force_ratio() const;
   /// Particle contacts of the last force evaluation (method "md", kind contact). Wall
   /// contacts are not interparticle contacts: see PlaneWall::force.
   ContactNetwork<dim> contact_network() const;
-  const std::vector<MdContact<dim>>& contacts() const { return contacts_; }
+  /// Built on first use after each force evaluation (from the positions of that evaluation
+  /// and its stored pair forces); not safe to call from several threads at once.
+  const std::vector<MdContact<dim>>& contacts() const {
+    update_contacts();
+    return contacts_;
+  }
 
   /// Recomputes the forces at the current state without advancing any history.
   void refresh_forces();
@@ -201,9 +221,12 @@ class MdSystem {
   /// Σ_i V_i σ_i at the last force evaluation: Σ f_on_i ⊗ b_ij over particle contacts,
   /// Σ f_on_i ⊗ (contact point − c_i) over wall contacts, plus the interactions' share
   /// (Love–Weber; negative-definite under compression) [N·m in 3D, N in 2D].
-  const Mat<dim>& stress_moment() const { return stress_moment_; }
+  const Mat<dim>& stress_moment() const {
+    update_contacts();
+    return stress_moment_;
+  }
   /// stress_moment()/box volume: the contact stress of a periodic cell [Pa].
-  Mat<dim> cell_stress() const { return stress_moment_ / box_.volume(); }
+  Mat<dim> cell_stress() const { return stress_moment() / box_.volume(); }
 
   /// Adds a pair interaction (bonds, bridges), evaluated after the contact laws.
   void add_interaction(std::unique_ptr<MdInteraction<dim>> interaction);
@@ -218,6 +241,9 @@ class MdSystem {
 
  private:
   void compute_forces(double dt);
+  void compute_pair_forces(double dt);
+  /// Builds contacts_ and stress_moment_ from the stored pair forces when they are stale.
+  void update_contacts() const;
   void update_neighbours();
   void check_finite(const char* stage) const;
   void build_models();
@@ -231,9 +257,25 @@ class MdSystem {
   std::vector<ContactModel> pair_models_;  // materials × materials
   std::vector<ContactModel> wall_models_;  // materials × walls
   NeighbourList<dim> list_;
-  std::vector<ContactHistory<dim>> history_;                    // parallel to list_.pairs()
+  std::vector<ContactHistory<dim>> history_;  // parallel to list_.pairs()
+  std::vector<char> history_set_;  // parallel to history_: 0 when the entry is known fresh
   std::vector<std::vector<ContactHistory<dim>>> wall_history_;  // [wall][particle]
-  std::vector<MdContact<dim>> contacts_;
+  // Per pair of the list, written by the force loop: whether it was a contact, its forces.
+  // contacts_ and stress_moment_ are built from them on demand (update_contacts).
+  std::vector<char> pair_contact_;
+  std::vector<ContactForce<dim>> pair_force_;
+  /// Threaded force loop: per pair the force and torques on i and j, gathered per particle
+  /// in pair order (the same sums as the serial loop: results do not depend on threads).
+  struct PairLoad {
+    Vec<dim> force;
+    AngularVec<dim> torque_i, torque_j;
+  };
+  std::vector<PairLoad> pair_load_;
+  std::vector<std::size_t> by_j_start_, by_j_pair_;  // CSR of the pairs by their j
+  std::size_t by_j_builds_ = static_cast<std::size_t>(-1);
+  mutable std::vector<MdContact<dim>> contacts_;
+  mutable bool contacts_current_ = true;
+  Mat<dim> other_stress_moment_ = Mat<dim>::Zero();  // walls and interactions
   double wall_contact_force_sum_ = 0;
   int wall_contact_count_ = 0;
   double dt_ = 0, time_scale_ = 0, time_ = 0;
@@ -241,7 +283,7 @@ class MdSystem {
   Mat<dim> velocity_gradient_ = Mat<dim>::Zero();
   double offset_ = 0;  // Lees–Edwards offset [m]
   bool friction_enabled_ = true;
-  Mat<dim> stress_moment_ = Mat<dim>::Zero();
+  mutable Mat<dim> stress_moment_ = Mat<dim>::Zero();
   std::vector<std::unique_ptr<MdInteraction<dim>>> interactions_;
   std::vector<char> suspended_;  // parallel to list_.pairs(): contact law suspended
   std::size_t suspended_builds_ = 0, suspended_revisions_ = 0;

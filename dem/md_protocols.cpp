@@ -347,7 +347,103 @@ class SimpleShearProtocol : public CriticalStateProtocol<2> {
   }
 };
 
+template <int dim>
+class VerticalCompressionProtocol : public MdProtocol<dim> {
+ public:
+  VerticalCompressionProtocol(double strain, double lateral, double reference,
+                              const QuasistaticControl& control)
+      : strain_(strain), lateral_(lateral), reference_(reference), control_(control) {
+    check_control(control);
+    require_input(std::isfinite(strain) && strain > 0 && strain < 1,
+                  "md: vertical strain " + figure(strain) + " must be in (0, 1)");
+    require_input(std::isfinite(lateral) && lateral >= 0,
+                  "md: lateral pressure " + figure(lateral) + " Pa must be ≥ 0");
+    require_input(std::isfinite(reference) && std::max(lateral, reference) > 0,
+                  "md: vertical compression needs a positive Pressure or Reference pressure "
+                  "(the scale of its rate and tolerances)");
+  }
+  std::string name() const override { return "vertical compression"; }
+  std::string phase() const override {
+    return phase_ == 0 ? "loading" : (phase_ == 1 ? "holding" : "done");
+  }
+  double pressure_scale() const override { return std::max(lateral_, reference_); }
+
+  bool control(MdSample<dim>& sample) override {
+    constexpr int axial = dim - 1;
+    if (phase_ == 2) return true;
+    if (reference_length_ == 0) reference_length_ = sample.extent()[axial];
+    const MdFigures<dim> f = sample.figures(pressure_scale());
+    last_ = f;
+    const double length = sample.extent()[axial];
+    const double target = reference_length_ * (1 - strain_);
+    const double interval = control_time(sample, control_);
+    double axial_rate = 0;
+    if (phase_ == 0) {
+      const double rate = sample.strain_rate_for(control_.inertial_number, pressure_scale());
+      // The last interval stops on the target length: ε̇ = −ΔL/(L Δt) at most.
+      const double remaining = (length - target) / (length * interval);
+      axial_rate = -std::min(rate, std::max(remaining, 0.0));
+      if (remaining <= 0) phase_ = 1;
+    }
+    if (phase_ == 1 && f.unbalanced_force_ratio <= control_.unbalanced_force_tolerance &&
+        f.kinetic_energy_ratio <= control_.kinetic_energy_tolerance) {
+      phase_ = 2;
+      sample.set_strain_rates(Vec<dim>::Zero());
+      return true;
+    }
+    const double max_lateral = sample.strain_rate_for(control_.inertial_number, pressure_scale());
+    const StressServo servo = make_servo(sample, control_, lateral_, 4 * max_lateral);
+    const Vec<dim> k = axial_stiffness(sample);
+    Vec<dim> rates;
+    for (int d = 0; d < axial; ++d)
+      rates[d] = servo.strain_rate(f.axial_pressure[d], k[d], integral_[d], interval);
+    rates[axial] = axial_rate;
+    sample.set_strain_rates(rates);
+    return false;
+  }
+  std::vector<std::pair<std::string, double>> figures() const override {
+    return {{"vertical_strain", strain_}, {"reference_length", reference_length_}};
+  }
+  std::string status() const override {
+    return phase() + ", p = " + figure(last_.pressure) +
+           " Pa, axial p = " + figure(last_.axial_pressure[dim - 1]) + " Pa, unbalanced " +
+           figure(last_.unbalanced_force_ratio, 2) + ", E_k ratio " +
+           figure(last_.kinetic_energy_ratio, 2);
+  }
+  std::map<std::string, double> state() const override {
+    std::map<std::string, double> s{{"phase", phase_}, {"reference_length", reference_length_}};
+    store_integrals(integral_, s);
+    return s;
+  }
+  void set_state(const std::map<std::string, double>& s) override {
+    phase_ = static_cast<int>(get(s, "phase"));
+    reference_length_ = get(s, "reference_length");
+    load_integrals(s, integral_);
+  }
+
+ private:
+  double strain_, lateral_, reference_;
+  QuasistaticControl control_;
+  int phase_ = 0;
+  double reference_length_ = 0;
+  std::array<double, 3> integral_{};
+  MdFigures<dim> last_;
+};
+
 }  // namespace
+
+template <int dim>
+std::unique_ptr<MdProtocol<dim>> make_vertical_compression_protocol(
+    double vertical_strain, double lateral_pressure, double reference_pressure,
+    const QuasistaticControl& control) {
+  return std::make_unique<VerticalCompressionProtocol<dim>>(vertical_strain, lateral_pressure,
+                                                            reference_pressure, control);
+}
+
+template std::unique_ptr<MdProtocol<2>> make_vertical_compression_protocol<2>(
+    double, double, double, const QuasistaticControl&);
+template std::unique_ptr<MdProtocol<3>> make_vertical_compression_protocol<3>(
+    double, double, double, const QuasistaticControl&);
 
 SteadinessTest test_steadiness(const std::vector<StrainSample>& series,
                                const CriticalStateCriterion& criterion) {

@@ -109,6 +109,17 @@ std::unique_ptr<MdProtocol<2>> make_simple_shear_protocol(double normal_pressure
                                                           const QuasistaticControl& control,
                                                           const CriticalStateCriterion& criterion);
 
+/// Strain-controlled compression along the last axis to an engineering strain
+/// `vertical_strain` (L_a = L_a⁰ (1 − ε); positive shortens), as the LEM's vertical
+/// compression: phase "loading" at the rate of control.inertial_number at
+/// p_scale = max(lateral_pressure, reference_pressure), the lateral axes held at
+/// lateral_pressure (0: free) by servos; then phase "holding" at that strain until
+/// equilibrium (unbalanced-force ratio and E_k/(p_scale V_s) below their tolerances).
+template <int dim>
+std::unique_ptr<MdProtocol<dim>> make_vertical_compression_protocol(
+    double vertical_strain, double lateral_pressure, double reference_pressure,
+    const QuasistaticControl& control);
+
 struct ProtocolOutcome {
   bool converged = false;  // the stop criterion held (else: max steps reached)
   long steps = 0;          // steps run by this call

@@ -12,10 +12,10 @@ double linear_damping_ratio(double restitution) {
   return -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
 }
 
-LinearNormal::LinearNormal(double stiffness, double damping)
-    : stiffness_(stiffness), damping_(damping) {
+void LinearNormal::reject(double stiffness, double damping) {
   detail::check_positive("LinearNormal", "stiffness", stiffness);
   detail::check_non_negative("LinearNormal", "damping", damping);
+  throw InputError("LinearNormal: bad coefficients");  // not reached
 }
 
 LinearNormal LinearNormal::from_restitution(double stiffness, double restitution,

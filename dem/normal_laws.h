@@ -22,7 +22,11 @@ double linear_damping_ratio(double restitution);
 /// uncut force of the linear ODE, whose solution obeys the classical forms exactly.
 class LinearNormal {
  public:
-  LinearNormal(double stiffness, double damping);
+  /// Inline, with the coefficient check out of line: the MD loop builds one per contact.
+  LinearNormal(double stiffness, double damping) : stiffness_(stiffness), damping_(damping) {
+    if (!(stiffness > 0 && stiffness <= kLargest && damping >= 0 && damping <= kLargest))
+      reject(stiffness, damping);
+  }
   /// γ_n = 2 ζ(e) √(k_n m*).
   static LinearNormal from_restitution(double stiffness, double restitution, double effective_mass);
 
@@ -43,6 +47,8 @@ class LinearNormal {
   }
 
  private:
+  static constexpr double kLargest = 1.7976931348623157e308;  // the largest finite double
+  [[noreturn]] static void reject(double stiffness, double damping);
   double stiffness_, damping_;
 };
 
