@@ -56,13 +56,6 @@ double positive_or_infinite(double value) {
   return value > 0 ? value : std::numeric_limits<double>::infinity();
 }
 
-std::string figure(double value, int precision = 5) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
-
 }  // namespace
 
 template <int dim>

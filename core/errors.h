@@ -1,6 +1,7 @@
 #pragma once
 // The error kinds that map to the command's exit codes (design.md): bad input → 2,
 // numerical failure → 3, anything else → 1.
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +24,14 @@ class NumericalError : public std::runtime_error {
 /// Throws InputError(message) unless condition holds: for user input.
 inline void require_input(bool condition, const std::string& message) {
   if (!condition) throw InputError(message);
+}
+
+/// A number for a message, with `precision` significant digits ("1.5e-08", "0.4").
+inline std::string figure(double value, int precision = 6) {
+  std::ostringstream out;
+  out.precision(precision);
+  out << value;
+  return out.str();
 }
 
 }  // namespace forcechain

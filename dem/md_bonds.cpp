@@ -11,13 +11,6 @@ namespace forcechain::dem {
 
 namespace {
 
-std::string figure(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
 // Flat checkpoint vectors: indices and flags as doubles (exact below 2^53).
 struct Writer {
   std::vector<double>& out;

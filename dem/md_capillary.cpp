@@ -11,13 +11,6 @@ namespace forcechain::dem {
 
 namespace {
 
-std::string figure(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
 template <int dim>
 constexpr std::size_t values_per_bridge = 5 + 3 * dim;
 constexpr std::size_t header_values = 8;

@@ -29,13 +29,6 @@ TangentialSpring make_tangential(NormalLawKind kind, const PairParameters& p) {
   return TangentialSpring::linear(p.tangential_stiffness, p.friction);
 }
 
-std::string figure(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
-
 template <int dim>
 std::string vector_text(const Eigen::Matrix<double, dim, 1>& v) {
   std::ostringstream out;

@@ -11,13 +11,6 @@ namespace forcechain::dem {
 
 namespace {
 
-std::string figure(double value, int precision = 4) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
-
 double get(const std::map<std::string, double>& state, const std::string& key) {
   const auto it = state.find(key);
   require_input(it != state.end(), "md restart: protocol state has no \"" + key + "\"");

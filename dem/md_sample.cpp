@@ -16,13 +16,6 @@ const char* wall_name(int dim, int index) {
   return dim == 2 ? names2[index] : names3[index];
 }
 
-std::string figure(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
-
 }  // namespace
 
 template <int dim>

@@ -19,31 +19,15 @@
 #include "core/errors.h"
 #include "dem/md_bonds.h"
 #include "dem/md_integrator.h"
+#include "md_test_util.h"
 
 using namespace forcechain;
 using namespace forcechain::dem;
 
+using test_util::oblique;
+using test_util::one_material;
+
 namespace {
-
-MaterialTable one_material(double k, double e, double mu, double density) {
-  Material material;
-  material.normal_stiffness = k;
-  material.restitution = e;
-  material.friction = mu;
-  material.density = density;
-  MaterialTable table;
-  table.add(material);
-  return table;
-}
-
-/// A unit direction off the axes.
-template <int dim>
-Vec<dim> oblique() {
-  if constexpr (dim == 2)
-    return Vec<2>(0.6, 0.8);
-  else
-    return Vec<3>(0.48, 0.6, 0.64);
-}
 
 double figure_of(const MdInteraction<2>& x, const std::string& name) {
   for (const auto& [key, value] : x.figures())
