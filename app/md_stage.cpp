@@ -33,6 +33,7 @@ struct MdStageParameters {
   dem::Material material;
   dem::WallMaterial wall;
   double normal_damping_rate = 0, time_step = 0, time_step_factor = 0;
+  bool allow_large_time_step = false;
   double pressure = 0, reference_pressure = 0, compaction_inertial_number = 0;
   double vertical_strain = 0;
   dem::QuasistaticControl control;
@@ -98,6 +99,9 @@ void MdStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Time step", "0", Double(0), "dt [s]; 0: Time step factor·√(m_min/k_n,max).");
   prm.declare_entry("Time step factor", "0.05", Double(0, 1),
                     "c of dt = c·√(m_min/k_n,max); above 0.1 is an error (physics.md §3).");
+  prm.declare_entry("Allow large time step", "false", Bool(),
+                    "Run with c > 0.1 (contacts resolved by fewer than ~22 steps) instead of "
+                    "stopping with exit 2.");
   prm.declare_entry("Pressure", "1e4", Double(0),
                     "Target pressure of compaction and relaxation, lateral stress of triaxial, "
                     "normal stress of shear [Pa].");
@@ -201,6 +205,7 @@ MdStage<dim>::MdStage(dealii::ParameterHandler& prm, const std::string& scene_di
   p.normal_damping_rate = prm.get_double("Normal damping rate");
   p.time_step = prm.get_double("Time step");
   p.time_step_factor = prm.get_double("Time step factor");
+  p.allow_large_time_step = prm.get_bool("Allow large time step");
   p.pressure = prm.get_double("Pressure");
   p.reference_pressure = prm.get_double("Reference pressure");
   p.vertical_strain = prm.get_double("Vertical strain");
@@ -322,6 +327,7 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
       p.normal_law == "linear" ? dem::NormalLawKind::linear : dem::NormalLawKind::hertz_mindlin;
   parameters.time_step = p.time_step;
   parameters.time_step_factor = p.time_step_factor;
+  parameters.allow_large_time_step = p.allow_large_time_step;
   parameters.normal_damping_rate = p.normal_damping_rate;
 
   std::optional<io::MdCheckpoint<dim>> checkpoint;

@@ -189,7 +189,7 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
         figure(M_PI * std::sqrt(m_min / (2 * k_max)) / dt_) + " steps); expected c ≤ " +
         figure(parameters_.max_time_step_factor) + ": lower the time step (dt ≤ " +
         figure(parameters_.max_time_step_factor * time_scale_) +
-        " s) or allow a large time step explicitly (allow_large_time_step)");
+        " s) or allow a large time step explicitly (md: \"Allow large time step\" = true)");
   }
 
   double skin = parameters_.skin > 0 ? parameters_.skin : 0.2 * r_min;
