@@ -108,6 +108,32 @@ TEST(MdStage, RestartFromCheckpointEqualsUnsplitRun) {
   fs::remove_all(second);
 }
 
+TEST(MdStage, ProtocolNotConvergedWithinMaxStepsIsExit3) {
+  const fs::path out = temp_dir("unconverged");
+  fs::create_directories(out);
+  std::ifstream in(std::string(TEST_SCENES) + "/small-md2d.prm");
+  std::stringstream text;
+  text << in.rdbuf();
+  const fs::path path = out.parent_path() / "md-unconverged.prm";
+  std::ofstream(path) << text.str() + "subsection MD\n  set Max steps = 100\nend\n";
+  const std::string command = std::string(FORCECHAIN_BIN) + " run " + path.string() +
+                              " --quiet --output " + out.string() + " 2> " +
+                              (out / "stderr.txt").string();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  std::ifstream err(out / "stderr.txt");
+  std::stringstream message;
+  message << err.rdbuf();
+  // The figures that show it: the protocol, its state and the tolerances missed.
+  EXPECT_NE(message.str().find("did not meet its stop criterion"), std::string::npos)
+      << message.str();
+  EXPECT_NE(message.str().find("unbalanced force ratio"), std::string::npos) << message.str();
+  EXPECT_FALSE(fs::exists(out / "results.h5"));
+  fs::remove_all(path);
+  fs::remove_all(out);
+}
+
 TEST(MdStage, PeriodicCellOnNonPeriodicPackingIsExit2) {
   const fs::path out = temp_dir("bad");
   fs::create_directories(out);
