@@ -122,7 +122,15 @@ MdFigures<dim> MdSample<dim>::figures(double pressure_scale) const {
   f.stress = system_.stress_moment() / f.volume;
   f.pressure = -f.stress.trace() / dim;
   for (int d = 0; d < dim; ++d) f.axial_pressure[d] = -f.stress(d, d);
-  f.coordination = 2.0 * system_.contacts().size() / system_.particles().size();
+  // Intact cohesive bonds are (cemented) contacts; capillary bridges are not, the contacts
+  // they wet are counted as contacts already.
+  std::size_t contacts = system_.contacts().size();
+  if (!system_.interactions().empty()) {
+    ContactNetwork<dim> held;
+    for (const auto& x : system_.interactions()) x->add_to_network(held);
+    for (const ContactKind kind : held.kind) contacts += kind == ContactKind::cohesive_bond;
+  }
+  f.coordination = 2.0 * contacts / system_.particles().size();
   const double p = f.pressure > 0 ? f.pressure : pressure_scale;
   const double rate = std::max(rates_.cwiseAbs().maxCoeff(), std::abs(shear_rate_));
   f.inertial_number = p > 0 ? rate * mean_diameter_ * std::sqrt(mean_density_ / p) : 0;

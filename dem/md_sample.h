@@ -32,7 +32,7 @@ struct MdFigures {
   double pressure = 0;                         // p = −tr σ/dim [Pa]
   Mat<dim> stress = Mat<dim>::Zero();          // σ, tension positive [Pa]
   Vec<dim> axial_pressure = Vec<dim>::Zero();  // p_d = −σ_dd [Pa]
-  double coordination = 0;                     // z = 2 C/N over particle contacts
+  double coordination = 0;                     // z = 2 C/N, C: contacts + intact bonds
   double inertial_number = 0;                  // I = γ̇ d √(ρ/p) (0 when p ≤ 0 or at rest)
   double p_over_kn = 0;                        // p d^(dim−2)/k_n (linear), p/E* (Hertz)
   double kinetic_energy = 0;                   // [J]
