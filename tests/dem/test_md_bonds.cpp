@@ -454,22 +454,8 @@ void restart_continues_bit_for_bit() {
   auto again = stretched_lattice<dim>();  // a fresh scene, restored
   again->restore(snapshot);
   again->run(250);
-  const auto& a = md->particles();
-  const auto& b = again->particles();
-  for (std::size_t p = 0; p < a.size(); ++p) {
-    ASSERT_EQ(a.position[p], b.position[p]) << p;
-    ASSERT_EQ(a.velocity[p], b.velocity[p]) << p;
-    ASSERT_EQ(a.angular_velocity[p], b.angular_velocity[p]) << p;
-  }
-  EXPECT_EQ(bonds_of(*md).state(), bonds_of(*again).state());
-  EXPECT_EQ(md->stress_moment(), again->stress_moment());
-
-  // set_state(state()) is exact; a state of another shape is an InputError.
-  auto& x = *md->interactions()[0];
-  const std::vector<double> state = x.state();
-  x.set_state(state);
-  EXPECT_EQ(x.state(), state);
-  EXPECT_THROW(x.set_state(std::vector<double>(state.begin(), state.end() - 1)), InputError);
+  test_util::expect_same_run<dim>(*md, *again);
+  test_util::expect_exact_state_round_trip<dim>(*md->interactions()[0]);
 }
 
 template <int dim>

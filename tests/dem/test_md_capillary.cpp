@@ -386,22 +386,10 @@ void restart_continues_bit_for_bit() {
   auto again = shaken_cell<dim>(steps);  // a fresh scene, restored
   again->restore(snapshot);
   again->run(700);
-  const auto& a = md->particles();
-  const auto& b = again->particles();
-  for (std::size_t p = 0; p < a.size(); ++p) {
-    ASSERT_EQ(a.position[p], b.position[p]) << p;
-    ASSERT_EQ(a.velocity[p], b.velocity[p]) << p;
-    ASSERT_EQ(a.angular_velocity[p], b.angular_velocity[p]) << p;
-  }
-  EXPECT_EQ(bridges_of(*md).state(), bridges_of(*again).state());
-  EXPECT_EQ(md->stress_moment(), again->stress_moment());
-
+  test_util::expect_same_run<dim>(*md, *again);
   auto& x = *md->interactions()[0];
-  const std::vector<double> state = x.state();
-  x.set_state(state);
-  EXPECT_EQ(x.state(), state);
-  EXPECT_THROW(x.set_state(std::vector<double>(state.begin(), state.end() - 1)), InputError);
-  std::vector<double> other_liquid = state;
+  test_util::expect_exact_state_round_trip<dim>(x);
+  std::vector<double> other_liquid = x.state();
   other_liquid[1] *= 2;
   EXPECT_THROW(x.set_state(other_liquid), InputError);
 }
