@@ -380,9 +380,19 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
       law.reference_radius = 0.5 * radius / system.particles().size();
       law.stiffness.bending = law.stiffness.normal * law.reference_radius * law.reference_radius;
     }
-    system.add_interaction(std::make_unique<dem::CohesiveBonds<dim>>(
-        system.particles().position, system.particles().radius, system.box(),
-        system.lees_edwards_offset(), law, p.bond_formation_tolerance));
+    const auto& s = system.particles();
+    if (checkpoint) {
+      // The bonds of the run that wrote the checkpoint, not those of its present contacts.
+      require_input(!checkpoint->snapshot.interaction_states.empty(),
+                    "md: checkpoint " + p.restart + " holds no cohesive bonds");
+      system.add_interaction(std::make_unique<dem::CohesiveBonds<dim>>(
+          s.position, s.radius, system.box(), system.lees_edwards_offset(), law,
+          dem::CohesiveBonds<dim>::pairs_of_state(checkpoint->snapshot.interaction_states[0])));
+    } else {
+      system.add_interaction(std::make_unique<dem::CohesiveBonds<dim>>(
+          s.position, s.radius, system.box(), system.lees_edwards_offset(), law,
+          p.bond_formation_tolerance));
+    }
   }
   if (p.water_content > 0) {
     double solid_mass = 0;

@@ -288,6 +288,21 @@ void CohesiveBonds<dim>::set_state(const std::vector<double>& state) {
   collect_intact();
 }
 
+template <int dim>
+std::vector<std::pair<int, int>> CohesiveBonds<dim>::pairs_of_state(
+    const std::vector<double>& state) {
+  const std::size_t bonds = state.empty() ? 0 : static_cast<std::size_t>(state[0]);
+  require_input(!state.empty() && state.size() == 1 + bonds * values_per_bond<dim>,
+                "cohesive bonds restart: a state of " + std::to_string(state.size()) +
+                    " values is not one of whole bonds");
+  std::vector<std::pair<int, int>> pairs(bonds);
+  for (std::size_t k = 0; k < bonds; ++k) {
+    const std::size_t at = 1 + k * values_per_bond<dim>;
+    pairs[k] = {static_cast<int>(state[at]), static_cast<int>(state[at + 1])};
+  }
+  return pairs;
+}
+
 template CohesiveBond bond_law<2>(const BondLaw&, double, double);
 template CohesiveBond bond_law<3>(const BondLaw&, double, double);
 template class CohesiveBonds<2>;

@@ -85,6 +85,9 @@ class CohesiveBonds : public MdInteraction<dim> {
   /// bonds, bonds_intact, bonds_broken, bond_energy.
   std::vector<std::pair<std::string, double>> figures() const override;
   std::vector<double> state() const override;
+  /// The bonded pairs recorded in a state() (for a restart: build the bonds from these
+  /// pairs, then set_state). InputError for a state of the wrong shape.
+  static std::vector<std::pair<int, int>> pairs_of_state(const std::vector<double>& state);
   void set_state(const std::vector<double>& state) override;
 
   const std::vector<Bond>& bonds() const { return bonds_; }

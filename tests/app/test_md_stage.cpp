@@ -76,11 +76,11 @@ TEST(MdStage, CompactionReachesTargetPressure) {
   fs::remove_all(out);
 }
 
-TEST(MdStage, RestartFromCheckpointEqualsUnsplitRun) {
-  // Both stop at Max steps (Allow unconverged): 6000 steps straight, or 3000 steps with a
-  // checkpoint and 3000 more after restarting from it.
+// Both stop at Max steps (Allow unconverged): 6000 steps straight, or 3000 steps with a
+// checkpoint and 3000 more after restarting from it.
+void expect_restart_equals_unsplit_run(const std::string& extra_lines) {
   const std::string common =
-      "  set Allow unconverged = true\n  set Protocols = isotropic compaction\n";
+      "  set Allow unconverged = true\n  set Protocols = isotropic compaction\n" + extra_lines;
   const fs::path whole = temp_dir("whole"), first = temp_dir("first"), second = temp_dir("second");
   ASSERT_EQ(run(whole, common + "  set Max steps = 6000\n", "md-whole"), 0);
   ASSERT_EQ(
@@ -106,6 +106,15 @@ TEST(MdStage, RestartFromCheckpointEqualsUnsplitRun) {
   fs::remove_all(whole);
   fs::remove_all(first);
   fs::remove_all(second);
+}
+
+TEST(MdStage, RestartFromCheckpointEqualsUnsplitRun) { expect_restart_equals_unsplit_run(""); }
+
+// The bonds after a restart are those of the run that wrote the checkpoint (formed on the
+// starting packing), not the contacts present at the checkpoint.
+TEST(MdStage, RestartWithCohesiveBondsEqualsUnsplitRun) {
+  expect_restart_equals_unsplit_run(
+      "  set Cohesive bonds = true\n  set Bond formation tolerance = 0.5\n");
 }
 
 TEST(MdStage, ProtocolNotConvergedWithinMaxStepsIsExit3) {
