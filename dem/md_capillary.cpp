@@ -64,17 +64,21 @@ CapillaryBridges<dim>::CapillaryBridges(const std::vector<Vec<dim>>& positions,
   formed_ = ruptured_ = redistributions_ = 0;
   // The forces, contact points and normals of the initial bridges.
   const auto& pairs = list_.pairs();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (held_[k] < 0) continue;
-    Bridge& b = bridges_[held_[k]];
-    const double distance = branch_[k].norm();
-    b.gap = gap_[k];
-    b.normal = branch_[k] / distance;
-    b.branch = branch_[k];
-    b.point = positions[b.i] + (radius_[b.i] + 0.5 * gap_[k]) * b.normal;
-    b.normal_force =
-        gap_[k] <= reach_ ? law_.force(gap_[k], radius_[b.i], radius_[b.j], b.volume) : 0;
-  }
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (held_[k] >= 0) update_bridge(k, positions);
+}
+
+template <int dim>
+typename CapillaryBridges<dim>::Bridge& CapillaryBridges<dim>::update_bridge(
+    std::size_t k, const std::vector<Vec<dim>>& positions) {
+  Bridge& b = bridges_[held_[k]];
+  b.gap = gap_[k];
+  b.normal = branch_[k] / branch_[k].norm();
+  b.branch = branch_[k];
+  b.point = positions[b.i] + (radius_[b.i] + 0.5 * gap_[k]) * b.normal;
+  b.normal_force =
+      gap_[k] <= reach_ ? law_.force(gap_[k], radius_[b.i], radius_[b.j], b.volume) : 0;
+  return b;
 }
 
 template <int dim>
@@ -166,14 +170,7 @@ Mat<dim> CapillaryBridges<dim>::add_forces(const MdView<dim>& view, std::vector<
   Mat<dim> moment_sum = Mat<dim>::Zero();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (held_[k] < 0) continue;
-    Bridge& b = bridges_[held_[k]];
-    const double distance = branch_[k].norm();
-    b.gap = gap_[k];
-    b.normal = branch_[k] / distance;
-    b.branch = branch_[k];
-    b.point = view.position[b.i] + (radius_[b.i] + 0.5 * gap_[k]) * b.normal;
-    b.normal_force =
-        gap_[k] <= reach_ ? law_.force(gap_[k], radius_[b.i], radius_[b.j], b.volume) : 0;
+    const Bridge& b = update_bridge(k, view.position);
     const Vec<dim> fi = -b.normal_force * b.normal;
     force[b.i] += fi;
     force[b.j] -= fi;

@@ -105,6 +105,9 @@ class CapillaryBridges : public MdInteraction<dim> {
                          double offset);
   /// Shares the liquid over the candidates; `missing` bridges were not among them.
   void redistribute(BridgeFormation formation, std::size_t missing);
+  /// The bridge held by candidate k: gap, normal, branch, contact point and force from the
+  /// candidate's geometry of this evaluation.
+  Bridge& update_bridge(std::size_t k, const std::vector<Vec<dim>>& positions);
 
   CapillaryLaw law_;
   double liquid_volume_;

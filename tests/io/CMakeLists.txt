@@ -12,7 +12,7 @@ forcechain_test(test_io_md_checkpoint SOURCES test_md_checkpoint.cpp LIBS forcec
 forcechain_test(test_io_md_series SOURCES test_md_series.cpp LIBS forcechain_io ${VTK_LIBRARIES}
                 LABEL unit)
 foreach(t test_io_hdf5 test_io_import test_io_vtk test_io_md_checkpoint test_io_md_series)
-  target_sources(${t} PRIVATE test_util.h)
+  target_sources(${t} PRIVATE test_util.h vtk_test_util.h)
 endforeach()
 
 # Both HDF5 flavours in one MPI executable, as in the app (deal.II links libhdf5_openmpi):

@@ -20,24 +20,15 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "test_util.h"
+#include "vtk_test_util.h"
 
 namespace forcechain::io {
 namespace {
 
 using MdSeriesTest = testing::ScratchDir;
 
-vtkSmartPointer<vtkPolyData> read_vtp(const std::string& path) {
-  vtkNew<vtkXMLPolyDataReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  return reader->GetOutput();
-}
-
-vtkDataArray* array(vtkFieldData* data, const char* name) {
-  auto* a = vtkDataArray::SafeDownCast(data->GetAbstractArray(name));
-  EXPECT_NE(a, nullptr) << "no array " << name;
-  return a;
-}
+using testing::array;
+using testing::read_vtp;
 
 /// A stack of `n` disks (spheres) on a floor under gravity, each overlapping the one below,
 /// with a sideways push and spins: contacts from the first step on.

@@ -18,6 +18,7 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "test_util.h"
+#include "vtk_test_util.h"
 
 namespace forcechain::io {
 namespace {
@@ -62,18 +63,8 @@ vtkSmartPointer<vtkUnstructuredGrid> read_vtu(const std::string& path) {
   return reader->GetOutput();
 }
 
-vtkSmartPointer<vtkPolyData> read_vtp(const std::string& path) {
-  vtkNew<vtkXMLPolyDataReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  return reader->GetOutput();
-}
-
-vtkDataArray* array(vtkFieldData* data, const char* name) {
-  auto* a = vtkDataArray::SafeDownCast(data->GetAbstractArray(name));
-  EXPECT_NE(a, nullptr) << "no array " << name;
-  return a;
-}
+using testing::array;
+using testing::read_vtp;
 
 TEST_F(VtkOutputTest, LatticeBondsAndNodes) {
   const std::string path = file("lattice.vtu");
