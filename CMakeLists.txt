@@ -23,6 +23,13 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# The MD pair loop (dem/) is compiled for the building machine's CPU: FMA and the wider
+# registers cut its instructions per contact by a quarter (bench/README.md). Off for a
+# binary that must run on other CPUs. Every target pins Eigen's static alignment to 16
+# bytes, so that Eigen objects have one layout in code built with and without AVX.
+option(FORCECHAIN_NATIVE "Compile the MD module with -march=native" ON)
+add_compile_definitions(EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+
 # One library per module; dependencies point one way (design.md).
 add_subdirectory(core)
 add_subdirectory(mesh)

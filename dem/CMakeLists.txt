@@ -12,3 +12,12 @@ endforeach()
 add_library(forcechain_dem ${dem_sources})
 # OpenMP: the threaded MD pair loop (md_integrator.cpp; results do not depend on threads).
 target_link_libraries(forcechain_dem PUBLIC forcechain_core OpenMP::OpenMP_CXX)
+if(FORCECHAIN_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native FORCECHAIN_HAS_MARCH_NATIVE)
+  if(FORCECHAIN_HAS_MARCH_NATIVE)
+    target_compile_options(forcechain_dem PRIVATE -march=native)
+  endif()
+endif()
+# sqrt in the SIMD pair block (md_pair_block.h) vectorises only without errno.
+target_compile_options(forcechain_dem PRIVATE -fno-math-errno)

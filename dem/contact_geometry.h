@@ -15,6 +15,14 @@
 
 #include "core/vec.h"
 
+/// Forces inlining on the MD pair loop's hot path, where GCC's size heuristics otherwise
+/// leave the contact laws as calls (measured: 1.5× slower pair loop).
+#if defined(__GNUC__)
+#define FORCECHAIN_HOT_INLINE __attribute__((always_inline)) inline
+#else
+#define FORCECHAIN_HOT_INLINE inline
+#endif
+
 namespace forcechain::dem {
 
 template <int dim>
@@ -69,6 +77,27 @@ struct ContactGeometry {
     return relative_velocity - approach_speed() * normal;
   }
 };
+
+/// What the normal and tangential laws read of a contact: a subset of ContactGeometry that
+/// the MD pair loop builds directly when no law of the pair needs the angular velocities
+/// themselves (no rolling resistance).
+template <int dim>
+struct ContactKinematics {
+  Vec<dim> normal;             // unit, from i to j
+  double overlap;              // δ [m]
+  Vec<dim> relative_velocity;  // at the contact point, i minus j (ContactGeometry's) [m/s]
+  /// (ω_i + ω_j)/2 · n dt: the turn of the tangent frame about n in this step (3D; 0 in 2D).
+  double spin_angle;
+  double effective_radius, effective_mass, dt;
+};
+
+template <int dim>
+inline ContactKinematics<dim> kinematics(const ContactGeometry<dim>& g) {
+  ContactKinematics<dim> k{g.normal,         g.overlap, g.relative_velocity, 0, g.effective_radius,
+                           g.effective_mass, g.dt};
+  if constexpr (dim == 3) k.spin_angle = g.mean_angular_velocity.dot(g.normal) * g.dt;
+  return k;
+}
 
 namespace detail {
 /// InputError for coincident centres (out of line: the check stays off the hot path).

@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include "core/errors.h"
+#include "dem/md_pair_block.h"
 
 namespace forcechain::dem {
 
@@ -60,41 +61,6 @@ ContactModel::ContactModel(NormalLawKind normal_law, const PairParameters& param
 double ContactModel::normal_stiffness(double overlap, double effective_radius) const {
   if (normal_law_ == NormalLawKind::linear) return parameters_.normal_stiffness;
   return hertz_.stiffness(overlap, effective_radius);
-}
-
-template <int dim>
-ContactForce<dim> ContactModel::evaluate(const ContactGeometry<dim>& g,
-                                         ContactHistory<dim>& history) const {
-  ContactForce<dim> out;
-  if (g.overlap <= 0) {
-    history = ContactHistory<dim>();
-    return out;
-  }
-  if (normal_law_ == NormalLawKind::linear) {
-    // γ_n = 2 ζ(e) √(k_n m*) with this pair's m* (LinearNormal::from_restitution), or a
-    // fixed rate times m*.
-    const double k = parameters_.normal_stiffness;
-    const double gamma = damping_rate_ > 0 ? damping_rate_ * g.effective_mass
-                                           : 2 * damping_ratio_ * std::sqrt(k * g.effective_mass);
-    const LinearNormal law(k, gamma);
-    out.normal_force = law.force(g);
-  } else {
-    out.normal_force = hertz_.force(g);
-  }
-  out.tangential_force = tangential_damping_rate_ > 0
-                             ? tangential_.force(g, out.normal_force, history.tangential,
-                                                 tangential_damping_rate_ * g.effective_mass)
-                             : tangential_.force(g, out.normal_force, history.tangential);
-  if (has_rolling_resistance()) {
-    const double kn = normal_stiffness(g.overlap, g.effective_radius);
-    const double mu_r = parameters_.rolling_friction;
-    const double kr = 2.25 * kn * mu_r * mu_r * g.effective_radius * g.effective_radius;
-    if (kr > 0) {
-      const RollingResistance rolling(kr, mu_r);
-      out.rolling_moment = rolling.moment(g, out.normal_force, history.rolling);
-    }
-  }
-  return out;
 }
 
 template <int dim>
@@ -209,6 +175,9 @@ void MdSystem<dim>::build_models() {
   };
   pair_models_.clear();
   wall_models_.clear();
+  rolling_ = false;
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b) rolling_ = rolling_ || materials_.pair(a, b).rolling_friction > 0;
   for (int a = 0; a < nm; ++a)
     for (int b = 0; b < nm; ++b)
       pair_models_.emplace_back(parameters_.normal_law, with_friction(materials_.pair(a, b)),
@@ -298,6 +267,9 @@ template <int dim>
 void MdSystem<dim>::update_neighbours() {
   auto& x = particles_.position;
   if (!list_.needs_rebuild(x, box_, offset_)) return;
+  // A non-finite centre asks for a rebuild (its displacement is not below the skin): it is
+  // reported here, as a numerical failure, before the search would reject it as input.
+  check_finite("drift");
   const std::size_t n = particles_.size();
   // Wrap the centres into the cell on periodic axes (only here, where the list is rebuilt
   // anyway), remembering by how many cell lengths each moved, so that the histories can be
@@ -327,10 +299,12 @@ void MdSystem<dim>::update_neighbours() {
     old_rows.resize(n + 1);
     for (std::size_t i = 0; i <= n; ++i) old_rows[i] = list_.row_begin(static_cast<int>(i));
   }
-  std::vector<ContactHistory<dim>> old_history = std::move(history_);
+  std::vector<TangentialHistory<dim>> old_history = std::move(history_);
+  std::vector<RollingHistory<dim>> old_rolling = std::move(rolling_history_);
   list_.build(x, particles_.radius, box_, offset_);
   const auto& pairs = list_.pairs();
-  history_.assign(pairs.size(), ContactHistory<dim>());
+  history_.assign(pairs.size(), TangentialHistory<dim>());
+  rolling_history_.assign(rolling_ ? pairs.size() : 0, RollingHistory<dim>());
   history_set_.assign(pairs.size(), 0);
   if (!had_list) return;
   // Match by (i, j, image): both lists are grouped by i, so only row i is scanned.
@@ -344,6 +318,7 @@ void MdSystem<dim>::update_neighbours() {
         same = same && o.image[d] + wrapped[p.j][d] - wrapped[p.i][d] == p.image[d];
       if (same) {
         history_[k] = old_history[q];
+        if (rolling_ && q < old_rolling.size()) rolling_history_[k] = old_rolling[q];
         history_set_[k] = 1;
         break;
       }
@@ -368,6 +343,45 @@ inline void pair_branch(const NeighbourPair<dim>& p, const Vec<dim>& xi, const V
   }
 }
 
+/// The translations of the periodic images with counts in {−1, 0, 1} per axis, tabulated once
+/// per force evaluation: the pair loop's branch without int-to-double conversions or a branch
+/// on whether the pair crosses the cell (a quarter of the pairs in a small periodic cell).
+template <int dim>
+struct ImageShifts {
+  static constexpr int count = dim == 2 ? 9 : 27;
+  Vec<dim> shift[count];
+  ImageShifts(const Vec<dim>& length, double offset) {
+    for (int code = 0; code < count; ++code) {
+      int rest = code;
+      std::array<int, dim> image;
+      for (int d = 0; d < dim; ++d) {
+        image[d] = rest % 3 - 1;
+        rest /= 3;
+      }
+      for (int d = 0; d < dim; ++d) {
+        shift[code][d] = image[d] * length[d];
+        if (d == 0) shift[code][d] += image[1] * offset;
+      }
+    }
+  }
+  /// The same bits as pair_branch.
+  void branch(const NeighbourPair<dim>& p, const Vec<dim>& xi, const Vec<dim>& xj,
+              const Vec<dim>& length, double offset, Vec<dim>& out) const {
+    unsigned code = 0, far = 0, scale = 1;
+    for (int d = 0; d < dim; ++d) {
+      const unsigned u = static_cast<unsigned>(p.image[d] + 1);
+      far |= u;
+      code += u * scale;
+      scale *= 3;
+    }
+    if (far > 2) {  // an image beyond the next cell (a cell thinner than the cut-off)
+      pair_branch<dim>(p, xi, xj, length, offset, out);
+      return;
+    }
+    for (int d = 0; d < dim; ++d) out[d] = xj[d] + shift[code][d] - xi[d];
+  }
+};
+
 /// pair_geometry's normal, overlap and levers from the branch (|branch|² = distance_squared).
 template <int dim>
 inline void pair_frame(const Vec<dim>& branch, double distance_squared, double ri, double rj,
@@ -382,6 +396,15 @@ inline void pair_frame(const Vec<dim>& branch, double distance_squared, double r
     g.lever_i[d] = arm_i * g.normal[d];
     g.lever_j[d] = g.lever_i[d] - branch[d];
   }
+}
+
+/// A pair of materials' coefficients as the SIMD block reads them.
+inline detail::BlockCoefficients pair_coefficients(const ContactModel& model,
+                                                   const detail::BlockLaw& law) {
+  const PairParameters& c = model.parameters();
+  return {law.hertz ? c.effective_youngs_modulus : c.normal_stiffness,
+          law.hertz ? c.effective_shear_modulus : c.tangential_stiffness, c.friction,
+          model.damping_ratio()};
 }
 
 // Pairs below this count run serially (threads cost more than they save).
@@ -451,6 +474,10 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
   if (history_set_.size() != np) history_set_.assign(np, 1);
   pair_contact_.resize(np);
   pair_force_.resize(np);
+  if (rolling_history_.size() != (rolling_ ? np : 0))
+    rolling_history_.assign(rolling_ ? np : 0, RollingHistory<dim>());
+  pair_rolling_moment_.resize(rolling_ ? np : 0);
+  const bool rolling = rolling_;
   const Mat<dim>& L = velocity_gradient_;
   const bool deforming = !L.isZero(0);
   const Vec<dim> length = box_.extent();
@@ -460,8 +487,9 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
 
   // One pair: false when it is not a contact; otherwise the force on i and the torques on i
   // (added) and j (subtracted), the pair's history and stored force updated.
-  const auto evaluate = [&](std::size_t k, Vec<dim>& fi, AngularVec<dim>& ti,
-                            AngularVec<dim>& tj) -> bool {
+  const auto evaluate = [&](std::size_t k, Vec<dim> & fi, AngularVec<dim> & ti,
+                            AngularVec<dim> & tj) __attribute__((always_inline))
+                            ->bool {
     const auto& p = pairs[k];
     const int i = p.i, j = p.j;
     Vec<dim> branch;
@@ -471,7 +499,8 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
     const double reach = ri + rj;
     if (distance_squared >= reach * reach || suspended_[k]) {
       if (history_set_[k]) {
-        history_[k] = ContactHistory<dim>();  // open: the history is dropped
+        history_[k] = TangentialHistory<dim>();  // open: the history is dropped
+        if (rolling) rolling_history_[k] = RollingHistory<dim>();
         history_set_[k] = 0;
       }
       pair_contact_[k] = 0;
@@ -479,67 +508,218 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
     }
     history_set_[k] = 1;
     pair_contact_[k] = 1;
-    ContactGeometry<dim> g;
-    pair_frame<dim>(branch, distance_squared, ri, rj, g);
-    const AngularVec<dim>& wi = s.angular_velocity[i];
-    const AngularVec<dim>& wj = s.angular_velocity[j];
-    const Vec<dim> spin_i = cross<dim>(wi, g.lever_i), spin_j = cross<dim>(wj, g.lever_j);
-    const Vec<dim>& vi = s.velocity[i];
-    const Vec<dim>& vj = s.velocity[j];
-    if (deforming) {
-      const Vec<dim> affine = L * branch;
-      for (int d = 0; d < dim; ++d)
-        g.relative_velocity[d] = vi[d] + spin_i[d] - (vj[d] + affine[d] + spin_j[d]);
-    } else {
-      for (int d = 0; d < dim; ++d)
-        g.relative_velocity[d] = vi[d] + spin_i[d] - (vj[d] + spin_j[d]);
-    }
-    for (int d = 0; d < angular_dim<dim>; ++d) {
-      g.relative_angular_velocity[d] = wi[d] - wj[d];
-      g.mean_angular_velocity[d] = 0.5 * (wi[d] + wj[d]);
-    }
-    g.radius_i = ri;
-    g.radius_j = rj;
-    g.effective_radius = ri * rj / reach;
+    const double distance = std::sqrt(distance_squared);
+    if (!(distance > 0)) detail::reject_centre_distance(distance);
+    const double inverse_distance = 1 / distance;
+    const double overlap = reach - distance;
+    // Levers r_i = a_i n and r_j = −a_j n to the middle of the overlap.
+    const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
     const double mi = s.mass[i], mj = s.mass[j];
-    g.effective_mass = mi * mj / (mi + mj);
-    g.dt = dt;
     const ContactModel& model =
         single_model ? *single_model : pair_models_[s.material[i] * nm + s.material[j]];
-    const ContactForce<dim> f = model.evaluate(g, history_[k]);
-    pair_force_[k] = f;
-    for (int d = 0; d < dim; ++d) fi[d] = f.tangential_force[d] - f.normal_force * g.normal[d];
-    ti = moment<dim>(g.lever_i, fi);
-    tj = moment<dim>(g.lever_j, fi);
-    for (int d = 0; d < angular_dim<dim>; ++d) {
-      ti[d] += f.rolling_moment[d];
-      tj[d] += f.rolling_moment[d];
+    const AngularVec<dim>& wi = s.angular_velocity[i];
+    const AngularVec<dim>& wj = s.angular_velocity[j];
+    const Vec<dim>& vi = s.velocity[i];
+    const Vec<dim>& vj = s.velocity[j];
+    ContactForce<dim> f;
+    if (!rolling) {
+      ContactKinematics<dim> c;
+      for (int d = 0; d < dim; ++d) c.normal[d] = branch[d] * inverse_distance;
+      c.overlap = overlap;
+      // ω_i × r_i − ω_j × r_j = (a_i ω_i + a_j ω_j) × n.
+      AngularVec<dim> w;
+      for (int d = 0; d < angular_dim<dim>; ++d) w[d] = arm_i * wi[d] + arm_j * wj[d];
+      const Vec<dim> spin = cross<dim>(w, c.normal);
+      for (int d = 0; d < dim; ++d) c.relative_velocity[d] = vi[d] - vj[d] + spin[d];
+      if (deforming) {
+        const Vec<dim> affine = L * branch;
+        for (int d = 0; d < dim; ++d) c.relative_velocity[d] -= affine[d];
+      }
+      c.spin_angle = 0;
+      if constexpr (dim == 3)
+        c.spin_angle = 0.5 * dt *
+                       ((wi[0] + wj[0]) * c.normal[0] + (wi[1] + wj[1]) * c.normal[1] +
+                        (wi[2] + wj[2]) * c.normal[2]);
+      c.effective_radius = ri * rj / reach;
+      c.effective_mass = mi * mj / (mi + mj);
+      c.dt = dt;
+      f = model.evaluate(c, history_[k]);
+      for (int d = 0; d < dim; ++d) fi[d] = f.tangential_force[d] - f.normal_force * c.normal[d];
+      // r_i × f = a_i (n × f), r_j × f = −a_j (n × f).
+      const AngularVec<dim> nf = moment<dim>(c.normal, fi);
+      for (int d = 0; d < angular_dim<dim>; ++d) {
+        ti[d] = arm_i * nf[d];
+        tj[d] = -arm_j * nf[d];
+      }
+    } else {
+      ContactGeometry<dim> g;
+      pair_frame<dim>(branch, distance_squared, ri, rj, g);
+      const Vec<dim> spin_i = cross<dim>(wi, g.lever_i), spin_j = cross<dim>(wj, g.lever_j);
+      for (int d = 0; d < dim; ++d)
+        g.relative_velocity[d] = vi[d] + spin_i[d] - (vj[d] + spin_j[d]);
+      if (deforming) {
+        const Vec<dim> affine = L * branch;
+        for (int d = 0; d < dim; ++d) g.relative_velocity[d] -= affine[d];
+      }
+      for (int d = 0; d < angular_dim<dim>; ++d) {
+        g.relative_angular_velocity[d] = wi[d] - wj[d];
+        g.mean_angular_velocity[d] = 0.5 * (wi[d] + wj[d]);
+      }
+      g.radius_i = ri;
+      g.radius_j = rj;
+      g.effective_radius = ri * rj / reach;
+      g.effective_mass = mi * mj / (mi + mj);
+      g.dt = dt;
+      f = model.evaluate(g, history_[k], &rolling_history_[k]);
+      pair_rolling_moment_[k] = f.rolling_moment;
+      // Levers and the rolling moment on both.
+      for (int d = 0; d < dim; ++d) fi[d] = f.tangential_force[d] - f.normal_force * g.normal[d];
+      ti = moment<dim>(g.lever_i, fi) + f.rolling_moment;
+      tj = moment<dim>(g.lever_j, fi) + f.rolling_moment;
     }
+    pair_force_[k] = {f.normal_force, f.tangential_force};
     return true;
+  };
+
+  // Pairs [begin, end) through `sink(k, f_i, τ_i, τ_j)` for each contact k, in pair order.
+  // Without rolling resistance the contacts go through the SIMD block (md_pair_block.h),
+  // lanes it cannot take through `evaluate`; with it, every pair through `evaluate`.
+  detail::BlockLaw block_law;
+  block_law.hertz = parameters_.normal_law == NormalLawKind::hertz_mindlin;
+  block_law.normal_damping_rate = parameters_.normal_damping_rate;
+  block_law.tangential_damping_rate = parameters_.tangential_damping_rate;
+  block_law.dt = dt;
+  block_law.deforming = deforming;
+  block_law.velocity_gradient.topLeftCorner<dim, dim>() = L;
+  const ImageShifts<dim> shifts(length, offset);
+  // What the block gathers of each particle, in one place (two cache lines instead of five
+  // arrays per neighbour).
+  const std::size_t n = s.size();
+  if (!rolling) {
+    packed_.resize(n);
+    for (std::size_t q = 0; q < n; ++q) {
+      PackedParticle& c = packed_[q];
+      c.position = s.position[q];
+      c.velocity = s.velocity[q];
+      c.angular_velocity = s.angular_velocity[q];
+      c.radius = s.radius[q];
+      c.mass = s.mass[q];
+    }
+  }
+  const PackedParticle* const packed = packed_.data();
+  const auto run_pairs = [&](std::size_t begin, std::size_t end, auto&& sink) {
+    if (rolling) {
+      for (std::size_t k = begin; k < end; ++k) {
+        Vec<dim> fi;
+        AngularVec<dim> ti, tj;
+        if (evaluate(k, fi, ti, tj)) sink(k, fi, ti, tj);
+      }
+      return;
+    }
+    using Block = detail::PairBlock<dim>;
+    Block block{};
+    std::size_t lane_pair[Block::lanes];
+    if (single_model) block.set_coefficients(pair_coefficients(*single_model, block_law));
+    std::size_t k = begin;
+    while (k < end) {
+      int count = 0;
+      // Gather the contacts, without a branch on contact or not (unpredictable): every pair
+      // is written to the next free lane, which only a contact keeps. Open pairs drop their
+      // history here.
+      for (; k < end && count < Block::lanes; ++k) {
+        const auto& p = pairs[k];
+        const int i = p.i, j = p.j;
+        const PackedParticle& a = packed[i];
+        const PackedParticle& b = packed[j];
+        Vec<dim> branch;
+        shifts.branch(p, a.position, b.position, length, offset, branch);
+        const double distance_squared = detail::dot<dim>(branch, branch);
+        const double ri = a.radius, rj = b.radius;
+        const double reach = ri + rj;
+        const char contact = (distance_squared < reach * reach) & !suspended_[k];
+        pair_contact_[k] = contact;
+        if (!contact) {
+          if (history_set_[k]) {
+            history_[k] = TangentialHistory<dim>();
+            history_set_[k] = 0;
+          }
+          continue;
+        }
+        if (!(distance_squared > 0)) detail::reject_centre_distance(std::sqrt(distance_squared));
+        const int l = count++;
+        lane_pair[l] = k;
+        const TangentialHistory<dim>& h = history_[k];
+        for (int d = 0; d < dim; ++d) {
+          block.branch[d][l] = branch[d];
+          block.dv[d][l] = a.velocity[d] - b.velocity[d];
+          block.spring[d][l] = h.spring[d];
+          block.old_normal[d][l] = h.normal[d];
+        }
+        for (int d = 0; d < angular_dim<dim>; ++d) {
+          block.wi[d][l] = a.angular_velocity[d];
+          block.wj[d][l] = b.angular_velocity[d];
+        }
+        block.ri[l] = ri;
+        block.rj[l] = rj;
+        block.mi[l] = a.mass;
+        block.mj[l] = b.mass;
+        if (!single_model)
+          block.set_coefficients(
+              l, pair_coefficients(pair_models_[s.material[i] * nm + s.material[j]], block_law));
+      }
+      if (count == 0) continue;
+      block.pad(count);
+      block.compute(block_law);
+      // Scatter, in pair order.
+      for (int l = 0; l < count; ++l) {
+        const std::size_t q = lane_pair[l];
+        Vec<dim> fi;
+        AngularVec<dim> ti, tj;
+        if (block.fallback[l] != 0) {
+          // A contact: evaluate sets the flags and the history.
+          if (evaluate(q, fi, ti, tj)) sink(q, fi, ti, tj);
+          continue;
+        }
+        history_set_[q] = 1;
+        TangentialHistory<dim>& h = history_[q];
+        PairForce& stored = pair_force_[q];
+        stored.normal_force = block.normal_force[l];
+        for (int d = 0; d < dim; ++d) {
+          h.spring[d] = block.new_spring[d][l];
+          h.normal[d] = block.normal[d][l];
+          stored.tangential_force[d] = block.tangential_force[d][l];
+          fi[d] = block.force_i[d][l];
+        }
+        h.sliding = block.sliding[l] != 0;
+        for (int d = 0; d < angular_dim<dim>; ++d) {
+          ti[d] = block.torque_i[d][l];
+          tj[d] = block.torque_j[d][l];
+        }
+        sink(q, fi, ti, tj);
+      }
+    }
   };
 
   const int threads = omp_get_max_threads();
   if (threads <= 1 || np < kThreadedPairs || omp_in_parallel()) {
-    for (std::size_t k = 0; k < np; ++k) {
-      Vec<dim> fi;
-      AngularVec<dim> ti, tj;
-      if (!evaluate(k, fi, ti, tj)) continue;
-      const int i = pairs[k].i, j = pairs[k].j;
-      for (int d = 0; d < dim; ++d) {
-        s.force[i][d] += fi[d];
-        s.force[j][d] -= fi[d];
-      }
-      for (int d = 0; d < angular_dim<dim>; ++d) {
-        s.torque[i][d] += ti[d];
-        s.torque[j][d] -= tj[d];
-      }
-    }
+    run_pairs(0, np,
+              [&](std::size_t k, const Vec<dim>& fi, const AngularVec<dim>& ti,
+                  const AngularVec<dim>& tj) {
+                const int i = pairs[k].i, j = pairs[k].j;
+                for (int d = 0; d < dim; ++d) {
+                  s.force[i][d] += fi[d];
+                  s.force[j][d] -= fi[d];
+                }
+                for (int d = 0; d < angular_dim<dim>; ++d) {
+                  s.torque[i][d] += ti[d];
+                  s.torque[j][d] -= tj[d];
+                }
+              });
     return;
   }
 
   // Threaded: the pairs into pair_load_, then per particle the same sums in the same order
   // as the serial loop (a particle's pairs as j all come before its own row, in pair order).
-  const std::size_t n = s.size();
   if (by_j_builds_ != list_.builds() || by_j_start_.size() != n + 1 || by_j_pair_.size() != np) {
     by_j_start_.assign(n + 1, 0);
     for (const auto& p : pairs) ++by_j_start_[p.j + 1];
@@ -555,20 +735,27 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
   bool failed = false;
 #pragma omp parallel
   {
-#pragma omp for schedule(static)
-    for (long k = 0; k < count; ++k) {
-      try {
-        PairLoad& load = pair_load_[k];
-        if (!evaluate(k, load.force, load.torque_i, load.torque_j)) pair_contact_[k] = 0;
-      } catch (...) {
+    // One contiguous range of pairs per thread (pair_contact_ tells the contacts apart).
+    const long team = omp_get_num_threads(), rank = omp_get_thread_num();
+    const long begin = count * rank / team, end = count * (rank + 1) / team;
+    try {
+      run_pairs(begin, end,
+                [&](std::size_t k, const Vec<dim>& fi, const AngularVec<dim>& ti,
+                    const AngularVec<dim>& tj) {
+                  PairLoad& load = pair_load_[k];
+                  load.force = fi;
+                  load.torque_i = ti;
+                  load.torque_j = tj;
+                });
+    } catch (...) {
 #pragma omp critical(forcechain_md_failure)
-        {
-          if (!failure) failure = std::current_exception();
-          failed = true;
-        }
+      {
+        if (!failure) failure = std::current_exception();
+        failed = true;
       }
     }
-    // The implicit barrier of the loop above makes `failed` visible to every thread.
+#pragma omp barrier
+    // The barrier above makes `failed` visible to every thread.
     if (!failed) {
 #pragma omp for schedule(static)
       for (long q = 0; q < static_cast<long>(n); ++q) {
@@ -609,7 +796,11 @@ void MdSystem<dim>::update_contacts() const {
     pair_branch<dim>(p, s.position[p.i], s.position[p.j], length, offset_, branch);
     ContactGeometry<dim> g;
     pair_frame<dim>(branch, detail::dot<dim>(branch, branch), s.radius[p.i], s.radius[p.j], g);
-    const ContactForce<dim>& f = pair_force_[k];
+    const PairForce& stored = pair_force_[k];
+    ContactForce<dim> f;
+    f.normal_force = stored.normal_force;
+    f.tangential_force = stored.tangential_force;
+    if (rolling_) f.rolling_moment = pair_rolling_moment_[k];
     Vec<dim> fi;
     for (int d = 0; d < dim; ++d) fi[d] = f.tangential_force[d] - f.normal_force * g.normal[d];
     for (int b = 0; b < dim; ++b)
@@ -682,15 +873,14 @@ void MdSystem<dim>::step() {
   const double h = 0.5 * dt_;
   ++steps_;
   time_ += dt_;
-  // The forces and torques were checked when they were computed.
+  // Finite values stay finite through the first kick and the drift unless they overflow;
+  // what does not is caught after the second kick (a non-finite force makes a non-finite
+  // velocity) or, for a centre, when it asks for a list rebuild (update_neighbours).
   bool bad = false;
   for (std::size_t i = 0; i < n; ++i) {
     s.velocity[i] += (h / s.mass[i]) * s.force[i];
     s.angular_velocity[i] += (h / s.inertia[i]) * s.torque[i];
     s.position[i] += dt_ * s.velocity[i];
-    bad |= not_finite(component_sum<dim>(s.velocity[i]) +
-                      component_sum<angular_dim<dim>>(s.angular_velocity[i]) +
-                      component_sum<dim>(s.position[i]));
   }
   for (auto& wall : walls_) wall.point += dt_ * wall.velocity;
   if (!velocity_gradient_.isZero(0)) {
@@ -706,18 +896,15 @@ void MdSystem<dim>::step() {
     offset_ += F(0, 1) * box_.extent()[1];
     bad = true;  // the map can overflow: the full scan
   }
-  // Before the neighbour search, which rejects non-finite input.
   if (bad) check_finite("drift");
   compute_forces(dt_);
   bad = false;
   for (std::size_t i = 0; i < n; ++i) {
     s.velocity[i] += (h / s.mass[i]) * s.force[i];
     s.angular_velocity[i] += (h / s.inertia[i]) * s.torque[i];
-    bad |= not_finite(
-        component_sum<dim>(s.force[i]) + component_sum<angular_dim<dim>>(s.torque[i]) +
-        component_sum<dim>(s.velocity[i]) + component_sum<angular_dim<dim>>(s.angular_velocity[i]));
+    bad |= not_finite(component_sum<dim>(s.velocity[i]) +
+                      component_sum<angular_dim<dim>>(s.angular_velocity[i]));
   }
-  // The positions were checked after the drift; the interactions and the list leave them finite.
   if (bad) check_finite("kick");
 }
 
@@ -754,7 +941,9 @@ double MdSystem<dim>::elastic_energy() const {
     const double overlap = s.radius[p.i] + s.radius[p.j] - branch.norm();
     const double r = s.radius[p.i] * s.radius[p.j] / (s.radius[p.i] + s.radius[p.j]);
     if (k < suspended_.size() && suspended_[k]) continue;
-    e += pair_model(s.material[p.i], s.material[p.j]).elastic_energy(overlap, r, history_[k]);
+    ContactHistory<dim> h;
+    h.tangential = history_[k];
+    e += pair_model(s.material[p.i], s.material[p.j]).elastic_energy(overlap, r, h);
   }
   for (std::size_t w = 0; w < walls_.size(); ++w)
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -810,7 +999,11 @@ MdSnapshot<dim> MdSystem<dim>::snapshot() const {
   s.box = box_;
   s.walls = walls_;
   s.neighbours = list_.state();
-  s.history = history_;
+  s.history.resize(history_.size());
+  for (std::size_t k = 0; k < history_.size(); ++k) {
+    s.history[k].tangential = history_[k];
+    if (rolling_) s.history[k].rolling = rolling_history_[k];
+  }
   s.wall_history = wall_history_;
   s.contacts = contacts();
   s.wall_contact_force_sum = wall_contact_force_sum_;
@@ -851,7 +1044,12 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
   box_ = s.box;
   walls_ = s.walls;
   list_.set_state(s.neighbours);
-  history_ = s.history;
+  history_.resize(s.history.size());
+  rolling_history_.assign(rolling_ ? s.history.size() : 0, RollingHistory<dim>());
+  for (std::size_t k = 0; k < s.history.size(); ++k) {
+    history_[k] = s.history[k].tangential;
+    if (rolling_) rolling_history_[k] = s.history[k].rolling;
+  }
   history_set_.assign(history_.size(), 1);
   by_j_builds_ = static_cast<std::size_t>(-1);  // the restored list may have other pairs
   wall_history_ = s.wall_history;
@@ -874,10 +1072,6 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
   update_suspended();
 }
 
-template ContactForce<2> ContactModel::evaluate<2>(const ContactGeometry<2>&,
-                                                   ContactHistory<2>&) const;
-template ContactForce<3> ContactModel::evaluate<3>(const ContactGeometry<3>&,
-                                                   ContactHistory<3>&) const;
 template double ContactModel::elastic_energy<2>(double, double, const ContactHistory<2>&) const;
 template double ContactModel::elastic_energy<3>(double, double, const ContactHistory<3>&) const;
 template class MdSystem<2>;

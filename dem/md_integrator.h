@@ -14,9 +14,12 @@
 // so c = 0.1 resolves every contact with at least ~22 steps. A larger c is an InputError
 // unless allow_large_time_step.
 //
-// Threads: the pair loop runs on the OpenMP threads (omp_get_max_threads()) when the list has
-// at least 4096 pairs: forces per pair in parallel, then summed per particle in pair order,
-// the same sums as the serial loop, so the results do not depend on the thread count.
+// Pair loop: without rolling resistance the contacts are gathered in blocks of 32 and their
+// laws evaluated in SIMD lanes (md_pair_block.h, the same laws as ContactModel::evaluate);
+// with it, pair by pair through ContactModel::evaluate. Threads: the loop runs on the OpenMP
+// threads (omp_get_max_threads()) when the list has at least 4096 pairs, one contiguous range
+// of pairs per thread, then the forces are summed per particle in pair order, the same sums
+// as the serial loop, so the results do not depend on the thread count.
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -72,12 +75,27 @@ class ContactModel {
   NormalLawKind normal_law() const noexcept { return normal_law_; }
   const PairParameters& parameters() const noexcept { return parameters_; }
   bool has_rolling_resistance() const noexcept { return parameters_.rolling_friction > 0; }
+  /// ζ(e) of the pair's restitution (the linear law's damping ratio, and Hertz's).
+  double damping_ratio() const noexcept { return damping_ratio_; }
 
   /// Normal stiffness at this overlap: k_n (linear) or S_n = 2 E* √(R* δ) (Hertz) [N/m].
   double normal_stiffness(double overlap, double effective_radius) const;
   /// Updates the history and returns the forces; zero (and a fresh history) when δ ≤ 0.
   template <int dim>
-  ContactForce<dim> evaluate(const ContactGeometry<dim>& g, ContactHistory<dim>& history) const;
+  ContactForce<dim> evaluate(const ContactGeometry<dim>& g, ContactHistory<dim>& history) const {
+    return evaluate(g, history.tangential, &history.rolling);
+  }
+  /// The same with the two parts of the history apart; `rolling` may be null when the pair
+  /// has no rolling resistance (the MD pair loop keeps rolling histories only when a
+  /// material has μ_r > 0). Inline: the pair loop calls it once per contact and step.
+  template <int dim>
+  ContactForce<dim> evaluate(const ContactGeometry<dim>& g, TangentialHistory<dim>& tangential,
+                             RollingHistory<dim>* rolling) const;
+  /// The normal and tangential forces from the kinematics alone (no rolling moment: for
+  /// pairs without rolling resistance).
+  template <int dim>
+  ContactForce<dim> evaluate(const ContactKinematics<dim>& k,
+                             TangentialHistory<dim>& tangential) const;
   /// Elastic energy stored in the contact: ½ k_n δ² or (8/15) E* √R* δ^(5/2), plus the
   /// linear tangential spring's |s|²/(2 k_t) (the Mindlin spring's energy is not a function
   /// of the state and is left out) [J].
@@ -94,6 +112,54 @@ class ContactModel {
   HertzMindlin hertz_;
   TangentialSpring tangential_;
 };
+
+// Inline: the MD pair loop calls these once per contact and step.
+template <int dim>
+FORCECHAIN_HOT_INLINE ContactForce<dim> ContactModel::evaluate(
+    const ContactKinematics<dim>& g, TangentialHistory<dim>& tangential) const {
+  ContactForce<dim> out;
+  if (g.overlap <= 0) {
+    tangential = TangentialHistory<dim>();
+    return out;
+  }
+  const double vn = detail::dot<dim>(g.relative_velocity, g.normal);
+  if (normal_law_ == NormalLawKind::linear) {
+    // γ_n = 2 ζ(e) √(k_n m*) with this pair's m* (LinearNormal::from_restitution), or a
+    // fixed rate times m*.
+    const double k = parameters_.normal_stiffness;
+    const double gamma = damping_rate_ > 0 ? damping_rate_ * g.effective_mass
+                                           : 2 * damping_ratio_ * std::sqrt(k * g.effective_mass);
+    out.normal_force = LinearNormal::force(k, gamma, g.overlap, vn);  // k checked at construction
+  } else {
+    out.normal_force = hertz_.force(g.overlap, vn, g.effective_radius, g.effective_mass);
+  }
+  out.tangential_force =
+      tangential_.force(g, out.normal_force, tangential,
+                        tangential_damping_rate_ > 0 ? tangential_damping_rate_ * g.effective_mass
+                                                     : tangential_.damping());
+  return out;
+}
+
+template <int dim>
+FORCECHAIN_HOT_INLINE ContactForce<dim> ContactModel::evaluate(
+    const ContactGeometry<dim>& g, TangentialHistory<dim>& tangential,
+    RollingHistory<dim>* rolling_history) const {
+  ContactForce<dim> out = evaluate(kinematics(g), tangential);
+  if (g.overlap <= 0) {
+    if (rolling_history) *rolling_history = RollingHistory<dim>();
+    return out;
+  }
+  if (has_rolling_resistance() && rolling_history) {
+    const double kn = normal_stiffness(g.overlap, g.effective_radius);
+    const double mu_r = parameters_.rolling_friction;
+    const double kr = 2.25 * kn * mu_r * mu_r * g.effective_radius * g.effective_radius;
+    if (kr > 0) {
+      const RollingResistance rolling(kr, mu_r);
+      out.rolling_moment = rolling.moment(g, out.normal_force, *rolling_history);
+    }
+  }
+  return out;
+}
 
 template <int dim>
 struct MdParameters {
@@ -257,13 +323,23 @@ class MdSystem {
   std::vector<ContactModel> pair_models_;  // materials × materials
   std::vector<ContactModel> wall_models_;  // materials × walls
   NeighbourList<dim> list_;
-  std::vector<ContactHistory<dim>> history_;  // parallel to list_.pairs()
+  // Per pair of the list: the tangential spring histories, and the rolling ones only when a
+  // material has rolling resistance (rolling_ is empty otherwise): the pair loop streams
+  // through these every step, so they are kept no larger than the laws need.
+  std::vector<TangentialHistory<dim>> history_;
+  std::vector<RollingHistory<dim>> rolling_history_;
+  bool rolling_ = false;           // some pair of materials has μ_r > 0
   std::vector<char> history_set_;  // parallel to history_: 0 when the entry is known fresh
   std::vector<std::vector<ContactHistory<dim>>> wall_history_;  // [wall][particle]
   // Per pair of the list, written by the force loop: whether it was a contact, its forces.
   // contacts_ and stress_moment_ are built from them on demand (update_contacts).
+  struct PairForce {
+    double normal_force;
+    Vec<dim> tangential_force;
+  };
   std::vector<char> pair_contact_;
-  std::vector<ContactForce<dim>> pair_force_;
+  std::vector<PairForce> pair_force_;
+  std::vector<AngularVec<dim>> pair_rolling_moment_;  // only when rolling_
   /// Threaded force loop: per pair the force and torques on i and j, gathered per particle
   /// in pair order (the same sums as the serial loop: results do not depend on threads).
   struct PairLoad {
@@ -271,6 +347,13 @@ class MdSystem {
     AngularVec<dim> torque_i, torque_j;
   };
   std::vector<PairLoad> pair_load_;
+  /// The particles' state as the SIMD pair block gathers it, copied at each evaluation.
+  struct PackedParticle {
+    Vec<dim> position, velocity;
+    AngularVec<dim> angular_velocity;
+    double radius, mass;
+  };
+  std::vector<PackedParticle> packed_;
   std::vector<std::size_t> by_j_start_, by_j_pair_;  // CSR of the pairs by their j
   std::size_t by_j_builds_ = static_cast<std::size_t>(-1);
   mutable std::vector<MdContact<dim>> contacts_;

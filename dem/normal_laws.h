@@ -37,8 +37,14 @@ class LinearNormal {
     return stiffness_ * overlap + damping_ * approach_speed;
   }
   double force(double overlap, double approach_speed) const noexcept {
+    return force(stiffness_, damping_, overlap, approach_speed);
+  }
+  /// The same for coefficients checked elsewhere (the MD pair loop: once per pair of
+  /// materials, not per contact).
+  static double force(double stiffness, double damping, double overlap,
+                      double approach_speed) noexcept {
     if (overlap <= 0) return 0;
-    const double f = viscoelastic_force(overlap, approach_speed);
+    const double f = stiffness * overlap + damping * approach_speed;
     return f > 0 ? f : 0;
   }
   template <int dim>

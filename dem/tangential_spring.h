@@ -3,9 +3,9 @@
 //   f_t ← R·f_t − k_t v_t dt,  |f_t| ≤ μ f_n,  at sliding the spring is reset to the cap.
 // R carries the stored spring from the previous tangent plane into the current one: the
 // rotation that takes the old normal onto the new one, then (3D) the spin of the pair about
-// n, (ω_i + ω_j)/2 · n dt; what is left of the normal component after R (round-off, or a
-// history without a normal) is projected out and the magnitude restored, so R never changes
-// |f_t|: rigidly rotating a loaded pair leaves its tangential force unchanged (objectivity).
+// n, (ω_i + ω_j)/2 · n dt. R keeps |f_t| to round-off, so rigidly rotating a loaded pair
+// leaves its tangential force unchanged (objectivity). A history without a normal (or a 3D
+// reversal) is projected on the new plane and its magnitude restored.
 #include <algorithm>
 #include <cmath>
 
@@ -22,10 +22,10 @@ struct TangentialHistory {
   bool sliding = false;                // the last update hit the Coulomb cap
 };
 
-/// Carries a stored tangential vector (spring force, bending moment) from the tangent plane
-/// of `old_normal` into that of `new_normal`, also spinning it by `spin_angle` [rad] about
-/// `new_normal` (3D only; ignored in 2D), keeping its magnitude exactly. A zero `old_normal`
-/// means no stored frame: the vector is projected on the new plane and rescaled.
+/// Carries a stored tangential vector (spring force, bending moment), which lies in the tangent
+/// plane of `old_normal` (to round-off), into that of `new_normal`, also spinning it by
+/// `spin_angle` [rad] about `new_normal` (3D only; ignored in 2D), keeping its magnitude exactly. A
+/// zero `old_normal` means no stored frame: the vector is projected on the new plane and rescaled.
 template <int dim>
 Vec<dim> rotate_into_tangent_plane(const Vec<dim>& stored, const Vec<dim>& old_normal,
                                    const Vec<dim>& new_normal, double spin_angle = 0);
@@ -50,12 +50,18 @@ class TangentialSpring {
   template <int dim>
   Vec<dim> force(const ContactGeometry<dim>& g, double normal_force,
                  TangentialHistory<dim>& history) const {
-    return force(g, normal_force, history, damping_);
+    return force(kinematics(g), normal_force, history, damping_);
   }
   /// The same with the dashpot γ_t = `damping` [N·s/m] instead of the spring's own (a
   /// dashpot per pair, e.g. γ_t = rate·m* as LAMMPS' gran/hooke/history).
   template <int dim>
   Vec<dim> force(const ContactGeometry<dim>& g, double normal_force,
+                 TangentialHistory<dim>& history, double damping) const {
+    return force(kinematics(g), normal_force, history, damping);
+  }
+  /// The same from the kinematics alone (the MD pair loop's form).
+  template <int dim>
+  Vec<dim> force(const ContactKinematics<dim>& g, double normal_force,
                  TangentialHistory<dim>& history, double damping) const;
 
  private:
@@ -75,64 +81,75 @@ inline double dot(const Vec<dim>& a, const Vec<dim>& b) {
   return s;
 }
 
-/// cos and sin of a small rotation angle: the Taylor series through a⁸ and a⁹ for |a| ≤ 1/16
-/// (truncation below 3e-19, under the rounding of the evaluation), std::cos/sin beyond.
+/// cos and sin of a small rotation angle: Taylor series through a⁴ and a⁵ for |a| ≤ 1e-3, and
+/// through a⁸ and a⁹ for |a| ≤ 1/16 (truncation below 2e-21 and 3e-19, under the rounding of
+/// the evaluation), std::cos/sin beyond. The MD tangent frame spins by ω dt ≪ 1e-3 per step.
 inline void small_angle_cos_sin(double a, double& c, double& s) {
+  const double a2 = a * a;
+  if (a2 <= 1e-6) {
+    c = 1 - a2 * (1.0 / 2 - a2 * (1.0 / 24));
+    s = a * (1 - a2 * (1.0 / 6 - a2 * (1.0 / 120)));
+    return;
+  }
   if (!(std::abs(a) <= 0.0625)) {
     c = std::cos(a);
     s = std::sin(a);
     return;
   }
-  const double a2 = a * a;
   c = 1 - a2 * (1.0 / 2 - a2 * (1.0 / 24 - a2 * (1.0 / 720 - a2 * (1.0 / 40320))));
   s = a * (1 - a2 * (1.0 / 6 - a2 * (1.0 / 120 - a2 * (1.0 / 5040 - a2 * (1.0 / 362880)))));
+}
+
+/// 1/(1 + c) for the cosine c of a rotation angle θ: the series in u = 1 − c ≈ θ²/2 through
+/// u⁴ when u ≤ 1e-3 (θ ≤ 0.045; truncation below 4e-17), a division beyond. Saves a division
+/// per contact and step on the MD hot path, where the normal turns far less per step.
+inline double inverse_one_plus_cos(double c) {
+  const double h = 0.5 * (1 - c);
+  if (!(h <= 5e-4)) return 1 / (1 + c);
+  return 0.5 * (1 + h * (1 + h * (1 + h * (1 + h))));
 }
 
 }  // namespace detail
 
 template <int dim>
-inline Vec<dim> rotate_into_tangent_plane(const Vec<dim>& stored, const Vec<dim>& old_normal,
-                                          const Vec<dim>& new_normal, double spin_angle) {
+FORCECHAIN_HOT_INLINE Vec<dim> rotate_into_tangent_plane(const Vec<dim>& stored,
+                                                         const Vec<dim>& old_normal,
+                                                         const Vec<dim>& new_normal,
+                                                         double spin_angle) {
   using detail::dot;
-  const double magnitude_squared = dot<dim>(stored, stored);
-  if (magnitude_squared == 0) return Vec<dim>::Zero();
+  const Vec<dim>& o = old_normal;
   const Vec<dim>& n = new_normal;
-  Vec<dim> v = stored;
-  if (dot<dim>(old_normal, old_normal) > 0) {
-    const double c = dot<dim>(old_normal, n);
+  const double c = dot<dim>(o, n);
+  const double vn = dot<dim>(stored, n);
+  Vec<dim> v;
+  if ((c != 0 || dot<dim>(o, o) > 0) && (dim == 2 || c > -1 + 1e-12)) {
+    // The rotation R that takes o onto n about o × n applied to v ⊥ o is
+    //   R v = v − (n·v)/(1 + c) (o + n),
+    // which keeps |v| and leaves R v ⊥ n exactly (to round-off). Then the spin about n:
+    // cos φ v + sin φ n × v. 2D: the rotation by the angle from o to n, reversals included.
     if constexpr (dim == 2) {
-      const double s = old_normal[0] * n[1] - old_normal[1] * n[0];
+      const double s = o[0] * n[1] - o[1] * n[0];
       v[0] = c * stored[0] - s * stored[1];
       v[1] = s * stored[0] + c * stored[1];
     } else {
-      // Rodrigues with the unnormalised axis k = n_old × n_new (|k| = sin θ):
-      // R v = c v + k × v + k (k·v)/(1 + c). A reversal (c ≤ −1) has no unique rotation;
-      // the projection below handles it.
-      const Vec<3>& o = old_normal;
-      const double k0 = o[1] * n[2] - o[2] * n[1], k1 = o[2] * n[0] - o[0] * n[2],
-                   k2 = o[0] * n[1] - o[1] * n[0];
-      const double x = stored[0], y = stored[1], z = stored[2];
-      if (c > -1 + 1e-12) {
-        const double q = (k0 * x + k1 * y + k2 * z) / (1 + c);
-        v[0] = c * x + (k1 * z - k2 * y) + k0 * q;
-        v[1] = c * y + (k2 * x - k0 * z) + k1 * q;
-        v[2] = c * z + (k0 * y - k1 * x) + k2 * q;
-      }
+      const double q = vn * detail::inverse_one_plus_cos(c);
+      for (int d = 0; d < dim; ++d) v[d] = stored[d] - q * (o[d] + n[d]);
       if (spin_angle != 0) {
         double cs, sn;
         detail::small_angle_cos_sin(spin_angle, cs, sn);
         const double a = v[0], b = v[1], e = v[2];
-        const double along = (1 - cs) * (n[0] * a + n[1] * b + n[2] * e);
-        v[0] = cs * a + sn * (n[1] * e - n[2] * b) + along * n[0];
-        v[1] = cs * b + sn * (n[2] * a - n[0] * e) + along * n[1];
-        v[2] = cs * e + sn * (n[0] * b - n[1] * a) + along * n[2];
+        v[0] = cs * a + sn * (n[1] * e - n[2] * b);
+        v[1] = cs * b + sn * (n[2] * a - n[0] * e);
+        v[2] = cs * e + sn * (n[0] * b - n[1] * a);
       }
     }
+    return v;
   }
-  const double normal_part = dot<dim>(v, n);
-  for (int d = 0; d < dim; ++d) v[d] -= normal_part * n[d];
+  // No stored frame, or a 3D reversal (no unique rotation): project and restore |v|.
+  const double magnitude_squared = dot<dim>(stored, stored);
+  for (int d = 0; d < dim; ++d) v[d] = stored[d] - vn * n[d];
   const double left_squared = dot<dim>(v, v);
-  if (left_squared == 0) return Vec<dim>::Zero();  // stored was along the new normal
+  if (left_squared == 0) return Vec<dim>::Zero();  // stored was along the new normal (or 0)
   const double scale = std::sqrt(magnitude_squared / left_squared);
   for (int d = 0; d < dim; ++d) v[d] *= scale;
   return v;
@@ -144,11 +161,12 @@ inline double TangentialSpring::stiffness(double overlap, double effective_radiu
 }
 
 template <int dim>
-inline Vec<dim> TangentialSpring::force(const ContactGeometry<dim>& g, double normal_force,
-                                        TangentialHistory<dim>& history, double damping) const {
+FORCECHAIN_HOT_INLINE Vec<dim> TangentialSpring::force(const ContactKinematics<dim>& g,
+                                                       double normal_force,
+                                                       TangentialHistory<dim>& history,
+                                                       double damping) const {
   using detail::dot;
-  double spin = 0;
-  if constexpr (dim == 3) spin = dot<3>(g.mean_angular_velocity, g.normal) * g.dt;
+  const double spin = g.spin_angle;
   const double vn = dot<dim>(g.relative_velocity, g.normal);
   Vec<dim> vt;
   for (int d = 0; d < dim; ++d) vt[d] = g.relative_velocity[d] - vn * g.normal[d];

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <random>
@@ -157,7 +158,10 @@ void attraction_at_contact_is_kappa_r() {
     const Vec<dim> b = p.position[1] - p.position[0];
     const double delta = (p.radius[0] + p.radius[1]) - b.norm();
     EXPECT_NEAR(delta / overlap, 1, 1e-9);
-    EXPECT_NEAR(p.force[0].dot(b.normalized()), kappa_r - kc * delta, 1e-12 * kappa_r);
+    // δ = R_1 + R_2 − |b| cancels: a few ulps of |b| in δ (FMA or not, here and in the force
+    // loop) are k_c·ulp(R_1 + R_2) in the contact force.
+    const double ulps = 4 * std::numeric_limits<double>::epsilon() * (p.radius[0] + p.radius[1]);
+    EXPECT_NEAR(p.force[0].dot(b.normalized()), kappa_r - kc * delta, 1e-12 * kappa_r + kc * ulps);
   }
   EXPECT_NEAR(kappa_r, 2 * M_PI * surface_tension * std::sqrt(0.8e-6), 1e-15);
 }

@@ -191,6 +191,26 @@ TEST(RotateIntoTangentPlane, KeepsMagnitudeAndLeavesThePlane) {
   EXPECT_NEAR(q(1), 0, 1e-14);
 }
 
+// The rotation of a stored vector v ⊥ n_old equals the exact rotation (Eigen's AngleAxis: the
+// minimal turn of n_old onto n_new, then the spin about n_new) for turns inside and outside
+// the series' range of 1/(1 + c) and of cos/sin.
+TEST(RotateIntoTangentPlane, EqualsTheExactRotation) {
+  const Vec<3> n_old = Vec<3>(0.2, -0.5, 0.84).normalized();
+  const Vec<3> axis = n_old.cross(Vec<3>(1, 0.3, 0)).normalized();
+  Vec<3> v = Vec<3>(0.7, 1.1, -0.4);
+  v -= v.dot(n_old) * n_old;
+  for (const double tilt : {0.0, 1e-7, 3e-4, 0.02, 0.044, 0.05, 0.7, 2.5}) {
+    for (const double spin : {0.0, -2e-6, 9e-4, 1.1e-3, 0.05, 0.3}) {
+      const Vec<3> n_new = Eigen::AngleAxisd(tilt, axis) * n_old;
+      const Vec<3> exact = Eigen::AngleAxisd(spin, n_new) * (Eigen::AngleAxisd(tilt, axis) * v);
+      const Vec<3> r = rotate_into_tangent_plane<3>(v, n_old, n_new, spin);
+      EXPECT_LT((r - exact).norm() / v.norm(), 4e-16 * (1 + tilt + std::abs(spin)) + 1e-16)
+          << "tilt " << tilt << " spin " << spin;
+      EXPECT_NEAR(r.norm() / v.norm(), 1, 1e-15) << "tilt " << tilt << " spin " << spin;
+    }
+  }
+}
+
 template <int dim>
 void rolling_resistance_caps_at_mu_r_r_fn() {
   const RollingResistance law(2.0, 0.1);  // k_r [N·m/rad], μ_r
