@@ -23,6 +23,8 @@ forcechain_test(NAME test_dem_md_boundaries SOURCES test_md_boundaries.cpp
                 LIBS forcechain_dem LABEL unit)
 forcechain_test(NAME test_dem_md_pair_block SOURCES test_md_pair_block.cpp
                 LIBS forcechain_dem LABEL unit)
+forcechain_test(NAME test_dem_md_threads SOURCES test_md_threads.cpp
+                LIBS forcechain_dem LABEL unit)
 
 # MD protocols and sample control (dem/md_protocols, md_sample).
 forcechain_test(NAME test_dem_md_protocols SOURCES test_md_protocols.cpp

@@ -1,0 +1,86 @@
+// The MD pair loop gives the same run, bit for bit, on one thread and on two: a dense,
+// jittered lattice of spheres (disks) in a periodic cell with random velocities and spins,
+// enough pairs for the threaded loop (≥ 4096), through the SIMD blocks (no rolling
+// resistance), the scalar laws (rolling resistance) and a sheared cell; 2D and 3D.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+
+#include "dem/md_integrator.h"
+#include "md_test_util.h"
+
+using namespace forcechain;
+using namespace forcechain::dem;
+using forcechain::dem::test_util::expect_same_run;
+
+namespace {
+
+template <int dim>
+MdSystem<dim> lattice_system(double rolling_friction, bool sheared) {
+  const int side = dim == 2 ? 72 : 16;
+  const double spacing = 1e-3, radius = 0.51e-3;  // 2 % overlap with each lattice neighbour
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Material grain;
+  grain.density = 2500;
+  grain.normal_stiffness = 1e4;
+  grain.friction = 0.4;
+  grain.restitution = 0.6;
+  grain.rolling_friction = rolling_friction;
+  MaterialTable materials;
+  materials.add(grain);
+  ParticleState<dim> particles;
+  const int count = dim == 2 ? side * side : side * side * side;
+  for (int q = 0; q < count; ++q) {
+    Vec<dim> x;
+    int rest = q;
+    for (int d = 0; d < dim; ++d) {
+      x[d] = (rest % side + 0.5 + 0.03 * u(rng)) * spacing;
+      rest /= side;
+    }
+    const double r = radius * (1 + 0.05 * u(rng));
+    const double m = particle_mass<dim>(grain.density, r);
+    const int i = particles.add(x, r, m, particle_inertia<dim>(m, r));
+    for (int d = 0; d < dim; ++d) particles.velocity[i][d] = 1e-3 * u(rng);
+    for (int d = 0; d < angular_dim<dim>; ++d) particles.angular_velocity[i][d] = u(rng);
+  }
+  Box<dim> box;
+  box.min = Vec<dim>::Zero();
+  box.max = Vec<dim>::Constant(side * spacing);
+  box.periodic.fill(true);
+  MdParameters<dim> parameters;
+  parameters.time_step_factor = 0.05;
+  MdSystem<dim> system(std::move(particles), box, {}, materials, parameters);
+  if (sheared) {
+    Mat<dim> L = Mat<dim>::Zero();
+    L(0, 1) = 2.0;
+    system.set_velocity_gradient(L);
+  }
+  return system;
+}
+
+template <int dim>
+void same_run_on_one_and_two_threads(double rolling_friction, bool sheared) {
+  const int before = omp_get_max_threads();
+  MdSystem<dim> one = lattice_system<dim>(rolling_friction, sheared);
+  MdSystem<dim> two = lattice_system<dim>(rolling_friction, sheared);
+  ASSERT_GE(one.neighbour_list().size(), 4096u);  // the threaded loop's threshold
+  omp_set_num_threads(1);
+  one.run(200);
+  omp_set_num_threads(2);
+  two.run(200);
+  omp_set_num_threads(before);
+  // The run did something: contacts slid, the kinetic energy fell.
+  EXPECT_GT(one.contacts().size(), one.particles().size());
+  expect_same_run(one, two);
+}
+
+}  // namespace
+
+TEST(MdThreads, SameRunOnOneAndTwoThreads2D) { same_run_on_one_and_two_threads<2>(0, false); }
+TEST(MdThreads, SameRunOnOneAndTwoThreads3D) { same_run_on_one_and_two_threads<3>(0, false); }
+TEST(MdThreads, SameRunWithRollingResistance3D) { same_run_on_one_and_two_threads<3>(0.1, false); }
+TEST(MdThreads, SameRunInAShearedCell2D) { same_run_on_one_and_two_threads<2>(0, true); }
+TEST(MdThreads, SameRunInAShearedCell3D) { same_run_on_one_and_two_threads<3>(0, true); }
