@@ -240,6 +240,7 @@ void MdSystem<dim>::update_suspended() {
   suspended_revisions_ = revisions;
   const auto& pairs = list_.pairs();
   suspended_.assign(pairs.size(), 0);
+  any_suspended_ = any;
   if (!any) return;
   // Both sorted by (i, j): one merge per interaction.
   for (const auto& x : interactions_) {
@@ -636,7 +637,8 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
         const double distance_squared = detail::dot<dim>(branch, branch);
         const double ri = a.radius, rj = b.radius;
         const double reach = ri + rj;
-        const char contact = (distance_squared < reach * reach) & !suspended_[k];
+        char contact = distance_squared < reach * reach;
+        if (any_suspended_) contact &= !suspended_[k];
         pair_contact_[k] = contact;
         if (!contact) {
           if (history_set_[k]) {
@@ -877,9 +879,18 @@ void MdSystem<dim>::step() {
   // what does not is caught after the second kick (a non-finite force makes a non-finite
   // velocity) or, for a centre, when it asks for a list rebuild (update_neighbours).
   bool bad = false;
+  if (!kicks_current_ || kick_mass_.size() != n) {
+    kick_mass_.resize(n);
+    kick_inertia_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      kick_mass_[i] = h / s.mass[i];
+      kick_inertia_[i] = h / s.inertia[i];
+    }
+    kicks_current_ = true;
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    s.velocity[i] += (h / s.mass[i]) * s.force[i];
-    s.angular_velocity[i] += (h / s.inertia[i]) * s.torque[i];
+    s.velocity[i] += kick_mass_[i] * s.force[i];
+    s.angular_velocity[i] += kick_inertia_[i] * s.torque[i];
     s.position[i] += dt_ * s.velocity[i];
   }
   for (auto& wall : walls_) wall.point += dt_ * wall.velocity;
@@ -900,8 +911,8 @@ void MdSystem<dim>::step() {
   compute_forces(dt_);
   bad = false;
   for (std::size_t i = 0; i < n; ++i) {
-    s.velocity[i] += (h / s.mass[i]) * s.force[i];
-    s.angular_velocity[i] += (h / s.inertia[i]) * s.torque[i];
+    s.velocity[i] += kick_mass_[i] * s.force[i];
+    s.angular_velocity[i] += kick_inertia_[i] * s.torque[i];
     bad |= not_finite(component_sum<dim>(s.velocity[i]) +
                       component_sum<angular_dim<dim>>(s.angular_velocity[i]));
   }
@@ -1041,6 +1052,7 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
                   "md restart: wall history of " + count(h.size()) + " particles");
   s.particles.validate(materials_);
   particles_ = s.particles;
+  kicks_current_ = false;
   box_ = s.box;
   walls_ = s.walls;
   list_.set_state(s.neighbours);

@@ -224,7 +224,8 @@ class MdSystem {
 
   /// After changing positions (not velocities) by hand, call refresh_forces().
   ParticleState<dim>& particles() {
-    update_contacts();  // the contacts of the last evaluation, before the positions change
+    update_contacts();       // the contacts of the last evaluation, before the positions change
+    kicks_current_ = false;  // the masses may change too
     return particles_;
   }
   const ParticleState<dim>& particles() const { return particles_; }
@@ -369,6 +370,10 @@ class MdSystem {
   mutable Mat<dim> stress_moment_ = Mat<dim>::Zero();
   std::vector<std::unique_ptr<MdInteraction<dim>>> interactions_;
   std::vector<char> suspended_;  // parallel to list_.pairs(): contact law suspended
+  bool any_suspended_ = false;
+  // dt/(2m) and dt/(2I) per particle for the kicks, recomputed after particles() or a restore.
+  std::vector<double> kick_mass_, kick_inertia_;
+  bool kicks_current_ = false;
   std::size_t suspended_builds_ = 0, suspended_revisions_ = 0;
 };
 
