@@ -3,14 +3,14 @@
 set(dem_sources)
 foreach(source contact_geometry.cpp normal_laws.cpp tangential_spring.cpp
                rolling_resistance.cpp cohesive_bond.cpp capillary.cpp materials.cpp
-               neighbour_search.cpp particle_state.cpp walls.cpp md_integrator.cpp
+               neighbour_search.cpp particle_state.cpp walls.cpp md_integrator.cpp md_forces.cpp
                md_sample.cpp md_protocols.cpp md_bonds.cpp md_capillary.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
     list(APPEND dem_sources ${source})
   endif()
 endforeach()
 add_library(forcechain_dem ${dem_sources})
-# OpenMP: the threaded MD pair loop (md_integrator.cpp; results do not depend on threads).
+# OpenMP: the threaded MD pair loop (md_forces.cpp; results do not depend on threads).
 target_link_libraries(forcechain_dem PUBLIC forcechain_core OpenMP::OpenMP_CXX)
 if(FORCECHAIN_NATIVE)
   include(CheckCXXCompilerFlag)

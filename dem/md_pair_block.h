@@ -1,6 +1,6 @@
 #pragma once
 // The MD pair loop's contact laws evaluated for a block of contacts at once, so that the
-// compiler runs them in SIMD lanes (internal to md_integrator.cpp). The same laws as
+// compiler runs them in SIMD lanes (internal to md_forces.cpp). The same laws as
 // ContactModel::evaluate with its kinematics form — linear spring-dashpot or Hertz normal
 // force, incremental tangential spring carried by the rotation of rotate_into_tangent_plane,
 // Coulomb cap — written branch-free on arrays of the block's lanes. tests/dem checks it
