@@ -95,9 +95,6 @@ inline detail::BlockCoefficients pair_coefficients(const ContactModel& model,
           model.damping_ratio()};
 }
 
-// Pairs below this count run serially (threads cost more than they save).
-constexpr std::size_t kThreadedPairs = 4096;
-
 }  // namespace
 
 template <int dim>
@@ -390,7 +387,7 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
   };
 
   const int threads = omp_get_max_threads();
-  if (threads <= 1 || np < kThreadedPairs || omp_in_parallel()) {
+  if (threads <= 1 || np < parameters_.threaded_pairs || omp_in_parallel()) {
     run_pairs(0, np,
               [&](std::size_t k, const Vec<dim>& fi, const AngularVec<dim>& ti,
                   const AngularVec<dim>& tj) {

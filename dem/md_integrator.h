@@ -17,9 +17,10 @@
 // Pair loop: without rolling resistance the contacts are gathered in blocks of 32 and their
 // laws evaluated in SIMD lanes (md_pair_block.h, the same laws as ContactModel::evaluate);
 // with it, pair by pair through ContactModel::evaluate. Threads: the loop runs on the OpenMP
-// threads (omp_get_max_threads()) when the list has at least 4096 pairs, one contiguous range
-// of pairs per thread, then the forces are summed per particle in pair order, the same sums
-// as the serial loop, so the results do not depend on the thread count.
+// threads (omp_get_max_threads()) when the list has at least MdParameters::threaded_pairs
+// pairs, one contiguous range of pairs per thread, then the forces are summed per particle in
+// pair order, the same sums as the serial loop, so the results do not depend on the thread
+// count.
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -179,6 +180,11 @@ struct MdParameters {
   /// > 0: tangential dashpot γ_t = rate·m* [1/s] for every pair and wall pair (LAMMPS
   /// gran/hooke/history: γ_n/2 by default); 0: no tangential dashpot.
   double tangential_damping_rate = 0;
+  /// The pair loop runs on the OpenMP threads from this many neighbour pairs (serial below).
+  /// Below ~2e5 pairs the ordered per-particle gather that keeps the results independent of
+  /// the thread count costs what a second thread saves (bench/README.md: 2 threads gave
+  /// 0.7–0.95× at 3.8e4 pairs, 1.0–1.3× at 3.1e5, 1.4–1.5× at 1e6).
+  std::size_t threaded_pairs = 200000;
 };
 
 /// Per contact of the last force evaluation (particle pairs).

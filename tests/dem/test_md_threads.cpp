@@ -1,6 +1,6 @@
 // The MD pair loop gives the same run, bit for bit, on one thread and on two: a dense,
 // jittered lattice of spheres (disks) in a periodic cell with random velocities and spins,
-// enough pairs for the threaded loop (≥ 4096), through the SIMD blocks (no rolling
+// threaded from 4096 pairs (MdParameters::threaded_pairs), through the SIMD blocks (no rolling
 // resistance), the scalar laws (rolling resistance) and a sheared cell; 2D and 3D.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -52,6 +52,7 @@ MdSystem<dim> lattice_system(double rolling_friction, bool sheared) {
   box.periodic.fill(true);
   MdParameters<dim> parameters;
   parameters.time_step_factor = 0.05;
+  parameters.threaded_pairs = 4096;  // threads for this small system
   MdSystem<dim> system(std::move(particles), box, {}, materials, parameters);
   if (sheared) {
     Mat<dim> L = Mat<dim>::Zero();
@@ -66,7 +67,7 @@ void same_run_on_one_and_two_threads(double rolling_friction, bool sheared) {
   const int before = omp_get_max_threads();
   MdSystem<dim> one = lattice_system<dim>(rolling_friction, sheared);
   MdSystem<dim> two = lattice_system<dim>(rolling_friction, sheared);
-  ASSERT_GE(one.neighbour_list().size(), 4096u);  // the threaded loop's threshold
+  ASSERT_GE(one.neighbour_list().size(), 4096u);  // threaded with two threads
   omp_set_num_threads(1);
   one.run(200);
   omp_set_num_threads(2);
