@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 
 #include <omp.h>
 
@@ -98,7 +99,7 @@ inline detail::BlockCoefficients pair_coefficients(const ContactModel& model,
 }  // namespace
 
 template <int dim>
-void MdSystem<dim>::compute_forces(double dt) {
+void MdSystem<dim>::compute_forces(double dt, bool record) {
   auto& s = particles_;
   const std::size_t n = s.size();
   update_neighbours();
@@ -107,8 +108,9 @@ void MdSystem<dim>::compute_forces(double dt) {
     s.force[i] = s.mass[i] * parameters_.gravity;
     s.torque[i].setZero();
   }
-  compute_pair_forces(dt);
+  compute_pair_forces(dt, record);
   contacts_current_ = false;
+  contacts_recorded_ = record;
 
   Mat<dim> moment_sum = Mat<dim>::Zero();
   const Mat<dim>& L = velocity_gradient_;
@@ -152,7 +154,7 @@ void MdSystem<dim>::compute_forces(double dt) {
 }
 
 template <int dim>
-void MdSystem<dim>::compute_pair_forces(double dt) {
+void MdSystem<dim>::compute_pair_forces(double dt, bool record) {
   auto& s = particles_;
   const auto& pairs = list_.pairs();
   const std::size_t np = pairs.size();
@@ -256,13 +258,13 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
       g.effective_mass = mi * mj / (mi + mj);
       g.dt = dt;
       f = model.evaluate(g, history_[k], &rolling_history_[k]);
-      pair_rolling_moment_[k] = f.rolling_moment;
+      if (record) pair_rolling_moment_[k] = f.rolling_moment;
       // Levers and the rolling moment on both.
       for (int d = 0; d < dim; ++d) fi[d] = f.tangential_force[d] - f.normal_force * g.normal[d];
       ti = moment<dim>(g.lever_i, fi) + f.rolling_moment;
       tj = moment<dim>(g.lever_j, fi) + f.rolling_moment;
     }
-    pair_force_[k] = {f.normal_force, f.tangential_force};
+    if (record) pair_force_[k] = {f.normal_force, f.tangential_force};
     return true;
   };
 
@@ -368,13 +370,15 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
         }
         history_set_[q] = 1;
         TangentialHistory<dim>& h = history_[q];
-        PairForce& stored = pair_force_[q];
-        stored.normal_force = block.normal_force[l];
         for (int d = 0; d < dim; ++d) {
           h.spring[d] = block.new_spring[d][l];
           h.normal[d] = block.normal[d][l];
-          stored.tangential_force[d] = block.tangential_force[d][l];
           fi[d] = block.force_i[d][l];
+        }
+        if (record) {
+          PairForce& stored = pair_force_[q];
+          stored.normal_force = block.normal_force[l];
+          for (int d = 0; d < dim; ++d) stored.tangential_force[d] = block.tangential_force[d][l];
         }
         h.sliding = block.sliding[l] != 0;
         for (int d = 0; d < angular_dim<dim>; ++d) {
@@ -470,6 +474,9 @@ void MdSystem<dim>::compute_pair_forces(double dt) {
 template <int dim>
 void MdSystem<dim>::update_contacts() const {
   if (contacts_current_) return;
+  if (!contacts_recorded_)
+    throw std::logic_error(
+        "md: contacts asked for after a step that did not record them (step(false))");
   const auto& s = particles_;
   const auto& pairs = list_.pairs();
   const Vec<dim> length = box_.extent();
@@ -497,10 +504,10 @@ void MdSystem<dim>::update_contacts() const {
   contacts_current_ = true;
 }
 
-template void MdSystem<2>::compute_forces(double);
-template void MdSystem<3>::compute_forces(double);
-template void MdSystem<2>::compute_pair_forces(double);
-template void MdSystem<3>::compute_pair_forces(double);
+template void MdSystem<2>::compute_forces(double, bool);
+template void MdSystem<3>::compute_forces(double, bool);
+template void MdSystem<2>::compute_pair_forces(double, bool);
+template void MdSystem<3>::compute_pair_forces(double, bool);
 template void MdSystem<2>::update_contacts() const;
 template void MdSystem<3>::update_contacts() const;
 

@@ -380,7 +380,7 @@ inline double component_sum(const Eigen::Matrix<double, n, 1>& v) {
 }  // namespace
 
 template <int dim>
-void MdSystem<dim>::step() {
+void MdSystem<dim>::step(bool record_contacts) {
   auto& s = particles_;
   const std::size_t n = s.size();
   const double h = 0.5 * dt_;
@@ -419,7 +419,7 @@ void MdSystem<dim>::step() {
     bad = true;  // the map can overflow: the full scan
   }
   if (bad) check_finite("drift");
-  compute_forces(dt_);
+  compute_forces(dt_, record_contacts);
   bad = false;
   for (std::size_t i = 0; i < n; ++i) {
     s.velocity[i] += kick_mass_[i] * s.force[i];
@@ -432,7 +432,7 @@ void MdSystem<dim>::step() {
 
 template <int dim>
 void MdSystem<dim>::run(long steps) {
-  for (long k = 0; k < steps; ++k) step();
+  for (long k = 0; k < steps; ++k) step(k + 1 == steps);
 }
 
 template <int dim>
@@ -578,6 +578,7 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
   wall_history_ = s.wall_history;
   contacts_ = s.contacts;
   contacts_current_ = true;
+  contacts_recorded_ = true;
   wall_contact_force_sum_ = s.wall_contact_force_sum;
   wall_contact_count_ = s.wall_contact_count;
   stress_moment_ = s.stress_moment;

@@ -225,12 +225,19 @@ class MdSystem {
            MaterialTable materials, const MdParameters<dim>& parameters);
 
   /// One velocity Verlet step. NumericalError on the first non-finite value.
-  void step();
+  /// record_contacts = false: the pair forces of this step are not stored (saves their
+  /// memory traffic), so contacts(), stress_moment(), contact_network(),
+  /// unbalanced_force_ratio() and snapshot() are unavailable (std::logic_error) until a step
+  /// that records them.
+  void step(bool record_contacts = true);
+  /// `steps` steps; only the last records its contacts.
   void run(long steps);
 
   /// After changing positions (not velocities) by hand, call refresh_forces().
   ParticleState<dim>& particles() {
-    update_contacts();       // the contacts of the last evaluation, before the positions change
+    if (contacts_recorded_)
+      update_contacts();     // those of the last evaluation, before the
+                             // positions change
     kicks_current_ = false;  // the masses may change too
     return particles_;
   }
@@ -313,8 +320,9 @@ class MdSystem {
   void restore(const MdSnapshot<dim>& snapshot);
 
  private:
-  void compute_forces(double dt);
-  void compute_pair_forces(double dt);
+  /// record: store the pair forces for contacts() and the rest (step(record_contacts)).
+  void compute_forces(double dt, bool record = true);
+  void compute_pair_forces(double dt, bool record);
   /// Builds contacts_ and stress_moment_ from the stored pair forces when they are stale.
   void update_contacts() const;
   void update_neighbours();
@@ -365,6 +373,7 @@ class MdSystem {
   std::size_t by_j_builds_ = static_cast<std::size_t>(-1);
   mutable std::vector<MdContact<dim>> contacts_;
   mutable bool contacts_current_ = true;
+  bool contacts_recorded_ = true;  // the last force evaluation stored its pair forces
   Mat<dim> other_stress_moment_ = Mat<dim>::Zero();  // walls and interactions
   double wall_contact_force_sum_ = 0;
   int wall_contact_count_ = 0;

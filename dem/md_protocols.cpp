@@ -519,7 +519,7 @@ ProtocolOutcome run_protocol(
     }
     if (steps_already_run + outcome.steps >= control.max_steps) break;
     for (long k = 0; k < control.control_interval; ++k) {
-      system.step();
+      system.step(k + 1 == control.control_interval);  // contacts read at the control only
       sample.damp(control.background_damping);
     }
     outcome.steps += control.control_interval;

@@ -1,4 +1,5 @@
-// The MD pair loop gives the same run, bit for bit, on one thread and on two: a dense,
+// The MD pair loop gives the same run, bit for bit, on one thread and on two, and whether or
+// not a step records its contacts (step(false), run): a dense,
 // jittered lattice of spheres (disks) in a periodic cell with random velocities and spins,
 // threaded from 4096 pairs (MdParameters::threaded_pairs), through the SIMD blocks (no rolling
 // resistance), the scalar laws (rolling resistance) and a sheared cell; 2D and 3D.
@@ -7,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "dem/md_integrator.h"
 #include "md_test_util.h"
@@ -78,7 +80,29 @@ void same_run_on_one_and_two_threads(double rolling_friction, bool sheared) {
   expect_same_run(one, two);
 }
 
+// Steps that do not record their pair forces change nothing in the dynamics; the contacts are
+// then unavailable until a step records them.
+template <int dim>
+void recording_changes_nothing() {
+  MdSystem<dim> recorded = lattice_system<dim>(0, false);
+  MdSystem<dim> unrecorded = lattice_system<dim>(0, false);
+  for (int k = 0; k < 60; ++k) recorded.step();
+  for (int k = 0; k < 59; ++k) unrecorded.step(false);
+  EXPECT_THROW(unrecorded.contacts(), std::logic_error);
+  EXPECT_THROW(unrecorded.stress_moment(), std::logic_error);
+  unrecorded.particles();  // mutable access does not need them
+  unrecorded.step();
+  expect_same_run(recorded, unrecorded);  // stress moments too
+  EXPECT_EQ(recorded.contacts().size(), unrecorded.contacts().size());
+  MdSystem<dim> by_run = lattice_system<dim>(0, false);
+  by_run.run(60);  // records the last step only
+  expect_same_run(recorded, by_run);
+}
+
 }  // namespace
+
+TEST(MdRecording, UnrecordedStepsChangeNothing2D) { recording_changes_nothing<2>(); }
+TEST(MdRecording, UnrecordedStepsChangeNothing3D) { recording_changes_nothing<3>(); }
 
 TEST(MdThreads, SameRunOnOneAndTwoThreads2D) { same_run_on_one_and_two_threads<2>(0, false); }
 TEST(MdThreads, SameRunOnOneAndTwoThreads3D) { same_run_on_one_and_two_threads<3>(0, false); }
