@@ -88,6 +88,16 @@ RCP<MV> to_vector(const std::vector<double>& values, const RCP<const Map>& map) 
   return v;
 }
 
+/// Chebyshev smoother parameters in `list` (the top level or a "level N" sublist): `degree`,
+/// the smoothed range λ_max/ratio…λ_max, and a safe λ_max estimate (see muelu_parameters).
+void set_chebyshev(Teuchos::ParameterList& list, int degree, double ratio) {
+  Teuchos::ParameterList& c = list.sublist("smoother: params");
+  c.set("chebyshev: degree", degree);
+  c.set("chebyshev: ratio eigenvalue", ratio);
+  c.set("chebyshev: eigenvalue max iterations", 30);
+  c.set("chebyshev: boost factor", 1.2);
+}
+
 /// The lattice defaults (see the report in solve_distributed), then the XML "MueLu" sublist.
 Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
                                         const Teuchos::ParameterList* xml) {
@@ -121,9 +131,7 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
   p.set("smoother: type", "CHEBYSHEV");
   // Degree 3 against 2 (with the aggregation above): 36/43/42 against 42/56 iterations on
   // 500/1000/2000-particle reference samples at contrast 100, for about the same time.
-  p.sublist("smoother: params").set("chebyshev: degree", 3);
-  p.sublist("smoother: params").set("chebyshev: eigenvalue max iterations", 30);
-  p.sublist("smoother: params").set("chebyshev: boost factor", 1.2);
+  set_chebyshev(p, 3, 20);
   p.set("repartition: enable", false);
   p.set("cycle type", "V");
   if (ranks > 1) {
@@ -166,16 +174,33 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
     // ("level N" configures the aggregation of level N-1 into level N; "max levels" is 10.)
     for (int level = 3; level < 10; ++level)
       p.sublist("level " + std::to_string(level)).set("sa: damping factor", 0.0);
+    // Stronger smoothing where the levels are small. The unsmoothed particle-level aggregates
+    // of levels 3+ make a weaker coarse space, and the V-cycle lost accuracy with each level
+    // the growing sample added: 38/46/39/63 iterations at 500/1000/2000/5000 particles
+    // (reference sample, contrast 100). Chebyshev degree 4 on level 2 and degree 16 over a 60:1
+    // eigenvalue range from level 3 on: 38/36/38/41, and a faster solve at 5000 (20 s against
+    // 27 s in the same session); quickstart at contrast 10^2/10^4/10^6 35/14/14 (35/15/15).
+    // Those levels hold under 2 % of the fine level's nonzeros, so the extra sweeps cost little
+    // (not so with the dense coarse levels of the parallel branch above). Measured at 5000:
+    // degree 8 on levels 3+ 52-56 iterations, 16 with ratio 20 46, 32 41, 24 with ratio 200 43;
+    // degree 4 on level 1 and 6 on level 2 no better (53).
+    set_chebyshev(p.sublist("level 2"), 4, 20);
+    for (int level = 3; level < 10; ++level)
+      set_chebyshev(p.sublist("level " + std::to_string(level)), 16, 60);
   }
   if (xml) {
     // A smoother or coarse solver chosen in the XML file comes with its own parameters (or
-    // Ifpack2's defaults), not with those of the default one.
+    // Ifpack2's defaults), not with those of the default one; a smoother set there for all
+    // levels replaces the per-level ones above too.
     for (const char* kind : {"smoother", "coarse"}) {
       const std::string type = std::string(kind) + ": type",
                         params = std::string(kind) + ": params";
       if (xml->isParameter(type) && xml->get<std::string>(type) != p.get<std::string>(type))
         p.remove(params, false);
     }
+    if (xml->isParameter("smoother: type") || xml->isSublist("smoother: params"))
+      for (int level = 2; level < 10; ++level)
+        p.sublist("level " + std::to_string(level)).remove("smoother: params", false);
     p.setParameters(*xml);
   }
   return p;
@@ -200,6 +225,14 @@ std::string describe_muelu(const Teuchos::ParameterList& p) {
     << (p.isSublist("level 3") && p.sublist("level 3").isType<double>("sa: damping factor") &&
                 p.sublist("level 3").get<double>("sa: damping factor") == 0
             ? ", unsmoothed from level 3"
+            : "")
+    << (p.isSublist("level 3") && p.sublist("level 3").isSublist("smoother: params") &&
+                p.sublist("level 3").sublist("smoother: params").isType<int>("chebyshev: degree")
+            ? ", degree " +
+                  std::to_string(p.sublist("level 3")
+                                     .sublist("smoother: params")
+                                     .get<int>("chebyshev: degree")) +
+                  " from level 3"
             : "")
     << ", " << get("cycle type") << "-cycle, coarse " << get("coarse: type")
     << " <= " << get("coarse: max size") << " rows)";
@@ -303,11 +336,33 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
   RCP<const Teuchos::Comm<int>> comm = rcp(new Teuchos::MpiComm<int>(mpi_comm));
   RCP<const Map> map = rcp(new Map(static_cast<Tpetra::global_size_t>(system.global_rows),
                                    static_cast<std::size_t>(system.rhs.size()), GO(0), comm));
-  RCP<Matrix> A = build_matrix(system, map);  // unscaled: for the true residual
+  // One matrix: unscaled for the direct solve on rank 0, scaled in place for CG (below).
+  RCP<Matrix> A = build_matrix(system, map);
   RCP<MV> b = to_vector(system.rhs, map);
   std::vector<double> b_norm(1);
   b->norm2(Teuchos::ArrayView<double>(b_norm));
   auto x = rcp(new MV(map, 1));  // zero
+  // ‖b − K x‖ / ‖b‖ of the system as given (design.md pitfalls: not CG's own estimate). With
+  // the scaling below, K x = D^{1/2} Ã ỹ, so b − K x = D^{1/2} (b̃ − Ã ỹ): the same residual
+  // from the scaled matrix, without a second copy of K (0.6 GB at 2.5M DOF).
+  RCP<Vector> scale;  // D^{-1/2} once A holds Ã, else null
+  RCP<MV> y, bs;
+  auto true_residual = [&]() {
+    MV r(map, 1);
+    if (scale.is_null()) {
+      A->apply(*x, r);
+      r.update(1.0, *b, -1.0);
+    } else {
+      A->apply(*y, r);
+      r.update(1.0, *bs, -1.0);
+      auto s = scale->getData();
+      auto data = r.getDataNonConst(0);
+      for (std::size_t i = 0; i < system.rhs.size(); ++i) data[i] /= s[i];
+    }
+    std::vector<double> r_norm(1);
+    r.norm2(Teuchos::ArrayView<double>(r_norm));
+    return r_norm[0] / b_norm[0];
+  };
 
   if (b_norm[0] == 0) {
     // Zero load: the solution is zero, exactly; nothing to divide by.
@@ -353,24 +408,24 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
     // N·m/rad) and, across phases, of magnitudes 10^6 apart. Scaling makes the diagonal 1, so
     // the CG tolerance, MueLu's strength-of-connection drop test and its smoothers see
     // comparable numbers; it keeps the matrix symmetric (row scaling alone would not).
-    RCP<Matrix> As = build_matrix(system, map);
+    RCP<Matrix> As = A;
     Vector diagonal(map);
     As->getLocalDiagCopy(diagonal);
-    Vector scale(map);
+    scale = rcp(new Vector(map));
     {
       auto d = diagonal.getData();
-      auto s = scale.getDataNonConst();
+      auto s = scale->getDataNonConst();
       for (std::size_t i = 0; i < system.rhs.size(); ++i)
         s[i] = d[i] > 0 ? 1.0 / std::sqrt(d[i]) : 1.0;
     }
-    As->leftScale(scale);
-    As->rightScale(scale);
-    auto bs = rcp(new MV(map, 1));
-    bs->elementWiseMultiply(1.0, scale, *b, 0.0);
-    auto y = rcp(new MV(map, 1));
-    auto s = scale.getData();
+    As->leftScale(*scale);  // in place: A holds Ã from here on
+    As->rightScale(*scale);
+    bs = rcp(new MV(map, 1));
+    bs->elementWiseMultiply(1.0, *scale, *b, 0.0);
+    y = rcp(new MV(map, 1));
+    auto s = scale->getData();
     auto unscale = [&]() {  // x = D^{-1/2} ỹ
-      x->elementWiseMultiply(1.0, scale, *y, 0.0);
+      x->elementWiseMultiply(1.0, *scale, *y, 0.0);
     };
 
     if (parameters.solver == "direct") {
@@ -462,12 +517,7 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
         result.iterations += cg.getNumIters();
         result.solver_converged = outcome == Belos::Converged;
         unscale();
-        MV r(map, 1);
-        A->apply(*x, r);
-        r.update(1.0, *b, -1.0);
-        std::vector<double> r_norm(1);
-        r.norm2(Teuchos::ArrayView<double>(r_norm));
-        const double residual = r_norm[0] / b_norm[0];
+        const double residual = true_residual();
         if (!(residual > parameters.tolerance) || !result.solver_converged ||
             result.iterations >= max_iterations || !std::isfinite(residual))
           break;
@@ -476,13 +526,7 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
     }
   }
 
-  // The true relative residual of the system as given (unscaled): design.md pitfalls.
-  MV r(map, 1);
-  A->apply(*x, r);
-  r.update(1.0, *b, -1.0);
-  std::vector<double> r_norm(1);
-  r.norm2(Teuchos::ArrayView<double>(r_norm));
-  result.relative_residual = r_norm[0] / b_norm[0];
+  result.relative_residual = true_residual();
   if (result.x.empty()) {
     auto data = x->getData(0);
     result.x.assign(data.begin(), data.end());
