@@ -216,8 +216,10 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     centroid /= static_cast<double>(nodes);
     constexpr int rotations = dim == 2 ? 1 : 3;
     system.near_nullspace.assign(dim + rotations, std::vector<double>(rows, 0.0));
+    system.node_coordinates.assign(dim, std::vector<double>(block.count));
     for (long long i = 0; i < block.count; ++i) {
       const Vec<dim> r = lattice.node_position[block.first + i] - centroid;
+      for (int d = 0; d < dim; ++d) system.node_coordinates[d][i] = r[d];
       for (int d = 0; d < dim; ++d) system.near_nullspace[d][i * dpn + d] = 1;
       if constexpr (dim == 2) {
         system.near_nullspace[2][i * dpn + 0] = -r[1];

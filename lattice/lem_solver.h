@@ -81,6 +81,9 @@ struct DistributedSystem {
   std::vector<double> value;
   std::vector<double> rhs;                          // this rank's rows
   std::vector<std::vector<double>> near_nullspace;  // this rank's rows of each mode (unscaled)
+  /// Optional: each axis's coordinate of this rank's nodes (rows / dofs_per_node of them), for
+  /// moving the coarse levels to one rank in parallel runs (see muelu_parameters).
+  std::vector<std::vector<double>> node_coordinates;
   std::string label = "lem";  // prefix of the timer names (label.setup, label.solve)
 };
 

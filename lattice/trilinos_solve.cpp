@@ -14,6 +14,7 @@
 #include <Tpetra_MultiVector.hpp>
 #include <Tpetra_Vector.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -99,8 +100,8 @@ void set_chebyshev(Teuchos::ParameterList& list, int degree, double ratio) {
 }
 
 /// The lattice defaults (see the report in solve_distributed), then the XML "MueLu" sublist.
-Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
-                                        const Teuchos::ParameterList* xml) {
+Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coordinates,
+                                        long long global_rows, const Teuchos::ParameterList* xml) {
   Teuchos::ParameterList p;
   p.set("verbosity", "none");
   p.set("number of equations", dofs_per_node);
@@ -134,7 +135,23 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
   set_chebyshev(p, 3, 20);
   p.set("repartition: enable", false);
   p.set("cycle type", "V");
-  if (ranks > 1) {
+  if (ranks > 1 && coordinates) {
+    // The serial hierarchy below, with levels 3+ moved to one rank (a subcommunicator of one),
+    // where KLU2 is right (design.md pitfalls: wrong on several ranks). MueLu's repartitioning
+    // asks for the node coordinates even when it makes one partition. Those levels hold < 2 %
+    // of the nonzeros, so one rank doing them costs little. Measured at np = 2 (2000-particle
+    // reference sample, contrast 100): 38 iterations, against 38 serial and 45 with the
+    // iterative coarse solve of the branch below on the same sparse levels; quickstart at
+    // contrast 10^6: see the test of MPI = serial.
+    p.set("repartition: enable", true);
+    p.set("repartition: partitioner", "zoltan2");
+    p.set("repartition: start level", 1);
+    p.set("repartition: min rows per proc", 30000);
+    // Level 0 is never moved: a system small enough to be the coarse level itself would go to
+    // KLU2 on all ranks. Coarsen it at least once.
+    p.set("coarse: max size", static_cast<int>(std::min<long long>(2000, global_rows / 4)));
+  }
+  if (ranks > 1 && !coordinates) {
     // design.md pitfalls: Amesos2 (hence MueLu's default direct coarse solve) is wrong with
     // several ranks on this platform; an iterative coarse level on a small coarse problem is
     // right and converges in about the serial iteration count.
@@ -152,7 +169,7 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks,
     // 52-153), so the parallel coarse levels stay dense for now.
   } else {
     p.set("coarse: type", "KLU2");
-    p.set("coarse: max size", 2000);
+    if (!p.isParameter("coarse: max size")) p.set("coarse: max size", 2000);
     // Unsmoothed (tentative) prolongators from level 3 down: the coarse levels stay sparse.
     // With the drop tolerance, the soft matrix nodes have no strong neighbour and stay singleton
     // aggregates (about 1000 of them on every level of the 2000-particle reference sample) until
@@ -450,7 +467,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
       std::string preconditioner_text;
       if (parameters.preconditioner == "muelu") {
         Teuchos::ParameterList muelu =
-            muelu_parameters(system.dofs_per_node, size, has_xml_muelu ? &xml_muelu : nullptr);
+            muelu_parameters(system.dofs_per_node, size, !system.node_coordinates.empty(),
+                             system.global_rows, has_xml_muelu ? &xml_muelu : nullptr);
         // Rigid-body modes of the scaled operator: Ã (D^{1/2} z) = D^{-1/2} A z ≈ 0.
         const std::size_t modes = system.near_nullspace.size();
         if (modes > 0) {
@@ -461,6 +479,19 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
               data[i] = system.near_nullspace[m][i] / s[i];
           }
           muelu.sublist("user data").set("Nullspace", nullspace);
+        }
+        if (!system.node_coordinates.empty() && muelu.get<bool>("repartition: enable")) {
+          const std::size_t nodes = system.rhs.size() / system.dofs_per_node;
+          auto node_map = rcp(
+              new Map(static_cast<Tpetra::global_size_t>(system.global_rows / system.dofs_per_node),
+                      nodes, GO(0), comm));
+          auto coordinates = rcp(
+              new Tpetra::MultiVector<double, LO, GO>(node_map, system.node_coordinates.size()));
+          for (std::size_t d = 0; d < system.node_coordinates.size(); ++d) {
+            auto data = coordinates->getDataNonConst(d);
+            for (std::size_t i = 0; i < nodes; ++i) data[i] = system.node_coordinates[d][i];
+          }
+          muelu.sublist("user data").set("Coordinates", coordinates);
         }
         preconditioner_text = describe_muelu(muelu);
         try {
