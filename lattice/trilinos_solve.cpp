@@ -139,10 +139,11 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // The serial hierarchy below, with levels 3+ moved to one rank (a subcommunicator of one),
     // where KLU2 is right (design.md pitfalls: wrong on several ranks). MueLu's repartitioning
     // asks for the node coordinates even when it makes one partition. Those levels hold < 2 %
-    // of the nonzeros, so one rank doing them costs little. Measured at np = 2 (2000-particle
-    // reference sample, contrast 100): 38 iterations, against 38 serial and 45 with the
-    // iterative coarse solve of the branch below on the same sparse levels; quickstart at
-    // contrast 10^6: see the test of MPI = serial.
+    // of the nonzeros, so one rank doing them costs little. Measured at np = 2 (reference
+    // series, contrast 100): 36/36/36/40 iterations at 500-5000 particles (serial 38/36/38/41);
+    // the branch below took 46 at 2000 with 32 s of setup (dense coarse levels), and 45 with
+    // its iterative coarse solve on these sparse levels but 154 on the quickstart at contrast
+    // 10^6 (here 14, as serial).
     p.set("repartition: enable", true);
     p.set("repartition: partitioner", "zoltan2");
     p.set("repartition: start level", 1);
