@@ -95,7 +95,8 @@ void set_chebyshev(Teuchos::ParameterList& list, int degree, double ratio) {
   Teuchos::ParameterList& c = list.sublist("smoother: params");
   c.set("chebyshev: degree", degree);
   c.set("chebyshev: ratio eigenvalue", ratio);
-  c.set("chebyshev: eigenvalue max iterations", 30);
+  c.set("eigen-analysis: type", "cg");
+  c.set("chebyshev: eigenvalue max iterations", 10);
   c.set("chebyshev: boost factor", 1.2);
 }
 
@@ -125,10 +126,12 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
   p.set("sa: use filtered matrix", false);
   p.set("transpose: use implicit", true);
   // Chebyshev: symmetric and the same on any number of ranks (unlike Gauss–Seidel, which is
-  // processor-local in parallel). Its λ_max comes from power iterations on D⁻¹A: with Ifpack2's
-  // default 10 the estimate fell short on a 50 × 50 beam lattice, the polynomial turned
-  // negative on the top of the spectrum and CG broke down (p·Ap ≤ 0); 30 iterations and a 1.2
-  // boost keep it positive definite, at a few matrix-vector products of setup.
+  // processor-local in parallel). Its λ_max of D⁻¹A must not fall short: with Ifpack2's default
+  // 10 power iterations the estimate did on a 50 × 50 beam lattice, the polynomial turned
+  // negative on the top of the spectrum and CG broke down (p·Ap ≤ 0); 30 power iterations and
+  // a 1.2 boost kept it positive definite. 10 Lanczos (CG) steps converge to λ_max faster than
+  // 30 power steps and cost a third of the matrix-vector products (about 1.5 s of setup on
+  // level 0 at 2.5M DOF); the same tests pass, 36 against 37 CG iterations at 2000 particles.
   p.set("smoother: type", "CHEBYSHEV");
   // Degree 3 against 2 (with the aggregation above): 36/43/42 against 42/56 iterations on
   // 500/1000/2000-particle reference samples at contrast 100, for about the same time.
