@@ -205,6 +205,9 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // (not so with the dense coarse levels of the parallel branch above). Measured at 5000:
     // degree 8 on levels 3+ 52-56 iterations, 16 with ratio 20 46, 32 41, 24 with ratio 200 43;
     // degree 4 on level 1 and 6 on level 2 no better (53).
+    // And degree 2 on the fine level, where a sweep costs most: 43 iterations against 41 at
+    // 5000 particles, 39 against 36 at 2000, for a 10 % faster solve (two alternating runs).
+    set_chebyshev(p.sublist("level 0"), 2, 20);
     set_chebyshev(p.sublist("level 2"), 4, 20);
     for (int level = 3; level < 10; ++level)
       set_chebyshev(p.sublist("level " + std::to_string(level)), 16, 60);
@@ -220,8 +223,9 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
         p.remove(params, false);
     }
     if (xml->isParameter("smoother: type") || xml->isSublist("smoother: params"))
-      for (int level = 2; level < 10; ++level)
-        p.sublist("level " + std::to_string(level)).remove("smoother: params", false);
+      for (int level = 0; level < 10; ++level)
+        if (p.isSublist("level " + std::to_string(level)))
+          p.sublist("level " + std::to_string(level)).remove("smoother: params", false);
     p.setParameters(*xml);
   }
   return p;
@@ -235,25 +239,28 @@ std::string describe_muelu(const Teuchos::ParameterList& p) {
     v << p.getEntry(name).getAny(false);
     return v.str();
   };
+  // The smoother's degree on levels 0-3 (a "level N" sublist, else the top-level list).
+  auto degree_on = [&](int level) -> std::string {
+    const std::string name = "level " + std::to_string(level);
+    for (const Teuchos::ParameterList* list :
+         {p.isSublist(name) ? &p.sublist(name) : nullptr, &p}) {
+      if (list && list->isSublist("smoother: params") &&
+          list->sublist("smoother: params").isType<int>("chebyshev: degree"))
+        return std::to_string(list->sublist("smoother: params").get<int>("chebyshev: degree"));
+    }
+    return "-";
+  };
   s << "MueLu " << get("multigrid algorithm") << " (" << get("number of equations")
     << " equations per node, rigid-body near-nullspace, smoother " << get("smoother: type")
-    << " degree "
-    << (p.isSublist("smoother: params") &&
-                p.sublist("smoother: params").isParameter("chebyshev: degree")
-            ? std::to_string(p.sublist("smoother: params").get<int>("chebyshev: degree"))
-            : std::string("-"))
+    << " degree " << degree_on(0) << "/" << degree_on(1) << "/" << degree_on(2) << "/"
+    << degree_on(3) << " on levels 0/1/2/3+"
     << ", drop tol " << get("aggregation: drop tol")
     << (p.isSublist("level 3") && p.sublist("level 3").isType<double>("sa: damping factor") &&
                 p.sublist("level 3").get<double>("sa: damping factor") == 0
             ? ", unsmoothed from level 3"
             : "")
-    << (p.isSublist("level 3") && p.sublist("level 3").isSublist("smoother: params") &&
-                p.sublist("level 3").sublist("smoother: params").isType<int>("chebyshev: degree")
-            ? ", degree " +
-                  std::to_string(p.sublist("level 3")
-                                     .sublist("smoother: params")
-                                     .get<int>("chebyshev: degree")) +
-                  " from level 3"
+    << (get("repartition: enable") == "1"
+            ? ", levels < " + get("repartition: min rows per proc") + " rows on one rank"
             : "")
     << ", " << get("cycle type") << "-cycle, coarse " << get("coarse: type")
     << " <= " << get("coarse: max size") << " rows)";
