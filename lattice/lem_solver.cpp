@@ -173,6 +173,10 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     system.first_row = block.first * dpn;
     system.dofs_per_node = dpn;
     system.row_start.assign(1, 0);
+    system.row_start.reserve(rows + 1);
+    // At most every entry stays: one allocation instead of ~25 doublings of 0.4 GB arrays.
+    system.column.reserve(start.back());
+    system.value.reserve(start.back());
     system.rhs.assign(rows, 0.0);
     for (std::size_t r = 0; r < rows; ++r) {
       const long long grow = system.first_row + static_cast<long long>(r);
