@@ -39,6 +39,11 @@ TEST(LemSolverMpi, DistributedEqualsSerialDirect) {
     EXPECT_LT(error, 1e-6) << contrast;
     EXPECT_TRUE(parallel.converged);
     EXPECT_LE(parallel.relative_residual, cg.tolerance);
+    // The parallel hierarchy is the serial one with its coarse levels on one rank (KLU2 is
+    // right there), so CG takes the serial iteration count, give or take the aggregates that
+    // differ at the rank boundary; an iterative coarse solve took 10x more at contrast 10^6.
+    const auto serial_cg = solve_lem(g, model, bcs, cg, MPI_COMM_SELF, timings, Reporter(true));
+    EXPECT_LE(parallel.iterations, serial_cg.iterations + 3) << contrast;
     // Amesos2 with several ranks goes through rank 0 (design.md pitfalls): same as serial.
     const auto gathered = solve_lem(g, model, bcs, direct, MPI_COMM_WORLD, timings, Reporter(true));
     EXPECT_LT(test::relative_difference(test::dofs_of(gathered), test::dofs_of(serial)), 1e-10)
@@ -46,9 +51,10 @@ TEST(LemSolverMpi, DistributedEqualsSerialDirect) {
     EXPECT_LE(gathered.relative_residual, 1e-12);
     if (rank == 0)
       std::printf(
-          "[ contrast %g, np %d ] CG+MueLu %d iterations, true residual %.2e, error vs serial "
-          "%.2e\n",
-          contrast, ranks(), parallel.iterations, parallel.relative_residual, error);
+          "[ contrast %g, np %d ] CG+MueLu %d iterations (serial %d), true residual %.2e, error "
+          "vs serial %.2e\n",
+          contrast, ranks(), parallel.iterations, serial_cg.iterations, parallel.relative_residual,
+          error);
   }
 }
 
