@@ -133,13 +133,15 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
   // 30 power steps and cost a third of the matrix-vector products (about 1.5 s of setup on
   // level 0 at 2.5M DOF); the same tests pass, 36 against 37 CG iterations at 2000 particles.
   p.set("smoother: type", "CHEBYSHEV");
-  // Degree 3 against 2 (with the aggregation above): 36/43/42 against 42/56 iterations on
-  // 500/1000/2000-particle reference samples at contrast 100, for about the same time.
+  // Degree 3 against 2 (with the aggregation above, on every level): 36/43/42 against 42/56
+  // iterations on 500/1000/2000-particle reference samples at contrast 100, for about the same
+  // time. The serial branch below sets other degrees on levels 0, 2 and 3+.
   set_chebyshev(p, 3, 20);
   p.set("repartition: enable", false);
   p.set("cycle type", "V");
   if (ranks > 1 && coordinates) {
-    // The serial hierarchy below, with levels 3+ moved to one rank (a subcommunicator of one),
+    // The serial hierarchy below, with every level under 30 000 rows (level 3 on from a few
+    // hundred particles, and always the coarsest) moved to one rank (a subcommunicator of one),
     // where KLU2 is right (design.md pitfalls: wrong on several ranks). MueLu's repartitioning
     // asks for the node coordinates even when it makes one partition. Those levels hold < 2 %
     // of the nonzeros, so one rank doing them costs little. Measured at np = 2 (reference
