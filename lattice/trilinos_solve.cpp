@@ -155,7 +155,7 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     p.set("repartition: min rows per proc", 30000);
     // Level 0 is never moved: a system small enough to be the coarse level itself would go to
     // KLU2 on all ranks. Coarsen it at least once.
-    p.set("coarse: max size", static_cast<int>(std::min<long long>(2000, global_rows / 4)));
+    p.set("coarse: max size", static_cast<int>(std::clamp<long long>(global_rows / 4, 1, 2000)));
   }
   if (ranks > 1 && !coordinates) {
     // design.md pitfalls: Amesos2 (hence MueLu's default direct coarse solve) is wrong with
