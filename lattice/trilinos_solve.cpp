@@ -146,9 +146,9 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // asks for the node coordinates even when it makes one partition. Those levels hold < 2 %
     // of the nonzeros, so one rank doing them costs little. Measured at np = 2 (reference
     // series, contrast 100): 36/36/36/40 iterations at 500-5000 particles (serial 38/36/38/41);
-    // the branch below took 46 at 2000 with 32 s of setup (dense coarse levels), and 45 with
-    // its iterative coarse solve on these sparse levels but 154 on the quickstart at contrast
-    // 10^6 (here 14, as serial).
+    // the branch below took 46 at 2000 with 18.8 s of setup (dense coarse levels; 38 and 32 s
+    // with the coarse-level degrees of the serial branch), and 45 with its iterative coarse
+    // solve on these sparse levels but 154 on the quickstart at contrast 10^6 (here 14).
     p.set("repartition: enable", true);
     p.set("repartition: partitioner", "zoltan2");
     p.set("repartition: start level", 1);
