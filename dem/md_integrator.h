@@ -235,9 +235,8 @@ class MdSystem {
 
   /// After changing positions (not velocities) by hand, call refresh_forces().
   ParticleState<dim>& particles() {
-    if (contacts_recorded_)
-      update_contacts();     // those of the last evaluation, before the
-                             // positions change
+    // The contacts of the last evaluation, before the positions change (if it recorded them).
+    if (contacts_recorded_) update_contacts();
     kicks_current_ = false;  // the masses may change too
     return particles_;
   }
