@@ -490,8 +490,23 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
     ctx.summary.set(key + "pressure", f.pressure);
     for (const auto& [figure_name, value] : protocol->figures())
       ctx.summary.set(key + figure_name, value);
+    // Where the kinetic energy is when the run did not come to rest (the hint names the
+    // usual cause in wet and loose packings).
+    std::string energy_sits;
+    if (!outcome.converged) {
+      const dem::KineticEnergyConcentration e = dem::kinetic_energy_concentration(system, 10);
+      ctx.summary.set(key + "kinetic_energy_top_share", e.share);
+      energy_sits = "; the " + std::to_string(e.particles) + " most energetic particles hold " +
+                    figure(100 * e.share, 3) + " % of E_k, " + std::to_string(e.underconstrained) +
+                    " of them with fewer than " + std::to_string(dim + 1) + " contacts";
+      if (e.share > 0.5 && 2 * e.underconstrained >= e.particles)
+        energy_sits +=
+            " (rattlers, or particles held by bridges rolling on their neighbours: "
+            "motions no contact law damps; Background damping ends them)";
+    }
     ctx.reporter.message("md", name + (outcome.converged ? " done" : " NOT converged") + " after " +
-                                   std::to_string(steps_done) + " steps: " + protocol->status());
+                                   std::to_string(steps_done) + " steps: " + protocol->status() +
+                                   energy_sits);
     if (p.checkpoint_interval > 0) write_checkpoint(steps_done);
     if (!outcome.converged) {
       all_converged = false;
@@ -503,8 +518,8 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
                              "; unbalanced force ratio " + figure(f.unbalanced_force_ratio, 3) +
                              " (tolerance " + figure(p.control.unbalanced_force_tolerance, 3) +
                              "), E_k ratio " + figure(f.kinetic_energy_ratio, 3) + " (tolerance " +
-                             figure(p.control.kinetic_energy_tolerance, 3) +
-                             "); raise Max steps or set Allow unconverged = true");
+                             figure(p.control.kinetic_energy_tolerance, 3) + ")" + energy_sits +
+                             "; raise Max steps or set Allow unconverged = true");
       }
     }
   }

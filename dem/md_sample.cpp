@@ -191,6 +191,39 @@ Vec<dim> axial_stiffness(const MdSample<dim>& sample) {
 
 template Vec<2> axial_stiffness<2>(const MdSample<2>&);
 template Vec<3> axial_stiffness<3>(const MdSample<3>&);
+template <int dim>
+KineticEnergyConcentration kinetic_energy_concentration(const MdSystem<dim>& system, int count) {
+  const auto& s = system.particles();
+  const std::size_t n = s.size();
+  std::vector<double> energy(n);
+  double total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    energy[i] = 0.5 * (s.mass[i] * s.velocity[i].squaredNorm() +
+                       s.inertia[i] * s.angular_velocity[i].squaredNorm());
+    total += energy[i];
+  }
+  std::vector<int> contacts(n, 0);
+  for (const auto& c : system.contacts()) {
+    ++contacts[std::size_t(c.i)];
+    ++contacts[std::size_t(c.j)];
+  }
+  KineticEnergyConcentration out;
+  out.particles = static_cast<int>(std::min<std::size_t>(std::size_t(std::max(count, 0)), n));
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::partial_sort(order.begin(), order.begin() + out.particles, order.end(),
+                    [&](std::size_t a, std::size_t b) { return energy[a] > energy[b]; });
+  double top = 0;
+  for (int k = 0; k < out.particles; ++k) {
+    top += energy[order[std::size_t(k)]];
+    out.underconstrained += contacts[order[std::size_t(k)]] < dim + 1;
+  }
+  out.share = total > 0 ? top / total : 0;
+  return out;
+}
+
+template KineticEnergyConcentration kinetic_energy_concentration<2>(const MdSystem<2>&, int);
+template KineticEnergyConcentration kinetic_energy_concentration<3>(const MdSystem<3>&, int);
 template std::vector<PlaneWall<2>> box_walls<2>(const Box<2>&, int);
 template std::vector<PlaneWall<3>> box_walls<3>(const Box<3>&, int);
 template class MdSample<2>;

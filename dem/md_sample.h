@@ -109,6 +109,22 @@ struct StressServo {
                      double interval) const;
 };
 
+/// Where the kinetic energy of a system sits, for a run that does not come to rest: the
+/// share of E_k (translational + rotational) held by the `count` most energetic particles,
+/// and how many of those touch fewer than dim + 1 others (particle contacts of the last
+/// force evaluation; bonds and bridges out of contact not counted). A large share in
+/// particles with one or two contacts points to rattlers, or to particles held by capillary
+/// bridges rolling on their neighbours, motions the contact laws do not damp.
+struct KineticEnergyConcentration {
+  int particles = 0;         // the most energetic ones looked at (≤ count)
+  double share = 0;          // their part of E_k, 0 … 1 (0 at rest)
+  int underconstrained = 0;  // of them, with fewer than dim + 1 contacts
+};
+
+template <int dim>
+KineticEnergyConcentration kinetic_energy_concentration(const MdSystem<dim>& system,
+                                                        int count = 10);
+
 /// K_d = (1/V) Σ_c k_n(δ_c) |b_c|² (n_c·e_d)⁴ over the particle contacts of the last force
 /// evaluation, per axis d [Pa].
 template <int dim>

@@ -2,7 +2,8 @@
 // pressure within 1% in a periodic cell and in a wall box (2D and 3D), friction is off while
 // compacting and restored after; the servo holds the lateral stress during triaxial
 // compression and the normal stress during simple shear; the steadiness test on synthetic
-// series; the Love–Weber stress of the cell against the wall forces.
+// series; the Love–Weber stress of the cell against the wall forces; where the kinetic
+// energy sits (the hint of an unconverged run).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -229,3 +230,44 @@ TEST(MdProtocols, SimpleShearHoldsNormalStress) {
 }
 
 }  // namespace
+
+// Where the kinetic energy sits (the hint of an unconverged protocol): five spheres, a
+// touching pair and three loose ones; the shares against the energies computed by hand.
+TEST(MdProtocols, KineticEnergyConcentration) {
+  Packing<3> packing;
+  packing.box.min.setZero();
+  packing.box.max.setConstant(0.02);
+  const double r = 1e-3;
+  packing.add(Vec<3>(0.005, 0.005, 0.005), r);
+  packing.add(Vec<3>(0.005 + 1.99 * r, 0.005, 0.005), r);  // touches particle 0
+  packing.add(Vec<3>(0.012, 0.005, 0.005), r);
+  packing.add(Vec<3>(0.005, 0.012, 0.005), r);
+  packing.add(Vec<3>(0.012, 0.012, 0.012), r);
+  MdSystem<3> system = make_system<3>(packing, MdBoundary::periodic, 0.4);
+  EXPECT_EQ(kinetic_energy_concentration(system, 2).share, 0);  // at rest
+  auto& s = system.particles();
+  s.velocity[0] = Vec<3>(0.01, 0, 0);  // in contact: 1 contact, still under dim + 1
+  s.velocity[2] = Vec<3>(0, 0.03, 0);
+  s.angular_velocity[3] = Vec<3>(0, 0, 10);
+  std::vector<double> e(5);
+  double total = 0;
+  for (int i = 0; i < 5; ++i) {
+    e[i] = 0.5 * (s.mass[i] * s.velocity[i].squaredNorm() +
+                  s.inertia[i] * s.angular_velocity[i].squaredNorm());
+    total += e[i];
+  }
+  ASSERT_GT(e[2], e[0]);  // the order the shares below assume
+  ASSERT_GT(e[0], e[3]);
+  system.refresh_forces();
+  ASSERT_EQ(system.contacts().size(), 1u);
+  const KineticEnergyConcentration one = kinetic_energy_concentration(system, 1);
+  EXPECT_EQ(one.particles, 1);
+  EXPECT_NEAR(one.share, e[2] / total, 1e-14);
+  EXPECT_EQ(one.underconstrained, 1);
+  const KineticEnergyConcentration two = kinetic_energy_concentration(system, 2);
+  EXPECT_NEAR(two.share, (e[2] + e[0]) / total, 1e-14);
+  EXPECT_EQ(two.underconstrained, 2);
+  const KineticEnergyConcentration all = kinetic_energy_concentration(system, 10);
+  EXPECT_EQ(all.particles, 5);
+  EXPECT_NEAR(all.share, 1, 1e-14);
+}
