@@ -35,7 +35,7 @@ struct MdStageParameters {
   double normal_damping_rate = 0, time_step = 0, time_step_factor = 0;
   bool allow_large_time_step = false;
   double pressure = 0, reference_pressure = 0, compaction_inertial_number = 0;
-  double vertical_strain = 0;
+  double vertical_strain = 0, crop_margin = 0;
   dem::QuasistaticControl control;
   dem::CriticalStateCriterion criterion;
   long output_interval = 0, checkpoint_interval = 0;
@@ -66,6 +66,14 @@ void MdStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
                     "periodic: a deformable periodic cell (the packing must be periodic); walls: "
                     "2·dim rigid walls (stress- or strain-controlled) on the faces of the "
                     "packing's box, moved out where particles stick out of it.");
+  prm.declare_entry("Crop margin", "0", Double(0),
+                    "Boundary = walls: the sample of the LEM with the same Crop margin (lattice "
+                    "section): the packing box shrunk by this many d_max on each side. Particles "
+                    "with no part inside are left out; those across its bottom and top faces "
+                    "are platen particles, clamped to the bottom and top walls on those faces "
+                    "(moved with them vertically, no rotation, free sideways: where the LEM "
+                    "prescribes displacements on particles cut flat); the lateral walls enclose "
+                    "the rest. 0: walls around the whole packing.");
   prm.declare_entry(
       "Protocols", "isotropic compaction",
       List(Selection("isotropic compaction|relaxation|triaxial|biaxial|simple shear|"
@@ -209,6 +217,9 @@ MdStage<dim>::MdStage(dealii::ParameterHandler& prm, const std::string& scene_di
   p.pressure = prm.get_double("Pressure");
   p.reference_pressure = prm.get_double("Reference pressure");
   p.vertical_strain = prm.get_double("Vertical strain");
+  p.crop_margin = prm.get_double("Crop margin");
+  require_entry(p.crop_margin == 0 || p.boundary == "walls", where("Crop margin"),
+                figure(p.crop_margin), "0 with Boundary = periodic");
   p.compaction_inertial_number = prm.get_double("Compaction inertial number");
   auto& c = p.control;
   c.inertial_number = prm.get_double("Inertial number");
@@ -333,6 +344,7 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
   std::optional<io::MdCheckpoint<dim>> checkpoint;
   dem::ParticleState<dim> particles;
   Box<dim> box;
+  Box<dim> faces;  // Crop margin: the cropped domain, whose bottom and top hold the platens
   if (!p.restart.empty()) {
     ScopedTimer timer(ctx.timings, "md.restart");
     checkpoint = io::read_md_checkpoint<dim>(p.restart);
@@ -351,7 +363,47 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
                                   : "not periodic (Packing/Periodic = false)"));
     Packing<dim> plain = packing;
     plain.label.clear();  // one material
+    std::vector<int> clamp;
+    if (p.crop_margin > 0) {
+      // The LEM's cropped domain: what lies outside goes, the particles across its bottom and
+      // top faces are clamped to the walls there (walls 2(dim−1) and 2(dim−1) + 1).
+      const double margin = 2 * packing.max_radius() * p.crop_margin;
+      Box<dim> domain = packing.box;
+      domain.min.array() += margin;
+      domain.max.array() -= margin;
+      require_entry((domain.extent().array() > 0).all(), where("Crop margin"),
+                    figure(p.crop_margin), "a margin that leaves a non-empty domain");
+      Packing<dim> kept;
+      constexpr int vertical = dim - 1;
+      for (std::size_t i = 0; i < plain.size(); ++i) {
+        const Vec<dim>& c = plain.center[i];
+        const double r = plain.radius[i];
+        bool inside = true;
+        for (int d = 0; d < dim; ++d)
+          inside = inside && c[d] + r > domain.min[d] && c[d] - r < domain.max[d];
+        if (!inside) continue;
+        kept.add(c, r);
+        const bool bottom = c[vertical] - r < domain.min[vertical];
+        const bool top = c[vertical] + r > domain.max[vertical];
+        require_input(!(bottom && top), "md: Crop margin = " + figure(p.crop_margin) +
+                                            " leaves a sample lower than one particle");
+        clamp.push_back(bottom ? 2 * vertical : (top ? 2 * vertical + 1 : -1));
+      }
+      require_input(!kept.center.empty(),
+                    "md: Crop margin = " + figure(p.crop_margin) + " leaves no particle");
+      faces = domain;
+      // The system's box holds every centre (platen particles may have theirs outside).
+      box = domain;
+      for (std::size_t i = 0; i < kept.size(); ++i)
+        for (int d = 0; d < dim; ++d) {
+          box.min[d] = std::min(box.min[d], kept.center[i][d] - kept.radius[i]);
+          box.max[d] = std::max(box.max[d], kept.center[i][d] + kept.radius[i]);
+        }
+      kept.box = box;
+      plain = kept;
+    }
     particles = dem::ParticleState<dim>::from_packing(plain, materials);
+    particles.clamp = clamp;
   }
   std::vector<dem::PlaneWall<dim>> walls;
   if (!periodic) {
@@ -366,6 +418,11 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
         enclosing.max[d] =
             std::max(enclosing.max[d], particles.position[i][d] + particles.radius[i]);
       }
+    if (!checkpoint && p.crop_margin > 0) {
+      // The platen walls lie on the cropped faces (their particles straddle them).
+      enclosing.min[dim - 1] = faces.min[dim - 1];
+      enclosing.max[dim - 1] = faces.max[dim - 1];
+    }
     walls = dem::box_walls<dim>(enclosing);
   }
   if (checkpoint) walls = checkpoint->snapshot.walls;
@@ -393,6 +450,20 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
           s.position, s.radius, system.box(), system.lees_edwards_offset(), law,
           p.bond_formation_tolerance));
     }
+  }
+  if (!system.particles().clamp.empty()) {
+    std::vector<int> held(system.walls().size(), 0);
+    for (int w : system.particles().clamp)
+      if (w >= 0) ++held[static_cast<std::size_t>(w)];
+    for (std::size_t w = 0; w < held.size(); ++w)
+      if (held[w] > 0)
+        ctx.summary.set("md.platen_particles." + system.walls()[w].name,
+                        static_cast<long long>(held[w]));
+    ctx.reporter.message(
+        "md", std::to_string(system.particles().size()) +
+                  " particles in the cropped sample (Crop margin " + figure(p.crop_margin) + "), " +
+                  std::to_string(held[2 * dim - 2]) + " clamped to the bottom wall, " +
+                  std::to_string(held[2 * dim - 1]) + " to the top");
   }
   if (p.water_content > 0) {
     double solid_mass = 0;
@@ -526,6 +597,9 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
   double scale = std::max(p.pressure, p.reference_pressure);
   const dem::MdFigures<dim> f = sample.figures(scale > 0 ? scale : 1);
   record_figures(ctx.summary, f);
+  if (!periodic)
+    for (const auto& wall : system.walls())
+      ctx.summary.set("md.wall_normal_force." + wall.name, wall.normal_force());
   ctx.summary.set("md.converged", all_converged);
   ctx.summary.set("md.neighbour_builds", system.neighbour_list().builds());
   for (const auto& x : system.interactions())

@@ -123,8 +123,11 @@ void MdSystem<dim>::compute_forces(double dt, bool record) {
     wall.force.setZero();
     wall.contacts = 0;
     const Vec<dim> into_wall = -wall.normal;  // n from the particle to the wall
+    const bool clamps = !s.clamp.empty();
     for (std::size_t i = 0; i < n; ++i) {
-      if (wall.distance(s.position[i]) >= s.radius[i]) {
+      // A particle clamped to this wall straddles it: held, not touching.
+      if (wall.distance(s.position[i]) >= s.radius[i] ||
+          (clamps && s.clamp[i] == static_cast<int>(w))) {
         wall_history_[w][i] = ContactHistory<dim>();
         continue;
       }
@@ -149,6 +152,25 @@ void MdSystem<dim>::compute_forces(double dt, bool record) {
     const MdView<dim> view{s.position, s.velocity, s.angular_velocity, s.radius, s.mass,
                            box_,       offset_,    velocity_gradient_, dt};
     for (auto& x : interactions_) moment_sum += x->add_forces(view, s.force, s.torque);
+  }
+  if (!s.clamp.empty()) {
+    // Platen particles: their wall takes the force along its normal and the torque (they
+    // move with it and do not rotate), as if applied where the normal through the centre
+    // meets the plane. Counted with the wall contacts for the unbalanced-force ratio.
+    for (std::size_t i = 0; i < n; ++i) {
+      const int w = s.clamp[i];
+      if (w < 0) continue;
+      auto& wall = walls_[static_cast<std::size_t>(w)];
+      const double along = s.force[i].dot(wall.normal);
+      const Vec<dim> held = -along * wall.normal;  // the wall's force on the particle
+      s.force[i] += held;
+      s.torque[i].setZero();
+      wall.force -= held;
+      const Vec<dim> lever = -wall.distance(s.position[i]) * wall.normal;
+      moment_sum.noalias() += held * lever.transpose();
+      wall_contact_force_sum_ += std::abs(along);
+      ++wall_contact_count_;
+    }
   }
   other_stress_moment_ = moment_sum;
 }

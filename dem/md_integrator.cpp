@@ -91,6 +91,7 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
   require_input(materials_.materials() > 0, "md: the material table has no material");
   particles_.validate(materials_);
   for (const auto& wall : walls_) wall.validate(materials_);
+  check_clamps(particles_);
   require_input(parameters_.gravity.allFinite(), "md: gravity is not finite");
   require_input(std::isfinite(parameters_.time_step) && parameters_.time_step >= 0,
                 "md: \"time step\" = " + figure(parameters_.time_step) +
@@ -390,6 +391,7 @@ void MdSystem<dim>::step(bool record_contacts) {
   // what does not is caught after the second kick (a non-finite force makes a non-finite
   // velocity) or, for a centre, when it asks for a list rebuild (update_neighbours).
   bool bad = false;
+  if (!s.clamp.empty()) hold_clamped_particles();
   if (!kicks_current_ || kick_mass_.size() != n) {
     kick_mass_.resize(n);
     kick_inertia_.resize(n);
@@ -428,6 +430,29 @@ void MdSystem<dim>::step(bool record_contacts) {
                       component_sum<angular_dim<dim>>(s.angular_velocity[i]));
   }
   if (bad) check_finite("kick");
+}
+
+template <int dim>
+void MdSystem<dim>::check_clamps(const ParticleState<dim>& particles) const {
+  for (std::size_t i = 0; i < particles.clamp.size(); ++i)
+    require_input(particles.clamp[i] < static_cast<int>(walls_.size()),
+                  "md particles: particle " + std::to_string(i) + " is clamped to wall " +
+                      std::to_string(particles.clamp[i]) + ", but there are " +
+                      std::to_string(walls_.size()) + " walls");
+}
+
+template <int dim>
+void MdSystem<dim>::hold_clamped_particles() {
+  // Along its wall's normal a clamped particle moves with the wall (its force there is the
+  // wall's, so the kicks keep this); it does not rotate.
+  auto& s = particles_;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const int w = s.clamp[i];
+    if (w < 0) continue;
+    const PlaneWall<dim>& wall = walls_[static_cast<std::size_t>(w)];
+    s.velocity[i] += (wall.velocity - s.velocity[i]).dot(wall.normal) * wall.normal;
+    s.angular_velocity[i].setZero();
+  }
 }
 
 template <int dim>
@@ -562,6 +587,7 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
     require_input(h.size() == particles_.size(),
                   "md restart: wall history of " + count(h.size()) + " particles");
   s.particles.validate(materials_);
+  check_clamps(s.particles);
   particles_ = s.particles;
   kicks_current_ = false;
   box_ = s.box;

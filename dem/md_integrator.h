@@ -328,6 +328,10 @@ class MdSystem {
   void check_finite(const char* stage) const;
   void build_models();
   void update_suspended();
+  /// InputError for a clamp to a wall that does not exist.
+  void check_clamps(const ParticleState<dim>& particles) const;
+  /// Clamped particles: the normal velocity of their wall, no spin.
+  void hold_clamped_particles();
 
   ParticleState<dim> particles_;
   Box<dim> box_;

@@ -70,6 +70,13 @@ void ParticleState<dim>::validate(const MaterialTable& materials) const {
                     torque.size() == n && radius.size() == n && mass.size() == n &&
                     inertia.size() == n && material.size() == n,
                 "md particles: the state arrays do not all have " + std::to_string(n) + " entries");
+  require_input(clamp.empty() || clamp.size() == n,
+                "md particles: " + std::to_string(clamp.size()) + " clamps for " +
+                    std::to_string(n) + " particles (expected none or one each)");
+  for (std::size_t i = 0; i < clamp.size(); ++i)
+    require_input(clamp[i] >= -1, "md particles: particle " + std::to_string(i) +
+                                      " is clamped to wall " + std::to_string(clamp[i]) +
+                                      " (expected a wall index, or −1: free)");
   for (std::size_t i = 0; i < n; ++i) {
     auto bad = [&](const std::string& what) {
       throw InputError("md particles: particle " + std::to_string(i) + " " + what);

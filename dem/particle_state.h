@@ -31,6 +31,10 @@ struct ParticleState {
   std::vector<double> mass;                       // [kg]
   std::vector<double> inertia;                    // moment of inertia about the centre [kg·m²]
   std::vector<int> material;                      // index in the MaterialTable
+  /// Empty, or per particle the wall it is clamped to (−1: free). A clamped particle is a
+  /// platen particle: it moves with its wall along the wall's normal and does not rotate
+  /// (MdSystem); the part of the load this takes goes to the wall.
+  std::vector<int> clamp;
 
   std::size_t size() const { return position.size(); }
   /// Appends a particle at rest with no force; returns its index.
@@ -44,7 +48,8 @@ struct ParticleState {
                                     double density = 0);
 
   /// InputError naming the first bad particle: mismatched array sizes, non-finite values,
-  /// non-positive radius, mass or inertia, material index outside the table.
+  /// non-positive radius, mass or inertia, material index outside the table, a clamp array
+  /// of another length or a clamp below −1 (the wall indices are MdSystem's to check).
   void validate(const MaterialTable& materials) const;
 };
 

@@ -149,6 +149,7 @@ void write_md_snapshot(H5File& file, const dem::MdSnapshot<dim>& s, const std::s
   file.write(join(pg, "mass"), p.mass, n, 1, "kg");
   file.write(join(pg, "inertia"), p.inertia, n, 1, "kg*m^2");
   file.write(join(pg, "material"), p.material, n, 1, one);
+  if (!p.clamp.empty()) file.write(join(pg, "clamp"), p.clamp, n, 1, one);  // platen particles
 
   const std::size_t w = s.walls.size();
   const std::string wg = join(g, "walls");
@@ -436,6 +437,7 @@ dem::MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) 
   p.mass = r.column<double>("particles/mass", n);
   p.inertia = r.column<double>("particles/inertia", n);
   p.material = r.column<int>("particles/material", n);
+  if (file.exists(r.path("particles/clamp"))) p.clamp = r.column<int>("particles/clamp", n);
 
   const auto point = r.vectors<Vec<dim>>("walls/point", any_rows);
   const std::size_t w = point.size();

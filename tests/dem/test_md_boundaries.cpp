@@ -1,6 +1,6 @@
 // MD boundaries and checks: a particle resting on a wall under gravity, a pair across a
 // periodic boundary against the same pair inside, contact history kept across neighbour-list
-// rebuilds, the time step check and the NaN check.
+// rebuilds, the time step check and the NaN check; platen particles clamped to walls.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +9,7 @@
 
 #include "core/errors.h"
 #include "dem/md_integrator.h"
+#include "dem/md_sample.h"
 
 using namespace forcechain;
 using namespace forcechain::dem;
@@ -264,8 +265,67 @@ void contact_network_reports_the_pair() {
   EXPECT_NEAR(md.elastic_energy(), 0.5 * k * delta * delta, 1e-12);
 }
 
+// Platen particles (ParticleState::clamp): a column of three equal particles, the bottom one
+// clamped to the bottom wall and the top one to the top wall, both walls through their
+// centres. The top wall moves down by δ and stops; at rest the two contacts are springs in
+// series: each carries k δ/2, which both walls take through their clamped particles (no wall
+// contact: they straddle the walls), the top particle has moved with its wall exactly, the
+// middle one by δ/2, nothing rotates, and the stress moment is the two contacts' f ⊗ b.
+template <int dim>
+void clamped_column_is_springs_in_series() {
+  constexpr int v = dim - 1;  // vertical: the last axis (box_walls: walls 2v, 2v + 1)
+  const double k = 1e5, r = 1e-3;
+  const MaterialTable table = one_material(k, 0.3, 0.4);
+  Packing<dim> packing;
+  packing.box.min.setZero();
+  packing.box.max.setConstant(1e-2);
+  packing.box.min[v] = r;
+  packing.box.max[v] = 5 * r;
+  Vec<dim> c = Vec<dim>::Constant(5e-3);
+  for (int q = 0; q < 3; ++q) {
+    c[v] = (1 + 2 * q) * r;  // touching, no overlap
+    packing.add(c, r);
+  }
+  auto state = ParticleState<dim>::from_packing(packing, table);
+  state.clamp = {2 * v, -1, 2 * v + 1};
+  MdSystem<dim> md(state, packing.box, box_walls<dim>(packing.box), table, MdParameters<dim>());
+  const double kp = md.pair_model(0, 0).parameters().normal_stiffness;
+  const double speed = 1e-3;
+  const long moving = 100;
+  md.walls()[2 * v + 1].velocity[v] = -speed;
+  md.run(moving);
+  md.walls()[2 * v + 1].velocity[v] = 0;
+  const double delta = 5 * r - md.walls()[2 * v + 1].point[v];
+  EXPECT_NEAR(delta, speed * moving * md.time_step(), 1e-15 * 5 * r * moving);  // roundings
+  md.run(40000);  // ~200 periods of the column at ζ(0.3) = 0.36
+  const auto& s = md.particles();
+  EXPECT_NEAR(s.position[2][v] - (5 * r - delta), 0, 1e-12 * r);
+  EXPECT_NEAR(s.position[0][v] - r, 0, 1e-12 * r);
+  EXPECT_NEAR((s.position[1][v] - (3 * r - delta / 2)) / delta, 0, 1e-9);
+  for (int q = 0; q < 3; ++q) EXPECT_EQ(s.angular_velocity[q].norm(), 0) << q;
+  const double f = kp * delta / 2;
+  const auto& bottom = md.walls()[2 * v];
+  const auto& top = md.walls()[2 * v + 1];
+  EXPECT_NEAR(bottom.normal_force() / f, 1, 1e-9);
+  EXPECT_NEAR(top.normal_force() / f, 1, 1e-9);
+  EXPECT_EQ(bottom.contacts, 0);
+  EXPECT_EQ(top.contacts, 0);
+  ASSERT_EQ(md.contacts().size(), 2u);
+  for (const auto& contact : md.contacts()) EXPECT_NEAR(contact.force.normal_force / f, 1, 1e-9);
+  EXPECT_NEAR(md.stress_moment()(v, v) / (-2 * f * (2 * r - delta / 2)), 1, 1e-9);
+  EXPECT_LT(md.unbalanced_force_ratio(), 1e-9);
+  EXPECT_EQ(md.snapshot().particles.clamp, state.clamp);
+  // A clamp to a wall that does not exist is an input error.
+  state.clamp[1] = 2 * dim;
+  EXPECT_THROW(
+      MdSystem<dim>(state, packing.box, box_walls<dim>(packing.box), table, MdParameters<dim>()),
+      InputError);
+}
+
 }  // namespace
 
+TEST(MdWall, ClampedColumnIsSpringsInSeries2D) { clamped_column_is_springs_in_series<2>(); }
+TEST(MdWall, ClampedColumnIsSpringsInSeries3D) { clamped_column_is_springs_in_series<3>(); }
 TEST(MdWall, ParticleRestsOnWallWithItsWeight2D) { particle_rests_on_wall_with_weight<2>(); }
 TEST(MdWall, ParticleRestsOnWallWithItsWeight3D) { particle_rests_on_wall_with_weight<3>(); }
 TEST(MdPeriodic, PairAcrossBoundaryMatchesPairInside2D) { periodic_pair_matches_inside_pair<2>(); }

@@ -90,6 +90,7 @@ void expect_same_snapshot(const MdSnapshot<dim>& a, const MdSnapshot<dim>& b) {
   expect_same(p.mass, q.mass, "mass");
   expect_same(p.inertia, q.inertia, "inertia");
   expect_same(p.material, q.material, "material");
+  expect_same(p.clamp, q.clamp, "clamp");
   expect_same(a.box, b.box, "box");
 
   ASSERT_EQ(a.walls.size(), b.walls.size());
@@ -247,14 +248,17 @@ dem::MaterialTable materials(double rolling_friction) {
   return table;
 }
 
-/// 2D: x periodic, a floor moving up and a lid moving down, gravity, μ = 0.4, μ_r = 0.1, and
-/// two Maxwell links.
+/// 2D: x periodic, a floor moving up and a lid moving down, gravity, μ = 0.4, μ_r = 0.1, two
+/// Maxwell links and a particle clamped to each wall.
 std::unique_ptr<MdSystem<2>> walls_2d() {
   Box<2> box;
   box.min = Vec<2>(0, 0);
   box.max = Vec<2>(1, 1);
   box.periodic = {true, false};
   auto particles = loose_packing<2>(box, 40, 0.04, 0.06, 0.5, 11);
+  particles.clamp.assign(particles.size(), -1);  // two platen particles
+  particles.clamp[5] = 0;
+  particles.clamp[6] = 1;
   dem::MdParameters<2> parameters;
   parameters.gravity = Vec<2>(0, -9.81);
   std::vector<dem::PlaneWall<2>> walls{
