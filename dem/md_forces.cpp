@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 #include <stdexcept>
+#include <type_traits>
 
 #include <omp.h>
 
@@ -316,7 +317,15 @@ void MdSystem<dim>::compute_pair_forces(double dt, bool record) {
     }
   }
   const PackedParticle* const packed = packed_.data();
-  const auto run_pairs = [&](std::size_t begin, std::size_t end, auto&& sink) {
+  // Software prefetching pays once the particles no longer fit in the cache (bench/README:
+  // 1e6 particles 20 % faster, 8000 particles 12 % slower with it).
+  const bool prefetch = n >= parameters_.prefetch_particles;
+  constexpr std::size_t prefetch_distance = 16;  // pairs ahead (8–32 measured alike)
+  // The gather with and without prefetching as two instantiations: a run-time test in the
+  // loop alone made the small systems 13 % slower.
+  const auto run_pairs_as = [&](auto prefetch_tag, std::size_t begin, std::size_t end,
+                                auto&& sink) {
+    constexpr bool prefetching = decltype(prefetch_tag)::value;
     if (rolling) {
       for (std::size_t k = begin; k < end; ++k) {
         Vec<dim> fi;
@@ -338,6 +347,15 @@ void MdSystem<dim>::compute_pair_forces(double dt, bool record) {
       for (; k < end && count < Block::lanes; ++k) {
         const auto& p = pairs[k];
         const int i = p.i, j = p.j;
+        if (prefetching && k + prefetch_distance < end) {
+          // What a pair further on reads and writes at random: its far particle's packed
+          // state, force and torque (and its history, in pair order but large).
+          const int ahead = pairs[k + prefetch_distance].j;
+          __builtin_prefetch(&packed[ahead]);
+          __builtin_prefetch(&history_[k + prefetch_distance]);
+          __builtin_prefetch(&s.force[ahead], 1);
+          __builtin_prefetch(&s.torque[ahead], 1);
+        }
         const PackedParticle& a = packed[i];
         const PackedParticle& b = packed[j];
         Vec<dim> branch;
@@ -410,6 +428,13 @@ void MdSystem<dim>::compute_pair_forces(double dt, bool record) {
         sink(q, fi, ti, tj);
       }
     }
+  };
+
+  const auto run_pairs = [&](std::size_t begin, std::size_t end, auto&& sink) {
+    if (prefetch)
+      run_pairs_as(std::true_type{}, begin, end, sink);
+    else
+      run_pairs_as(std::false_type{}, begin, end, sink);
   };
 
   const int threads = omp_get_max_threads();

@@ -185,6 +185,9 @@ struct MdParameters {
   /// the thread count costs what a second thread saves (bench/README.md: 2 threads gave
   /// 0.7–0.95× at 3.8e4 pairs, 1.0–1.3× at 3.1e5, 1.4–1.5× at 1e6).
   std::size_t threaded_pairs = 200000;
+  /// The pair loop prefetches the far particles' data from this many particles on (their
+  /// packed state, 128 B each, then outgrows the caches of the machines measured).
+  std::size_t prefetch_particles = 30000;
 };
 
 /// Per contact of the last force evaluation (particle pairs).
