@@ -373,10 +373,16 @@ class VerticalCompressionProtocol : public MdProtocol<dim> {
     double axial_rate = 0;
     if (phase_ == 0) {
       const double rate = sample.strain_rate_for(control_.inertial_number, pressure_scale());
-      // The last interval stops on the target length: ε̇ = −ΔL/(L Δt) at most.
+      // The last interval stops on the target length: ε̇ = −ΔL/(L Δt) at most. Within a
+      // billionth of the imposed shortening the target counts as reached: the walls' positions
+      // round, and an exact landing could then be approached forever (seen: a 300-disk sample
+      // loading for 10^7 steps).
       const double remaining = (length - target) / (length * interval);
       axial_rate = -std::min(rate, std::max(remaining, 0.0));
-      if (remaining <= 0) phase_ = 1;
+      if (length - target <= 1e-9 * (reference_length_ - target)) {
+        phase_ = 1;
+        axial_rate = 0;
+      }
     }
     if (phase_ == 1 && f.unbalanced_force_ratio <= control_.unbalanced_force_tolerance &&
         f.kinetic_energy_ratio <= control_.kinetic_energy_tolerance) {

@@ -1,7 +1,8 @@
 // The md stage end to end: isotropic compaction of a periodic 2D cell reaches its target
 // pressure within 1% and writes the md keys, results.h5 /contacts/md and the VTK series; a
 // run split by a checkpoint and continued with `set Restart` ends exactly where the unsplit
-// run ends; bad input (a periodic cell on a non-periodic packing) is exit 2 with no results.
+// run ends; bad input (a periodic cell on a non-periodic packing) is exit 2 with no results;
+// a sample cropped as the LEM's, loaded through platen particles.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -166,6 +167,46 @@ TEST(MdStage, PeriodicCellOnNonPeriodicPackingIsExit2) {
   EXPECT_FALSE(fs::exists(out / "results.h5"));
   fs::remove_all(path);
   fs::remove_all(out);
+}
+
+// The cemented MD scene on 300 deposited disks, cropped as the LEM crops it: platen particles
+// on both faces, the imposed strain reached, and at rest the bottom and top walls carry the
+// same force through their platen particles (to the unbalanced-force tolerance, 1e-3).
+// Crop margin on a periodic cell is exit 2.
+TEST(MdStage, CroppedSampleLoadsThroughPlatenParticles) {
+  const fs::path out = temp_dir("crop");
+  fs::create_directories(out);
+  std::ifstream in(fs::path(SHIPPED_SCENES) / "paper" / "md-bonds-2d-cemented.prm");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string scene = text.str() +
+                            "set Stages = packing, md\nsubsection Packing\n  set Particles = "
+                            "300\nend\nsubsection MD\n  set Output interval = 0\nend\n";
+  const fs::path path = out.parent_path() / "md-crop.prm";
+  std::ofstream(path) << scene;
+  const std::string command =
+      std::string(FORCECHAIN_BIN) + " run " + path.string() + " --quiet --output " + out.string();
+  int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const auto s = summary(out);
+  EXPECT_GT(s.number("md.platen_particles.bottom"), 5);
+  EXPECT_GT(s.number("md.platen_particles.top"), 5);
+  EXPECT_LT(s.number("md.particles"), 300);  // the margin went
+  EXPECT_EQ(s.number("md.protocols.0.vertical_strain"), 1e-4);
+  const double bottom = s.number("md.wall_normal_force.bottom");
+  const double top = s.number("md.wall_normal_force.top");
+  EXPECT_GT(top, 0);
+  EXPECT_NEAR(bottom / top, 1, 2e-3);
+  EXPECT_EQ(s.number("md.wall_normal_force.left"), 0);  // free lateral faces
+
+  // On a periodic cell the margin is an error naming the entry.
+  const fs::path bad = temp_dir("crop-periodic");
+  const int code = run(bad, "  set Crop margin = 1\n", "md-crop-periodic");
+  EXPECT_EQ(code, 2);
+  EXPECT_FALSE(fs::exists(bad / "results.h5"));
+  fs::remove_all(path);
+  fs::remove_all(out);
+  fs::remove_all(bad);
 }
 
 // Every shipped MD scene is read, checked and starts: 20 steps on a few hundred particles.
