@@ -69,6 +69,14 @@ CapillaryBridges<dim>::CapillaryBridges(const std::vector<Vec<dim>>& positions,
 }
 
 template <int dim>
+void CapillaryBridges<dim>::set_volume(Bridge& b, double volume) const {
+  b.volume = volume;
+  b.hold = std::min(law_.debonding_distance(volume), reach_);
+  b.contact_force = -law_.kappa() * std::sqrt(radius_[b.i] * radius_[b.j]);
+  b.decay_length = law_.decay_length(radius_[b.i], radius_[b.j], volume);
+}
+
+template <int dim>
 typename CapillaryBridges<dim>::Bridge& CapillaryBridges<dim>::update_bridge(
     std::size_t k, const std::vector<Vec<dim>>& positions) {
   Bridge& b = bridges_[held_[k]];
@@ -76,8 +84,11 @@ typename CapillaryBridges<dim>::Bridge& CapillaryBridges<dim>::update_bridge(
   b.normal = branch_[k] / branch_[k].norm();
   b.branch = branch_[k];
   b.point = positions[b.i] + (radius_[b.i] + 0.5 * gap_[k]) * b.normal;
-  b.normal_force =
-      gap_[k] <= reach_ ? law_.force(gap_[k], radius_[b.i], radius_[b.j], b.volume) : 0;
+  // CapillaryLaw::force with the bridge's f_0, λ and δ_max(V_b) kept (no roots per step).
+  const double gap = gap_[k];
+  b.normal_force = gap <= 0
+                       ? b.contact_force
+                       : (gap <= b.hold ? b.contact_force * std::exp(-gap / b.decay_length) : 0.0);
   return b;
 }
 
@@ -98,7 +109,8 @@ void CapillaryBridges<dim>::update_candidates(const std::vector<Vec<dim>>& posit
   std::size_t q = 0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const int i = pairs[k].i, j = pairs[k].j;
-    branch_[k] = nearest_image_branch<dim>(positions[i], positions[j], box, offset);
+    // The list's image of j (it holds the nearest one until it needs a rebuild).
+    branch_[k] = positions[j] + image_shift<dim>(pairs[k].image, box, offset) - positions[i];
     gap_[k] = -(radius_[i] + radius_[j] - branch_[k].norm());  // as pair_geometry's overlap
     const std::pair<int, int> key(i, j);
     while (q < bridges_.size() && std::make_pair(bridges_[q].i, bridges_[q].j) < key) ++q;
@@ -129,7 +141,7 @@ void CapillaryBridges<dim>::redistribute(BridgeFormation formation, std::size_t 
       continue;
     }
     Bridge b = held_[k] >= 0 ? bridges_[held_[k]] : Bridge{pairs[k].i, pairs[k].j};
-    b.volume = liquid_[k].volume;
+    set_volume(b, liquid_[k].volume);
     held_[k] = static_cast<long>(bridges.size());
     bridges.push_back(b);
   }
@@ -157,8 +169,7 @@ Mat<dim> CapillaryBridges<dim>::add_forces(const MdView<dim>& view, std::vector<
       continue;
     }
     ++listed;
-    const double hold = std::min(law_.debonding_distance(bridges_[held_[k]].volume), reach_);
-    changed = changed || !(gap_[k] <= hold);  // stretched beyond δ_max: it ruptures
+    changed = changed || !(gap_[k] <= bridges_[held_[k]].hold);  // beyond δ_max: it ruptures
   }
   // Bridges no longer listed have gaps beyond the reach: they rupture.
   const std::size_t missing = listed_before - listed;
@@ -183,11 +194,10 @@ template <int dim>
 double CapillaryBridges<dim>::energy() const {
   double e = 0;
   for (const auto& b : bridges_) {
-    const double cut = std::min(law_.debonding_distance(b.volume), reach_);
+    const double cut = b.hold;
     if (!(b.gap <= cut)) continue;
-    const double ri = radius_[b.i], rj = radius_[b.j];
-    const double f0 = -law_.kappa() * std::sqrt(ri * rj);
-    const double lambda = law_.decay_length(ri, rj, b.volume);
+    const double f0 = b.contact_force;
+    const double lambda = b.decay_length;
     const double tail = std::exp(-cut / lambda);
     e += b.gap >= 0 ? f0 * lambda * (std::exp(-b.gap / lambda) - tail)
                     : f0 * lambda * (1 - tail) - f0 * b.gap;
@@ -281,6 +291,7 @@ void CapillaryBridges<dim>::set_state(const std::vector<double>& state) {
                       std::make_pair(bridges[k].i, bridges[k].j),
                   "capillary bridges restart: the bridges are not sorted by pair");
   bridges_ = std::move(bridges);
+  for (auto& b : bridges_) set_volume(b, b.volume);
   bridged_volume_ = state[2];
   free_volume_ = state[3];
   initial_ = static_cast<std::size_t>(state[4]);

@@ -62,6 +62,9 @@ class CapillaryBridges : public MdInteraction<dim> {
     Vec<dim> point = Vec<dim>::Zero();   // contact point [m]
     Vec<dim> normal = Vec<dim>::Zero();  // unit, i → j
     Vec<dim> branch = Vec<dim>::Zero();  // c_j − c_i [m]
+    // Of V_b, kept while it does not change (not part of state()): the gap it holds to,
+    // min(δ_max(V_b), reach) [m], f_0 = −κ √(R_i R_j) [N] and the decay length λ [m].
+    double hold = 0, contact_force = 0, decay_length = 0;
   };
 
   /// positions and radii as in the MdSystem (particles().position, .radius), box and
@@ -105,6 +108,8 @@ class CapillaryBridges : public MdInteraction<dim> {
                          double offset);
   /// Shares the liquid over the candidates; `missing` bridges were not among them.
   void redistribute(BridgeFormation formation, std::size_t missing);
+  /// Sets V_b and what follows from it (hold, contact_force, decay_length).
+  void set_volume(Bridge& b, double volume) const;
   /// The bridge held by candidate k: gap, normal, branch, contact point and force from the
   /// candidate's geometry of this evaluation.
   Bridge& update_bridge(std::size_t k, const std::vector<Vec<dim>>& positions);
