@@ -318,7 +318,7 @@ void MdSystem<dim>::compute_pair_forces(double dt, bool record) {
   }
   const PackedParticle* const packed = packed_.data();
   // Software prefetching pays once the particles no longer fit in the cache (bench/README:
-  // 1e6 particles 20 % faster, 8000 particles 12 % slower with it).
+  // 216 000 particles 20 % faster, 8000 particles 13 % slower with it).
   const bool prefetch = n >= parameters_.prefetch_particles;
   constexpr std::size_t prefetch_distance = 16;  // pairs ahead (8–32 measured alike)
   // The gather with and without prefetching as two instantiations: a run-time test in the
