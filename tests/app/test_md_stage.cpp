@@ -139,6 +139,9 @@ TEST(MdStage, ProtocolNotConvergedWithinMaxStepsIsExit3) {
   EXPECT_NE(message.str().find("did not meet its stop criterion"), std::string::npos)
       << message.str();
   EXPECT_NE(message.str().find("unbalanced force ratio"), std::string::npos) << message.str();
+  // And where the kinetic energy is.
+  EXPECT_NE(message.str().find("the 10 most energetic particles hold"), std::string::npos)
+      << message.str();
   EXPECT_FALSE(fs::exists(out / "results.h5"));
   fs::remove_all(path);
   fs::remove_all(out);
