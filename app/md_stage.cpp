@@ -57,6 +57,18 @@ double positive_or_infinite(double value) {
   return value > 0 ? value : std::numeric_limits<double>::infinity();
 }
 
+/// `box` grown to hold every particle whole.
+template <int dim>
+Box<dim> holding(Box<dim> box, const std::vector<Vec<dim>>& centre,
+                 const std::vector<double>& radius) {
+  for (std::size_t i = 0; i < centre.size(); ++i)
+    for (int d = 0; d < dim; ++d) {
+      box.min[d] = std::min(box.min[d], centre[i][d] - radius[i]);
+      box.max[d] = std::max(box.max[d], centre[i][d] + radius[i]);
+    }
+  return box;
+}
+
 }  // namespace
 
 template <int dim>
@@ -393,12 +405,7 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
                     "md: Crop margin = " + figure(p.crop_margin) + " leaves no particle");
       faces = domain;
       // The system's box holds every centre (platen particles may have theirs outside).
-      box = domain;
-      for (std::size_t i = 0; i < kept.size(); ++i)
-        for (int d = 0; d < dim; ++d) {
-          box.min[d] = std::min(box.min[d], kept.center[i][d] - kept.radius[i]);
-          box.max[d] = std::max(box.max[d], kept.center[i][d] + kept.radius[i]);
-        }
+      box = holding(domain, kept.center, kept.radius);
       kept.box = box;
       plain = kept;
     }
@@ -410,14 +417,7 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
     // The walls enclose the box and every particle: a trimmed deposition keeps particles
     // that stick out of its top by less than a radius, which must not start overlapping a
     // wall.
-    Box<dim> enclosing = box;
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      for (int d = 0; d < dim; ++d) {
-        enclosing.min[d] =
-            std::min(enclosing.min[d], particles.position[i][d] - particles.radius[i]);
-        enclosing.max[d] =
-            std::max(enclosing.max[d], particles.position[i][d] + particles.radius[i]);
-      }
+    Box<dim> enclosing = holding(box, particles.position, particles.radius);
     if (!checkpoint && p.crop_margin > 0) {
       // The platen walls lie on the cropped faces (their particles straddle them).
       enclosing.min[dim - 1] = faces.min[dim - 1];
