@@ -12,9 +12,13 @@
 // spring is reset to the capped force including the dashpot (LAMMPS: excluding it).
 //
 //   bench_md_peers --packing FILE [--steps 2000] [--tile K] [--threads N]
+//                  [--threaded-pairs N] [--flush-cache MIB]
 //
 // --tile K replicates the periodic packing K×K×K (8000 K³ spheres for the shared scene).
-// --threads N sets the OpenMP thread count (the results do not depend on it).
+// --threads N sets the OpenMP thread count (the results do not depend on it);
+// --threaded-pairs N the list size from which the pair loop uses them.
+// --flush-cache MIB runs the steps one run() call each and writes MIB MiB between the calls,
+// outside the timing (0: no writes), to compare a state kept in the caches with one evicted.
 // Prints, in run-peers.sh's format,
 //   forcechain    1.234 s   12.97 M particle-steps/s
 // and a line "# ..." with the counts and the kinetic energies for a cross-check of the law.
@@ -42,11 +46,14 @@ struct Options {
   long steps = 2000;
   int tile = 1;
   int threads = 1;
+  long threaded_pairs = -1;  // ≥ 0: MdParameters::threaded_pairs
+  long flush_mib = -1;       // ≥ 0: one step per run() call, this many MiB written between calls
 };
 
 [[noreturn]] void usage(const std::string& message) {
   std::cerr << "bench_md_peers: " << message
-            << "\nusage: bench_md_peers --packing FILE [--steps 2000] [--tile K] [--threads N]\n";
+            << "\nusage: bench_md_peers --packing FILE [--steps 2000] [--tile K] [--threads N]\n   "
+               "                   [--threaded-pairs N] [--flush-cache MIB]\n";
   std::exit(2);
 }
 
@@ -64,6 +71,10 @@ Options parse(int argc, char** argv) {
       o.tile = std::stoi(value);
     else if (key == "--threads")
       o.threads = std::stoi(value);
+    else if (key == "--threaded-pairs")
+      o.threaded_pairs = std::stol(value);
+    else if (key == "--flush-cache")
+      o.flush_mib = std::stol(value);
     else
       usage("unknown option " + key);
   }
@@ -143,12 +154,30 @@ int main(int argc, char** argv) try {
   parameters.skin = 2e-4;
   parameters.normal_damping_rate = 50;
   parameters.tangential_damping_rate = 25;
+  if (o.threaded_pairs >= 0) parameters.threaded_pairs = static_cast<std::size_t>(o.threaded_pairs);
 
   MdSystem<3> system(std::move(particles), box, {}, materials, parameters);
   const std::size_t pairs0 = system.neighbour_list().size();
   // Timed as LAMMPS' loop; the kinetic energy at mid-run (LAMMPS' thermo every 1000 steps)
   // is read between the halves.
   const long half = o.steps / 2;
+  if (o.flush_mib >= 0) {
+    // The cache-residency check (bench/README): the same steps one run() call each, the
+    // caches evicted between calls by writing a buffer larger than them (outside the timing).
+    std::vector<char> buffer(static_cast<std::size_t>(o.flush_mib) << 20);
+    double seconds = 0;
+    for (long step = 0; step < o.steps; ++step) {
+      for (std::size_t b = 0; b < buffer.size(); b += 64) buffer[b] = static_cast<char>(step);
+      const auto start = std::chrono::steady_clock::now();
+      system.run(1);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    std::printf(
+        "%-10s %8.3f s  %6.2f M particle-steps/s (one step a call, %ld MiB written "
+        "between calls)\n",
+        "forcechain", seconds, o.steps * double(n) / seconds / 1e6, o.flush_mib);
+    return 0;
+  }
   auto start = std::chrono::steady_clock::now();
   system.run(half);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

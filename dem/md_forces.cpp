@@ -3,6 +3,7 @@
 // material has rolling resistance; serial, or threaded with per-particle sums in pair order —
 // then the walls and the pair interactions; and the contacts and stress moment built on
 // demand from the stored pair forces.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <exception>
@@ -455,67 +456,66 @@ void MdSystem<dim>::compute_pair_forces(double dt, bool record) {
     return;
   }
 
-  // Threaded: the pairs into pair_load_, then per particle the same sums in the same order
-  // as the serial loop (a particle's pairs as j all come before its own row, in pair order).
-  if (by_j_builds_ != list_.builds() || by_j_start_.size() != n + 1 || by_j_pair_.size() != np) {
-    by_j_start_.assign(n + 1, 0);
-    for (const auto& p : pairs) ++by_j_start_[p.j + 1];
-    for (std::size_t q = 0; q < n; ++q) by_j_start_[q + 1] += by_j_start_[q];
-    by_j_pair_.resize(np);
-    std::vector<std::size_t> fill(by_j_start_.begin(), by_j_start_.end() - 1);
-    for (std::size_t k = 0; k < np; ++k) by_j_pair_[fill[pairs[k].j]++] = k;
-    by_j_builds_ = list_.builds();
-  }
-  pair_load_.resize(np);
+  // Threaded: one contiguous range of pairs per thread. A particle's forces are added in place
+  // by the first range that touches it; a later range defers its contributions to such a
+  // particle and they are added after the ranges ran, range by range, in pair order. Every
+  // particle thus sums its contributions in pair order, as the serial loop does, and the
+  // results do not depend on the thread count. With the particles in a spatial order only the
+  // particles near the ranges' seams are shared (bench/README: 2 threads at 216 000 spheres).
+  const long team = std::min<long>(threads, static_cast<long>(np));
   const long count = static_cast<long>(np);
+  const auto range_begin = [&](long rank) { return count * rank / team; };
+  if (ranges_builds_ != list_.builds() || ranges_team_ != team || ranges_pairs_ != np ||
+      first_range_.size() != n) {
+    first_range_.assign(n, -1);
+    for (long rank = 0; rank < team; ++rank)
+      for (long k = range_begin(rank); k < range_begin(rank + 1); ++k)
+        for (const int q : {pairs[k].i, pairs[k].j})
+          if (first_range_[q] < 0) first_range_[q] = static_cast<int>(rank);
+    ranges_builds_ = list_.builds();
+    ranges_team_ = team;
+    ranges_pairs_ = np;
+  }
+  deferred_.resize(team);
   std::exception_ptr failure;  // an exception must not leave the parallel region
-  bool failed = false;
-#pragma omp parallel
+#pragma omp parallel num_threads(team)
   {
-    // One contiguous range of pairs per thread (pair_contact_ tells the contacts apart).
-    const long team = omp_get_num_threads(), rank = omp_get_thread_num();
-    const long begin = count * rank / team, end = count * (rank + 1) / team;
-    try {
-      run_pairs(begin, end,
-                [&](std::size_t k, const Vec<dim>& fi, const AngularVec<dim>& ti,
-                    const AngularVec<dim>& tj) {
-                  PairLoad& load = pair_load_[k];
-                  load.force = fi;
-                  load.torque_i = ti;
-                  load.torque_j = tj;
-                });
-    } catch (...) {
+    // A team smaller than asked for takes the ranges in turn.
+    for (long rank = omp_get_thread_num(); rank < team; rank += omp_get_num_threads()) {
+      std::vector<DeferredLoad>& deferred = deferred_[rank];
+      deferred.clear();
+      try {
+        run_pairs(range_begin(rank), range_begin(rank + 1),
+                  [&](std::size_t k, const Vec<dim>& fi, const AngularVec<dim>& ti,
+                      const AngularVec<dim>& tj) {
+                    const int i = pairs[k].i, j = pairs[k].j;
+                    if (first_range_[i] == rank) {
+                      for (int d = 0; d < dim; ++d) s.force[i][d] += fi[d];
+                      for (int d = 0; d < angular_dim<dim>; ++d) s.torque[i][d] += ti[d];
+                    } else {
+                      deferred.push_back({i, fi, ti});
+                    }
+                    // a − x and a + (−x) are the same number: deferring j's negated loads
+                    // keeps the serial sums.
+                    if (first_range_[j] == rank) {
+                      for (int d = 0; d < dim; ++d) s.force[j][d] -= fi[d];
+                      for (int d = 0; d < angular_dim<dim>; ++d) s.torque[j][d] -= tj[d];
+                    } else {
+                      deferred.push_back({j, -fi, -tj});
+                    }
+                  });
+      } catch (...) {
 #pragma omp critical(forcechain_md_failure)
-      {
         if (!failure) failure = std::current_exception();
-        failed = true;
-      }
-    }
-#pragma omp barrier
-    // The barrier above makes `failed` visible to every thread.
-    if (!failed) {
-#pragma omp for schedule(static)
-      for (long q = 0; q < static_cast<long>(n); ++q) {
-        Vec<dim>& force = s.force[q];
-        AngularVec<dim>& torque = s.torque[q];
-        for (std::size_t e = by_j_start_[q]; e < by_j_start_[q + 1]; ++e) {
-          const std::size_t k = by_j_pair_[e];
-          if (!pair_contact_[k]) continue;
-          const PairLoad& load = pair_load_[k];
-          for (int d = 0; d < dim; ++d) force[d] -= load.force[d];
-          for (int d = 0; d < angular_dim<dim>; ++d) torque[d] -= load.torque_j[d];
-        }
-        for (std::size_t k = list_.row_begin(static_cast<int>(q));
-             k < list_.row_begin(static_cast<int>(q) + 1); ++k) {
-          if (!pair_contact_[k]) continue;
-          const PairLoad& load = pair_load_[k];
-          for (int d = 0; d < dim; ++d) force[d] += load.force[d];
-          for (int d = 0; d < angular_dim<dim>; ++d) torque[d] += load.torque_i[d];
-        }
       }
     }
   }
   if (failure) std::rethrow_exception(failure);
+  for (long rank = 1; rank < team; ++rank)
+    for (const DeferredLoad& load : deferred_[rank]) {
+      for (int d = 0; d < dim; ++d) s.force[load.particle][d] += load.force[d];
+      for (int d = 0; d < angular_dim<dim>; ++d) s.torque[load.particle][d] += load.torque[d];
+    }
 }
 
 template <int dim>

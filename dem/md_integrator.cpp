@@ -600,7 +600,7 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
     if (rolling_) rolling_history_[k] = s.history[k].rolling;
   }
   history_set_.assign(history_.size(), 1);
-  by_j_builds_ = static_cast<std::size_t>(-1);  // the restored list may have other pairs
+  ranges_builds_ = static_cast<std::size_t>(-1);  // the restored list may have other pairs
   wall_history_ = s.wall_history;
   contacts_ = s.contacts;
   contacts_current_ = true;

@@ -18,9 +18,9 @@
 // laws evaluated in SIMD lanes (md_pair_block.h, the same laws as ContactModel::evaluate);
 // with it, pair by pair through ContactModel::evaluate. Threads: the loop runs on the OpenMP
 // threads (omp_get_max_threads()) when the list has at least MdParameters::threaded_pairs
-// pairs, one contiguous range of pairs per thread, then the forces are summed per particle in
-// pair order, the same sums as the serial loop, so the results do not depend on the thread
-// count.
+// pairs, one contiguous range of pairs per thread; each particle's loads are summed in pair
+// order, the same sums as the serial loop (the ranges after the first that touches a particle
+// defer theirs), so the results do not depend on the thread count.
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -180,11 +180,10 @@ struct MdParameters {
   /// > 0: tangential dashpot γ_t = rate·m* [1/s] for every pair and wall pair (LAMMPS
   /// gran/hooke/history: γ_n/2 by default); 0: no tangential dashpot.
   double tangential_damping_rate = 0;
-  /// The pair loop runs on the OpenMP threads from this many neighbour pairs (serial below).
-  /// Below ~2e5 pairs the ordered per-particle gather that keeps the results independent of
-  /// the thread count costs what a second thread saves (bench/README.md: 2 threads gave
-  /// 0.7–0.95× at 3.8e4 pairs, 1.0–1.3× at 3.1e5, 1.4–1.5× at 1e6).
-  std::size_t threaded_pairs = 200000;
+  /// The pair loop runs on the OpenMP threads from this many neighbour pairs (serial below,
+  /// where starting the team costs more than a second thread saves: bench/README.md, 2 threads
+  /// 0.9× at 4.8e3 pairs, 1.6–1.8× at 3.8e4 and 1.0e6).
+  std::size_t threaded_pairs = 16000;
   /// The pair loop prefetches the far particles' data from this many particles on (their
   /// packed state, 128 B each, then outgrows the caches of the machines measured).
   std::size_t prefetch_particles = 30000;
@@ -361,13 +360,18 @@ class MdSystem {
   std::vector<char> pair_contact_;
   std::vector<PairForce> pair_force_;
   std::vector<AngularVec<dim>> pair_rolling_moment_;  // only when rolling_
-  /// Threaded force loop: per pair the force and torques on i and j, gathered per particle
-  /// in pair order (the same sums as the serial loop: results do not depend on threads).
-  struct PairLoad {
+  /// Threaded force loop (md_forces.cpp): per particle the first of the threads' pair ranges
+  /// that touches it (it adds the particle's loads in place); the loads of later ranges on it,
+  /// deferred per range and added after in range order.
+  struct DeferredLoad {
+    int particle;
     Vec<dim> force;
-    AngularVec<dim> torque_i, torque_j;
+    AngularVec<dim> torque;
   };
-  std::vector<PairLoad> pair_load_;
+  std::vector<int> first_range_;
+  std::vector<std::vector<DeferredLoad>> deferred_;
+  std::size_t ranges_builds_ = static_cast<std::size_t>(-1), ranges_pairs_ = 0;
+  long ranges_team_ = 0;
   /// The particles' state as the SIMD pair block gathers it, copied at each evaluation.
   struct PackedParticle {
     Vec<dim> position, velocity;
@@ -375,8 +379,6 @@ class MdSystem {
     double radius, mass;
   };
   std::vector<PackedParticle> packed_;
-  std::vector<std::size_t> by_j_start_, by_j_pair_;  // CSR of the pairs by their j
-  std::size_t by_j_builds_ = static_cast<std::size_t>(-1);
   mutable std::vector<MdContact<dim>> contacts_;
   mutable bool contacts_current_ = true;
   bool contacts_recorded_ = true;  // the last force evaluation stored its pair forces

@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "dem/md_integrator.h"
 #include "md_test_util.h"
@@ -20,7 +23,7 @@ using forcechain::dem::test_util::expect_same_run;
 namespace {
 
 template <int dim>
-MdSystem<dim> lattice_system(double rolling_friction, bool sheared) {
+MdSystem<dim> lattice_system(double rolling_friction, bool sheared, bool shuffled = false) {
   const int side = dim == 2 ? 72 : 16;
   const double spacing = 1e-3, radius = 0.51e-3;  // 2 % overlap with each lattice neighbour
   std::mt19937 rng(5);
@@ -35,9 +38,14 @@ MdSystem<dim> lattice_system(double rolling_friction, bool sheared) {
   materials.add(grain);
   ParticleState<dim> particles;
   const int count = dim == 2 ? side * side : side * side * side;
+  // Shuffled: the particles numbered in random order, so that nearly every particle is touched
+  // by both threads' pair ranges and its loads from the second are deferred.
+  std::vector<int> site(count);
+  std::iota(site.begin(), site.end(), 0);
+  if (shuffled) std::shuffle(site.begin(), site.end(), std::mt19937(11));
   for (int q = 0; q < count; ++q) {
     Vec<dim> x;
-    int rest = q;
+    int rest = site[q];
     for (int d = 0; d < dim; ++d) {
       x[d] = (rest % side + 0.5 + 0.03 * u(rng)) * spacing;
       rest /= side;
@@ -65,14 +73,15 @@ MdSystem<dim> lattice_system(double rolling_friction, bool sheared) {
 }
 
 template <int dim>
-void same_run_on_one_and_two_threads(double rolling_friction, bool sheared) {
+void same_run_on_one_and_two_threads(double rolling_friction, bool sheared, bool shuffled = false,
+                                     int threads = 2) {
   const int before = omp_get_max_threads();
-  MdSystem<dim> one = lattice_system<dim>(rolling_friction, sheared);
-  MdSystem<dim> two = lattice_system<dim>(rolling_friction, sheared);
+  MdSystem<dim> one = lattice_system<dim>(rolling_friction, sheared, shuffled);
+  MdSystem<dim> two = lattice_system<dim>(rolling_friction, sheared, shuffled);
   ASSERT_GE(one.neighbour_list().size(), 4096u);  // threaded with two threads
   omp_set_num_threads(1);
   one.run(200);
-  omp_set_num_threads(2);
+  omp_set_num_threads(threads);
   two.run(200);
   omp_set_num_threads(before);
   // The run did something: contacts slid, the kinetic energy fell.
@@ -109,3 +118,9 @@ TEST(MdThreads, SameRunOnOneAndTwoThreads3D) { same_run_on_one_and_two_threads<3
 TEST(MdThreads, SameRunWithRollingResistance3D) { same_run_on_one_and_two_threads<3>(0.1, false); }
 TEST(MdThreads, SameRunInAShearedCell2D) { same_run_on_one_and_two_threads<2>(0, true); }
 TEST(MdThreads, SameRunInAShearedCell3D) { same_run_on_one_and_two_threads<3>(0, true); }
+TEST(MdThreads, SameRunWithParticlesInRandomOrder3D) {
+  same_run_on_one_and_two_threads<3>(0, false, true);
+}
+TEST(MdThreads, SameRunOnThreeThreadsInRandomOrder2D) {
+  same_run_on_one_and_two_threads<2>(0, true, true, 3);
+}
