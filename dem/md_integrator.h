@@ -180,10 +180,11 @@ struct MdParameters {
   /// > 0: tangential dashpot γ_t = rate·m* [1/s] for every pair and wall pair (LAMMPS
   /// gran/hooke/history: γ_n/2 by default); 0: no tangential dashpot.
   double tangential_damping_rate = 0;
-  /// The pair loop runs on the OpenMP threads from this many neighbour pairs (serial below,
-  /// where starting the team costs more than a second thread saves: bench/README.md, 2 threads
-  /// 0.9× at 4.8e3 pairs, 1.6–1.8× at 3.8e4 and 1.0e6).
-  std::size_t threaded_pairs = 16000;
+  /// The pair loop runs on the OpenMP threads from this many neighbour pairs (serial below).
+  /// bench/README.md, 2 threads on the project's machine: 0.9× at 4.8e3 pairs, 0.8–1.6× at
+  /// 3.8e4 (its two cores do not run alike, and a static split waits for the slower one),
+  /// 1.6–1.8× at 1.0e6.
+  std::size_t threaded_pairs = 100000;
   /// The pair loop prefetches the far particles' data from this many particles on (their
   /// packed state, 128 B each, then outgrows the caches of the machines measured).
   std::size_t prefetch_particles = 30000;
