@@ -30,6 +30,11 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 option(FORCECHAIN_NATIVE "Compile the MD module with -march=native" ON)
 add_compile_definitions(EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 
+# deal.II (coupling/ and the app's scene parser) found once here, so that its imported target
+# is known in every directory that links a library using it (tests/coupling among them).
+find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
+include(${DEAL_II_TARGET_CONFIG})  # the imported target deal.ii with its dependencies (TBB, ...)
+
 # One library per module; dependencies point one way (design.md).
 add_subdirectory(core)
 add_subdirectory(mesh)

@@ -1,4 +1,3 @@
-find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
 # The stages use deal.II's ParameterHandler only; they link its base library target.
 add_library(forcechain_app_stages
   parameters.cpp packing_stage.cpp lattice_stage.cpp lem_stage.cpp analysis_stage.cpp output_stage.cpp

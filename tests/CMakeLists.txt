@@ -1,4 +1,4 @@
-foreach(module core mesh lattice dem analysis io app)
+foreach(module core mesh lattice dem analysis io coupling app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
