@@ -14,10 +14,12 @@ template <int dim>
 void OutputStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Output");
   prm.declare_entry(
-      "VTK files", "lattice, cells, particles, contacts",
-      dealii::Patterns::List(dealii::Patterns::Selection("lattice|cells|particles|contacts"), 0),
+      "VTK files", "lattice, cells, particles, contacts, fem",
+      dealii::Patterns::List(dealii::Patterns::Selection("lattice|cells|particles|contacts|fem"),
+                             0),
       "Which ParaView files to write: lattice.vtu (bonds and nodes), cells.vtu "
-      "(Voronoi cells with node stress: the stress map), particles.vtp, contacts.vtp.");
+      "(Voronoi cells with node stress: the stress map), particles.vtp, contacts.vtp, fem.vtu "
+      "(the continuum model's displacement and cell stresses, when the fem stage ran).");
   prm.declare_entry("Results file", "true", dealii::Patterns::Bool(),
                     "Write results.h5 with all the data of the run.");
   prm.leave_subsection();
@@ -33,13 +35,20 @@ OutputStage<dim>::OutputStage(dealii::ParameterHandler& prm, const std::string& 
 
 template <int dim>
 void OutputStage<dim>::run(RunContext<dim>& ctx) const {
-  if (!ctx.is_root()) return;  // every rank holds the same data: rank 0 writes it once
-  ScopedTimer timer(ctx.timings, "output");
   auto wants = [&](const std::string& name) {
     return std::find(vtk_files_.begin(), vtk_files_.end(), name) != vtk_files_.end();
   };
+  // fem.vtu: each rank writes its cells into the one file (collective).
+  const bool fem_file = ctx.fem && wants("fem");
+  if (fem_file) {
+    ScopedTimer timer(ctx.timings, "output.fem");
+    ctx.fem->output_results(ctx.output_path("fem.vtu"));
+  }
+  if (!ctx.is_root()) return;  // every rank holds the same data: rank 0 writes it once
+  ScopedTimer timer(ctx.timings, "output");
   const LatticeSolution<dim>* solution = ctx.lem ? &*ctx.lem : nullptr;
   std::vector<std::string> written;
+  if (fem_file) written.push_back("fem.vtu");
   if (ctx.lattice && wants("lattice")) {
     io::write_lattice_vtu(ctx.output_path("lattice.vtu"), *ctx.lattice, solution);
     written.push_back("lattice.vtu");

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/analysis_stage.h"
+#include "app/fem_stage.h"
 #include "app/lattice_stage.h"
 #include "app/lem_stage.h"
 #include "app/md_stage.h"
@@ -19,8 +20,8 @@
 namespace forcechain::app {
 
 const std::vector<std::string>& known_stages() {
-  static const std::vector<std::string> stages{"packing", "lattice",  "lem",
-                                               "md",      "analysis", "output"};
+  static const std::vector<std::string> stages{"packing", "lattice",  "lem",   "md",
+                                               "fem",     "analysis", "output"};
   return stages;
 }
 
@@ -29,8 +30,8 @@ namespace {
 // Stage → the stages whose output it reads (one of them must run before it).
 const std::map<std::string, std::vector<std::string>>& stage_inputs() {
   static const std::map<std::string, std::vector<std::string>> inputs{
-      {"packing", {}},     {"lattice", {"packing"}}, {"lem", {"lattice"}},
-      {"md", {"packing"}}, {"analysis", {}},         {"output", {}}};
+      {"packing", {}}, {"lattice", {"packing"}}, {"lem", {"lattice"}}, {"md", {"packing"}},
+      {"fem", {}},     {"analysis", {}},         {"output", {}}};
   return inputs;
 }
 
@@ -55,6 +56,7 @@ void declare_stages(dealii::ParameterHandler& prm, const std::vector<std::string
   if (wanted("lattice")) LatticeStage<dim>::declare_parameters(prm);
   if (wanted("lem")) LemStage<dim>::declare_parameters(prm);
   if (wanted("md")) MdStage<dim>::declare_parameters(prm);
+  if (wanted("fem")) FemStage<dim>::declare_parameters(prm);
   if (wanted("analysis")) AnalysisStage<dim>::declare_parameters(prm);
   if (wanted("output")) OutputStage<dim>::declare_parameters(prm);
 }
@@ -101,6 +103,7 @@ struct Pipeline {
   std::optional<LatticeStage<dim>> lattice;
   std::optional<LemStage<dim>> lem;
   std::optional<MdStage<dim>> md;
+  std::optional<FemStage<dim>> fem;
   std::optional<AnalysisStage<dim>> analysis;
   std::optional<OutputStage<dim>> output;
 
@@ -132,6 +135,7 @@ struct Pipeline {
       if (runs("lattice")) lattice.emplace(prm, dir);
       if (runs("lem")) lem.emplace(prm, dir);
       if (runs("md")) md.emplace(prm, dir);
+      if (runs("fem")) fem.emplace(prm, dir);
       if (runs("analysis")) analysis.emplace(prm, dir);
       if (runs("output")) output.emplace(prm, dir);
     } catch (const InputError& e) {
@@ -146,6 +150,7 @@ struct Pipeline {
       if (s == "lattice") lattice->run(ctx);
       if (s == "lem") lem->run(ctx);
       if (s == "md") md->run(ctx);
+      if (s == "fem") fem->run(ctx);
       if (s == "analysis") analysis->run(ctx);
       if (s == "output") output->run(ctx);
     }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "core/progress.h"
 #include "core/summary.h"
 #include "core/timings.h"
+#include "coupling/fem_elasticity.h"
 #include "io/hdf5_file.h"
 #include "lattice/lattice_solution.h"
 #include "mesh/lattice_geometry.h"
@@ -36,6 +38,7 @@ struct RunContext {
   std::optional<LatticeGeometry<dim>> lattice;
   std::optional<LatticeSolution<dim>> lem;
   std::map<std::string, ContactNetwork<dim>> contacts;  // by method: "lem", "md", "cd"
+  std::shared_ptr<coupling::FemElasticity<dim>> fem;    // the fem stage's solved model
   // Groups that stages add to results.h5 beyond the shared types (e.g. /analysis), written by
   // the output stage into the same file.
   std::vector<std::function<void(io::H5File&)>> results_writers;

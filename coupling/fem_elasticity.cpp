@@ -568,6 +568,31 @@ double FemElasticity<dim>::displacement_l2_error(const VectorField<dim>& exact) 
 }
 
 template <int dim>
+Mat<dim> FemElasticity<dim>::mean_stress() const {
+  const Impl& m = *impl_;
+  dl::FEValues<dim> fe_values(*m.mapping, *m.fe, *m.quadrature,
+                              dl::update_gradients | dl::update_JxW_values);
+  const dl::FEValuesExtractors::Vector u(0);
+  std::vector<dl::Tensor<2, dim>> gradients(m.quadrature->size());
+  std::vector<double> sums(dim * dim + 1, 0.0);  // ∫σ, then the volume
+  for (const auto& cell : m.dof_handler.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    fe_values.reinit(cell);
+    fe_values[u].get_function_gradients(m.ghosted, gradients);
+    for (const unsigned int q : fe_values.quadrature_point_indices()) {
+      const Mat<dim> sigma = m.stress_of(gradients[q]);
+      for (int k = 0; k < dim * dim; ++k) sums[k] += sigma(k % dim, k / dim) * fe_values.JxW(q);
+      sums[dim * dim] += fe_values.JxW(q);
+    }
+  }
+  std::vector<double> total(sums.size());
+  dl::Utilities::MPI::sum(sums, m.comm, total);
+  Mat<dim> out;
+  for (int k = 0; k < dim * dim; ++k) out(k % dim, k / dim) = total[k] / total[dim * dim];
+  return out;
+}
+
+template <int dim>
 double FemElasticity<dim>::stress_l2_error(
     const std::function<Mat<dim>(const Vec<dim>&)>& exact) const {
   const Impl& m = *impl_;

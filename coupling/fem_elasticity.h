@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.h"
 #include "core/timings.h"
 #include "core/vec.h"
 
@@ -102,8 +103,8 @@ struct FemReport {
 };
 
 /// Thrown when the solve does not reach its tolerance (exit 3 in the app); carries the figures.
-struct FemSolveFailure : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct FemSolveFailure : NumericalError {
+  using NumericalError::NumericalError;
 };
 
 template <int dim>
@@ -128,6 +129,8 @@ class FemElasticity {
 
   /// ‖u − u_exact‖_L2 and ‖σ − σ_exact‖_L2 over the domain (quadrature of degree + 3).
   double displacement_l2_error(const VectorField<dim>& exact) const;
+  /// (1/V) ∫ σ dV over the domain [Pa].
+  Mat<dim> mean_stress() const;
   double stress_l2_error(const std::function<Mat<dim>(const Vec<dim>&)>& exact) const;
 
   /// fem.vtu (displacement, stress, von Mises, material id), written atomically by rank 0's

@@ -1,0 +1,263 @@
+#include "app/fem_stage.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <memory>
+
+#include "app/lem_stage.h"
+#include "app/parameters.h"
+#include "core/errors.h"
+
+namespace forcechain::app {
+
+namespace {
+constexpr int vertical = 1;  // the axis of the bottom and top faces (lattice and FEM alike)
+}
+
+template <int dim>
+void FemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
+  using namespace dealii::Patterns;
+  prm.enter_subsection("FEM");
+  prm.declare_entry("Domain", "lattice", Selection("lattice|box"),
+                    "lattice: the lattice's domain box (and thickness), from the lattice stage "
+                    "of this run or the LEM's Input; box: Box min and Box max below.");
+  prm.declare_entry("Box min", dim == 2 ? "0, 0" : "0, 0, 0", Anything(),
+                    "Lower corner of the box domain [m] (Domain = box).");
+  prm.declare_entry("Box max", dim == 2 ? "1, 1" : "1, 1, 1", Anything(),
+                    "Upper corner of the box domain [m] (Domain = box).");
+  prm.declare_entry("Thickness", "1", Double(0),
+                    "2D, Domain = box: thickness for reactions and energy [m].");
+  prm.declare_entry("Cell shape", "hypercube", Selection("hypercube|simplex"),
+                    "hypercube: Q_k on quadrilaterals/hexahedra; simplex: P_k on "
+                    "triangles/tetrahedra (each box cell split into 2 or 5).");
+  prm.declare_entry("Degree", "1", Integer(1, 2), "Polynomial degree k of Q_k or P_k.");
+  prm.declare_entry("Cell size", "0", Double(0),
+                    "Target edge of the box cells [m]; 0: a quarter of the lattice's mean bond "
+                    "length (Domain = lattice) or 1/32 of the shortest box edge.");
+  prm.declare_entry("Young's modulus", "1e9", Double(0),
+                    "E of the homogeneous continuum [Pa] (the lattice's effective modulus for "
+                    "the homogeneous-limit comparison).");
+  prm.declare_entry("Poisson ratio", "0.25", Double(-0.999, 0.499), "ν of the continuum.");
+  prm.declare_entry("Plane", "strain", Selection("strain|stress"), "2D: plane strain or stress.");
+  prm.declare_entry("Loading", "vertical compression",
+                    Selection("vertical compression|bonded platens|custom"),
+                    "vertical compression: the LEM's (bottom held vertically, the bottom-left "
+                    "corner also horizontally, top displaced vertically, lateral faces free); "
+                    "bonded platens: bottom and top also held horizontally (no slip); custom: "
+                    "Boundary conditions below.");
+  prm.declare_entry("Vertical strain", "1e-4", Double(-0.1, 0.1),
+                    "Imposed shortening of the height ε: top displaced by −ε·H.");
+  prm.declare_entry("Boundary conditions", "", Anything(),
+                    "Loading = custom: \"set:component:kind:value; ...\" as the LEM's, with sets "
+                    "bottom, top, left, right (front, back), corner; components x, y (z); kind "
+                    "displacement [m] or force [N] (a uniform traction over the face).");
+  prm.enter_subsection("Solver");
+  prm.declare_entry("Type", "cg", Selection("cg|direct"),
+                    "cg: CG + ML smoothed aggregation; direct: Amesos KLU.");
+  prm.declare_entry("Tolerance", "1e-10", Double(0, 1), "Relative residual ‖b − Ku‖/‖b‖.");
+  prm.declare_entry("Maximum iterations", "5000", Integer(1), "Iteration cap of CG.");
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+template <int dim>
+FemStage<dim>::FemStage(dealii::ParameterHandler& prm, const std::string&) {
+  prm.enter_subsection("FEM");
+  domain_ = prm.get("Domain");
+  box_.min = parse_vector<dim>(prm.get("Box min"), entry_name("fem", "Box min"));
+  box_.max = parse_vector<dim>(prm.get("Box max"), entry_name("fem", "Box max"));
+  thickness_ = prm.get_double("Thickness");
+  mesh_.shape = prm.get("Cell shape") == "simplex" ? coupling::FemCellShape::simplex
+                                                   : coupling::FemCellShape::hypercube;
+  mesh_.degree = prm.get_integer("Degree");
+  cell_size_ = prm.get_double("Cell size");
+  material_.youngs_modulus = prm.get_double("Young's modulus");
+  material_.poisson_ratio = prm.get_double("Poisson ratio");
+  plane_ =
+      prm.get("Plane") == "stress" ? coupling::PlaneModel::stress : coupling::PlaneModel::strain;
+  loading_ = prm.get("Loading");
+  vertical_strain_ = prm.get_double("Vertical strain");
+  custom_conditions_ = parse_boundary_conditions<dim>(prm.get("Boundary conditions"),
+                                                      entry_name("fem", "Boundary conditions"));
+  prm.enter_subsection("Solver");
+  solver_.solver = prm.get("Type");
+  solver_.tolerance = prm.get_double("Tolerance");
+  solver_.max_iterations = prm.get_integer("Maximum iterations");
+  prm.leave_subsection();
+  prm.leave_subsection();
+
+  require_entry(material_.youngs_modulus > 0, entry_name("fem", "Young's modulus"),
+                figure(material_.youngs_modulus), "a positive modulus");
+  if (domain_ == "box")
+    for (int d = 0; d < dim; ++d)
+      require_entry(box_.max[d] > box_.min[d], entry_name("fem", "Box max"), figure(box_.max[d]),
+                    "above Box min on every axis");
+  if (loading_ == "custom") {
+    require_entry(!custom_conditions_.empty(), entry_name("fem", "Boundary conditions"), "(empty)",
+                  "at least one condition when Loading = custom");
+    for (const auto& bc : custom_conditions_)
+      require_entry(bc.component < dim, entry_name("fem", "Boundary conditions"),
+                    bc.set + ":" + std::to_string(bc.component),
+                    "a displacement component (the continuum has no rotations)");
+  }
+}
+
+template <int dim>
+coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thickness) const {
+  coupling::FemProblem<dim> p;
+  p.mesh = mesh_;
+  for (int d = 0; d < dim; ++d) {
+    p.mesh.box_min[d] = box.min[d];
+    p.mesh.box_max[d] = box.max[d];
+  }
+  const Vec<dim> extent = box.extent();
+  const double h = cell_size_ > 0 ? cell_size_ : extent.minCoeff() / 32;
+  long long cells = 1;
+  for (int d = 0; d < dim; ++d) {
+    p.mesh.cells[d] = std::max(1, static_cast<int>(std::lround(extent[d] / h)));
+    cells *= p.mesh.cells[d];
+  }
+  require_entry(cells <= 4000000, entry_name("fem", "Cell size"), figure(h),
+                "a size giving at most 4e6 cells (" + std::to_string(cells) + " here)");
+  p.material = material_;
+  p.plane = plane_;
+  p.thickness = thickness;
+  p.solver = solver_;
+  const double height = extent[vertical];
+  const auto constant = [](Vec<dim> v) { return [v](const Vec<dim>&) { return v; }; };
+  std::array<bool, dim> only_vertical{}, all{};
+  only_vertical[vertical] = true;
+  all.fill(true);
+  Vec<dim> down = Vec<dim>::Zero();
+  down[vertical] = -vertical_strain_ * height;
+  if (loading_ == "vertical compression") {
+    // The LEM's supports: the bottom held vertically, its first corner in every other
+    // direction (a statically determinate rest of the rigid-body modes in 2D; in 3D the
+    // corner and the bottom's far x corner along z).
+    p.dirichlet.push_back({"bottom", only_vertical, constant(Vec<dim>::Zero())});
+    for (int c = 0; c < dim; ++c)
+      if (c != vertical) p.point_constraints.push_back({box.min, c, 0.0});
+    if (dim == 3) {
+      Vec<dim> far = box.min;
+      far[0] = box.max[0];
+      p.point_constraints.push_back({far, dim - 1, 0.0});
+    }
+    p.dirichlet.push_back({"top", only_vertical, constant(down)});
+  } else if (loading_ == "bonded platens") {
+    p.dirichlet.push_back({"bottom", all, constant(Vec<dim>::Zero())});
+    p.dirichlet.push_back({"top", all, constant(down)});
+  } else {
+    for (const auto& bc : custom_conditions_) {
+      Vec<dim> value = Vec<dim>::Zero();
+      value[bc.component] = bc.value;
+      if (bc.set == "corner") {
+        require_entry(bc.kind == lattice::LoadKind::displacement,
+                      entry_name("fem", "Boundary conditions"), "corner:force",
+                      "a displacement at the corner");
+        p.point_constraints.push_back({box.min, bc.component, bc.value});
+      } else if (bc.kind == lattice::LoadKind::displacement) {
+        std::array<bool, dim> mask{};
+        mask[bc.component] = true;
+        p.dirichlet.push_back({bc.set, mask, constant(value)});
+      } else {
+        // A total force as a uniform traction: divided by the face's area (× thickness).
+        const int axis = bc.set == "left" || bc.set == "right"   ? 0
+                         : bc.set == "bottom" || bc.set == "top" ? 1
+                                                                 : 2;
+        double area = (dim == 2 ? thickness : 1.0);
+        for (int d = 0; d < dim; ++d)
+          if (d != axis) area *= extent[d];
+        p.traction.push_back({bc.set, constant(Vec<dim>(value / area))});
+      }
+    }
+  }
+  return p;
+}
+
+template <int dim>
+void FemStage<dim>::compare_with_lattice(RunContext<dim>& ctx,
+                                         const coupling::FemElasticity<dim>& fem) const {
+  // At the lattice nodes, weighted by their Voronoi volumes: ‖u_fem − u_lem‖/‖u_fem‖ and the
+  // same for σ_yy; and the mean σ_yy of both (the effective-modulus difference at the same
+  // strain).
+  ScopedTimer timer(ctx.timings, "fem.compare");
+  const auto& lattice = *ctx.lattice;
+  const auto& lem = *ctx.lem;
+  const auto u = fem.displacement_at(lattice.node_position);
+  const auto sigma = fem.stress_at(lattice.node_position);
+  double du = 0, uu = 0, ds = 0, ss = 0;
+  for (std::size_t a = 0; a < u.size(); ++a) {
+    const double v = lattice.node_volume[a];
+    du += v * (u[a] - lem.displacement[a]).squaredNorm();
+    uu += v * u[a].squaredNorm();
+    const double s_fem = sigma[a](vertical, vertical),
+                 s_lem = lem.node_stress[a](vertical, vertical);
+    ds += v * (s_fem - s_lem) * (s_fem - s_lem);
+    ss += v * s_fem * s_fem;
+  }
+  const double mean_fem = fem.mean_stress()(vertical, vertical);
+  const double mean_lem = lem.mean_stress(vertical, vertical);
+  auto& summary = ctx.summary;
+  summary.set("fem.l2_error_vs_lattice.displacement", std::sqrt(du / std::max(uu, 1e-300)));
+  summary.set("fem.l2_error_vs_lattice.stress_yy", std::sqrt(ds / std::max(ss, 1e-300)));
+  summary.set("fem.mean_stress_yy_vs_lattice",
+              (mean_lem - mean_fem) / std::max(std::abs(mean_fem), 1e-300));
+  ctx.reporter.message(
+      "fem", "against the lattice at its " + std::to_string(u.size()) + " nodes: displacement " +
+                 figure(std::sqrt(du / std::max(uu, 1e-300)), 3) + ", σ_yy " +
+                 figure(std::sqrt(ds / std::max(ss, 1e-300)), 3) +
+                 " (relative L2); mean σ_yy LEM/FEM " + figure(mean_lem / mean_fem, 4));
+}
+
+template <int dim>
+void FemStage<dim>::run(RunContext<dim>& ctx) const {
+  Box<dim> box = box_;
+  double thickness = thickness_;
+  coupling::FemMesh mesh = mesh_;
+  if (domain_ == "lattice") {
+    require_input(ctx.lattice.has_value(),
+                  "stage fem with Domain = lattice needs a lattice: add lattice (and lem) before "
+                  "fem in Stages, or set Domain = box");
+    box = ctx.lattice->box;
+    thickness = ctx.lattice->thickness;
+  }
+  FemStage<dim> self = *this;
+  if (domain_ == "lattice" && cell_size_ == 0) {
+    // A quarter of the mean bond length: the continuum resolves what the lattice does.
+    const auto& lattice = *ctx.lattice;
+    double length = 0;
+    for (const auto& bond : lattice.bond_nodes)
+      length += (lattice.node_position[bond[1]] - lattice.node_position[bond[0]]).norm();
+    if (!lattice.bond_nodes.empty()) self.cell_size_ = 0.25 * length / lattice.bond_nodes.size();
+  }
+  auto fem = std::make_shared<coupling::FemElasticity<dim>>(self.problem(box, thickness), ctx.comm);
+  const coupling::FemReport& r = fem->run(ctx.timings);
+  auto& summary = ctx.summary;
+  const bool simplex = mesh.shape == coupling::FemCellShape::simplex;
+  summary.set("fem.element", std::string(simplex ? "P" : "Q") + std::to_string(mesh.degree));
+  summary.set("fem.dofs", r.dofs);
+  summary.set("fem.cells", r.cells);
+  summary.set("fem.iterations", r.iterations);
+  summary.set("fem.relative_residual", r.relative_residual);
+  summary.set("fem.converged", r.converged);
+  summary.set("fem.solver", r.solver_description);
+  summary.set("fem.elastic_energy", r.elastic_energy);
+  const Mat<dim> mean = fem->mean_stress();
+  const char* axes = "xyz";
+  for (int i = 0; i < dim; ++i)
+    for (int j = i; j < dim; ++j)
+      summary.set(std::string("fem.mean_stress.") + axes[i] + axes[j], mean(i, j));
+  ctx.reporter.message("fem", std::to_string(r.dofs) + " DOF (" + (simplex ? "P" : "Q") +
+                                  std::to_string(mesh.degree) + ", " + std::to_string(r.cells) +
+                                  " cells), " + r.solver_description + ": " +
+                                  std::to_string(r.iterations) + " iterations, relative residual " +
+                                  figure(r.relative_residual, 3));
+  if (ctx.lattice && ctx.lem && domain_ == "lattice") compare_with_lattice(ctx, *fem);
+  ctx.fem = fem;
+}
+
+template class FemStage<2>;
+template class FemStage<3>;
+
+}  // namespace forcechain::app

@@ -1,0 +1,43 @@
+#pragma once
+// The `fem` stage: the continuum model (coupling/fem_elasticity.h, deal.II) on the lattice's
+// domain (or a box) under the LEM's loading, and, when the LEM ran, the comparison of the two
+// at the lattice nodes (issue 5: the homogeneous-limit cross-check).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "app/run_context.h"
+#include "coupling/fem_elasticity.h"
+#include "lattice/lem_model.h"
+
+namespace dealii {
+class ParameterHandler;  // deal.II stays in the .cpp files (design.md)
+}
+
+namespace forcechain::app {
+
+template <int dim>
+class FemStage {
+ public:
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  FemStage(dealii::ParameterHandler& prm, const std::string& scene_dir);
+  void run(RunContext<dim>& ctx) const;
+
+ private:
+  coupling::FemProblem<dim> problem(const Box<dim>& box, double thickness) const;
+  void compare_with_lattice(RunContext<dim>& ctx, const coupling::FemElasticity<dim>& fem) const;
+
+  std::string domain_;  // "lattice" or "box"
+  Box<dim> box_;
+  coupling::FemMesh mesh_;
+  double cell_size_ = 0;
+  coupling::FemMaterial material_;
+  coupling::PlaneModel plane_ = coupling::PlaneModel::strain;
+  double thickness_ = 1;
+  std::string loading_;
+  double vertical_strain_ = 0;
+  std::vector<lattice::BoundaryCondition> custom_conditions_;
+  coupling::FemSolverParameters solver_;
+};
+
+}  // namespace forcechain::app

@@ -1,0 +1,115 @@
+// The fem stage as a user runs it: the homogeneous limit of the lattice against the continuum
+// (scenes/verify/fem-vs-lem-homogeneous.prm), a traction-loaded box against σ = F/(w t), and
+// bad input (exit 2, the entry named, nothing written).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/summary.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string err;
+};
+
+Result run(const std::string& args) {
+  const fs::path err =
+      fs::temp_directory_path() / ("forcechain-fem-" + std::to_string(::getpid()) + ".err");
+  const std::string command =
+      std::string(FORCECHAIN_BIN) + " " + args + " 2>" + err.string() + " >/dev/null";
+  const int status = std::system(command.c_str());
+  std::ifstream in(err);
+  std::stringstream text;
+  text << in.rdbuf();
+  fs::remove(err);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("forcechain-fem-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+forcechain::Summary summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  std::stringstream s;
+  s << in.rdbuf();
+  return forcechain::Summary::from_json(s.str());
+}
+
+}  // namespace
+
+TEST(FemStage, HomogeneousLatticeAndContinuumAgree) {
+  const fs::path out = fresh_dir("homogeneous");
+  const auto r = run("run " + std::string(SHIPPED_SCENES) +
+                     "/verify/fem-vs-lem-homogeneous.prm --output " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "fem.vtu"));
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_NE(entry.path().extension(), ".partial");
+  const auto s = summary(out);
+  EXPECT_GE(s.number("fem.iterations"), 1);
+  EXPECT_LT(s.number("fem.relative_residual"), 1e-9);
+  // Vertical compression of a homogeneous body with ν = 0: σ_yy = −E ε everywhere.
+  EXPECT_NEAR(s.number("fem.mean_stress.yy"), -1e9 * 1e-4, 1e-7 * 1e5);
+  // The lattice (facet springs, α = 1, one modulus, pores filled) is that body but for the
+  // handful of void nodes the bridges leave: its mean σ_yy within 2 % (0.9 % measured) and
+  // its node displacements within 5 % (2.3 %) of the continuum's at the same nodes.
+  EXPECT_LT(std::abs(s.number("fem.mean_stress_yy_vs_lattice")), 0.02);
+  EXPECT_LT(s.number("fem.l2_error_vs_lattice.displacement"), 0.05);
+  EXPECT_LT(s.number("fem.l2_error_vs_lattice.stress_yy"), 0.1);
+  fs::remove_all(out);
+}
+
+TEST(FemStage, UniformTractionGivesForceOverArea) {
+  const fs::path out = fresh_dir("traction");
+  const auto r = run("run " + std::string(TEST_SCENES) + "/fem-box-traction.prm --output " +
+                     out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "fem.vtu"));
+  const auto s = summary(out);
+  // F = −1000 N over w t = 0.02 m × 0.005 m: σ_yy = −1e7 Pa; σ_xx = σ_xy = 0 (free sides).
+  EXPECT_NEAR(s.number("fem.mean_stress.yy"), -1e7, 1e-6 * 1e7);
+  EXPECT_NEAR(s.number("fem.mean_stress.xx"), 0, 1e-6 * 1e7);
+  EXPECT_NEAR(s.number("fem.mean_stress.xy"), 0, 1e-6 * 1e7);
+  EXPECT_GT(s.number("fem.dofs"), 1000);
+  fs::remove_all(out);
+}
+
+struct BadFem {
+  const char* scene;
+  const char* must_mention;
+};
+
+class BadFemScene : public ::testing::TestWithParam<BadFem> {};
+
+TEST_P(BadFemScene, ExitsWithCodeTwoNamingTheEntry) {
+  const auto& c = GetParam();
+  const fs::path out = fresh_dir(c.scene);
+  const auto r = run("run " + std::string(TEST_SCENES) + "/" + c.scene + " --output " +
+                     out.string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(c.must_mention), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "fem.vtu"));
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BadFemScene,
+                         ::testing::Values(BadFem{"fem-no-lattice.prm", "needs a lattice"},
+                                           BadFem{"fem-bad-degree.prm", "Degree"},
+                                           BadFem{"fem-rotation-condition.prm",
+                                                  "Boundary conditions"}));
