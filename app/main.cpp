@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/pipeline.h"
+#include "app/verify.h"
 #include "core/errors.h"
 #include "lattice/lem_solver.h"
 
@@ -22,6 +23,8 @@ const char* usage =
     "  forcechain run SCENE.prm [--output DIR] [--threads N] [--quiet]\n"
     "  forcechain params [--dim 2|3] [STAGE ...]   documented default scene\n"
     "  forcechain report RUN_DIR                   plots and report.md from a finished run\n"
+    "  forcechain verify [--quick] [--output DIR] [--quiet]\n"
+    "                                              verification: error against run time\n"
     "  mpirun -np P forcechain run SCENE.prm       LEM assembly and solve distributed\n"
     "exit codes: 0 success, 2 bad input, 3 numerical failure, 1 internal error\n";
 
@@ -106,8 +109,21 @@ int run_command(const std::vector<std::string>& args) {
     if (rank_of(MPI_COMM_WORLD) != 0) return 0;
     return run_report(args[1]);
   }
-  if (command == "verify")
-    throw InputError("forcechain verify is not available in this version yet");
+  if (command == "verify") {
+    bool quick = false, quiet = false;
+    std::string output = "out/verify";
+    for (std::size_t k = 1; k < args.size(); ++k) {
+      if (args[k] == "--quick")
+        quick = true;
+      else if (args[k] == "--quiet")
+        quiet = true;
+      else if (args[k] == "--output" && k + 1 < args.size())
+        output = args[++k];
+      else
+        throw InputError("verify: unknown option " + args[k] + "\n" + usage);
+    }
+    return forcechain::app::run_verify(quick, output, quiet, MPI_COMM_WORLD);
+  }
   throw InputError("unknown command " + command + "\n" + usage);
 }
 

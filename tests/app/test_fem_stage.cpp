@@ -113,3 +113,25 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BadFemScene,
                                            BadFem{"fem-bad-degree.prm", "Degree"},
                                            BadFem{"fem-rotation-condition.prm",
                                                   "Boundary conditions"}));
+
+TEST(Verify, QuickSeriesShowTheElementOrdersAndWriteTheirReport) {
+  const fs::path out = fresh_dir("verify");
+  const auto r = run("verify --quick --quiet --output " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"summary.json", "report.md", "error_vs_time.png", "error_vs_h.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto s = summary(out);
+  // The observed L2 orders of u: 2 for Q1/P1, 3 for Q2/P2 (the last two meshes).
+  EXPECT_NEAR(s.number("cases.fem-manufactured-q1.observed_rate"), 2, 0.15);
+  EXPECT_NEAR(s.number("cases.fem-manufactured-p1.observed_rate"), 2, 0.15);
+  EXPECT_NEAR(s.number("cases.fem-manufactured-q2.observed_rate"), 3, 0.15);
+  EXPECT_NEAR(s.number("cases.fem-manufactured-p2.observed_rate"), 3, 0.15);
+  // The tolerance series levels off at the discretisation error of its mesh, which the
+  // resolution series reached at the same mesh (Q2, 4 refinements).
+  const auto tolerance = s.numbers("cases.fem-manufactured-q2-tolerance.error");
+  const auto resolution = s.numbers("cases.fem-manufactured-q2.error");
+  ASSERT_FALSE(tolerance.empty());
+  EXPECT_GT(tolerance.front(), 2 * tolerance.back());
+  EXPECT_NEAR(tolerance.back(), resolution.back(), 1e-6 * resolution.back());
+  fs::remove_all(out);
+}

@@ -111,54 +111,19 @@ TEST(FemPatchTest, UniformStrainExactOnTetrahedra3D) { patch_test<3>(FemCellShap
 
 namespace {
 
-// Kirsch: an infinite plate under uniaxial tension S along x with a traction-free hole of
-// radius a (Timoshenko & Goodier §35), in polar coordinates, turned to Cartesian.
-Mat<2> kirsch_stress(const Vec<2>& x, double S, double a) {
-  const double r = x.norm(), t = std::atan2(x[1], x[0]);
-  const double q = a * a / (r * r), q2 = q * q;
-  const double rr = S / 2 * (1 - q) + S / 2 * (1 - 4 * q + 3 * q2) * std::cos(2 * t);
-  const double tt = S / 2 * (1 + q) - S / 2 * (1 + 3 * q2) * std::cos(2 * t);
-  const double rt = -S / 2 * (1 + 2 * q - 3 * q2) * std::sin(2 * t);
-  const double c = std::cos(t), s = std::sin(t);
-  Mat<2> out;
-  out(0, 0) = rr * c * c + tt * s * s - 2 * rt * s * c;
-  out(1, 1) = rr * s * s + tt * c * c + 2 * rt * s * c;
-  out(0, 1) = out(1, 0) = (rr - tt) * s * c + rt * (c * c - s * s);
-  return out;
-}
-
 struct KirschResult {
   double concentration, stress_l2;
 };
 
 KirschResult kirsch(FemCellShape shape, int degree, int refinements) {
   const double S = 1e6, a = 0.1, L = 0.5;
-  FemProblem<2> p;
-  p.mesh.domain = FemDomainKind::plate_with_hole;
-  p.mesh.shape = shape;
-  p.mesh.degree = degree;
-  p.mesh.refinements = refinements;
-  p.mesh.box_min = Vec<3>(-L, -L, 0);
-  p.mesh.box_max = Vec<3>(L, L, 1);
-  p.mesh.hole_radius = a;
-  p.material = material();
-  p.plane = PlaneModel::stress;
-  // The exact solution's tractions on the plate's faces: the FEM solves the Kirsch field on the
-  // finite plate, with no truncation error.
-  const std::pair<const char*, Vec<2>> faces[] = {{"left", Vec<2>(-1, 0)},
-                                                  {"right", Vec<2>(1, 0)},
-                                                  {"bottom", Vec<2>(0, -1)},
-                                                  {"top", Vec<2>(0, 1)}};
-  for (const auto& [face, n] : faces)
-    p.traction.push_back(
-        {face, [n = n, S, a](const Vec<2>& x) { return Vec<2>(kirsch_stress(x, S, a) * n); }});
-  // Statically determinate supports: no reaction under the self-equilibrated tractions.
-  p.point_constraints = {{Vec<2>(0, L), 0, 0}, {Vec<2>(L, 0), 1, 0}, {Vec<2>(-L, 0), 1, 0}};
+  const FemProblem<2> p = kirsch_problem(shape, degree, refinements, S, a, L);
   FemElasticity<2> fem(p);
   Timings timings;
   fem.run(timings);
   const double concentration = fem.stress_at({Vec<2>(0, a)})[0](0, 0) / S;
-  const double l2 = fem.stress_l2_error([S, a](const Vec<2>& x) { return kirsch_stress(x, S, a); });
+  const double l2 =
+      fem.stress_l2_error([S, a](const Vec<2>& x) { return closed_form::kirsch_stress(x, S, a); });
   return {concentration, l2};
 }
 
@@ -180,61 +145,18 @@ TEST(FemKirsch, StressConcentrationThreeAtTheHole) {
   }
 }
 
-namespace {
-
-// Brazilian disk of diameter D, thickness t, two opposite point loads P along y: the classical
-// solution on the horizontal diameter (Frocht; Jaeger & Cook §10.7), σ_xx tensile,
-//   σ_xx(x, 0) = 2P/(πDt) ((D² − 4x²)/(D² + 4x²))²,  σ_yy(x, 0) = −2P/(πDt) (4D⁴/(D² + 4x²)² − 1),
-// at the centre 2P/(πDt) and −6P/(πDt).
-Mat<2> brazilian_horizontal(double x, double P, double D, double t) {
-  const double s = 2 * P / (pi * D * t), w = D * D + 4 * x * x;
-  Mat<2> out = Mat<2>::Zero();
-  out(0, 0) = s * std::pow((D * D - 4 * x * x) / w, 2);
-  out(1, 1) = -s * (4 * std::pow(D, 4) / (w * w) - 1);
-  return out;
-}
-
-}  // namespace
-
 TEST(FemBrazilian, CentreAndHorizontalDiameterMatchThePointLoadSolution) {
   const double R = 0.025, t = 0.01, P = 1e4;  // 50 mm disk, 10 mm thick, 10 kN
-  // The load as a radial pressure p(φ) = p0 cos²(πφ/2α) within α = 6° of the vertical, smooth
-  // so that the face quadrature takes it whole; p0 from its vertical resultant
-  // P/t = R p0 ∫ cos²(πφ/2α) cos φ dφ (Simpson, 2000 intervals).
-  const double alpha = 6 * pi / 180;
-  const auto shape = [alpha](double phi) { return std::pow(std::cos(pi * phi / (2 * alpha)), 2); };
-  double integral = 0;
-  const int n = 2000;
-  for (int k = 0; k <= n; ++k) {
-    const double phi = -alpha + 2 * alpha * k / n;
-    const double w = (k == 0 || k == n) ? 1 : (k % 2 ? 4 : 2);
-    integral += w * shape(phi) * std::cos(phi);
-  }
-  integral *= 2 * alpha / n / 3;
-  FemProblem<2> p;
-  p.mesh.domain = FemDomainKind::disk;
-  p.mesh.shape = FemCellShape::hypercube;
-  p.mesh.degree = 2;
-  p.mesh.refinements = 5;
-  p.mesh.radius = R;
-  p.material = material();
-  p.plane = PlaneModel::stress;
-  p.thickness = t;
-  const double p0 = P / t / (R * integral);
-  p.traction.push_back({"boundary", [=](const Vec<2>& x) {
-                          const double from_vertical = std::acos(std::abs(x[1]) / x.norm());
-                          return from_vertical < alpha
-                                     ? Vec<2>(-p0 * shape(from_vertical) * x / x.norm())
-                                     : Vec<2>(Vec<2>::Zero());
-                        }});
-  p.point_constraints = {{Vec<2>(0, R), 0, 0}, {Vec<2>(R, 0), 1, 0}, {Vec<2>(-R, 0), 1, 0}};
+  // The load spread as p0 cos²(πφ/2α) within α = 6° of the poles (smooth, so that the face
+  // quadrature takes it whole).
+  const FemProblem<2> p = brazilian_problem(2, 5, R, t, P, 6 * pi / 180);
   FemElasticity<2> fem(p);
   Timings timings;
   const FemReport& r = fem.run(timings);
   EXPECT_TRUE(r.converged);
   const double scale = 2 * P / (pi * 2 * R * t);
   for (double x : {0.0, 0.25 * R, 0.5 * R}) {
-    const Mat<2> exact = brazilian_horizontal(x, P, 2 * R, t);
+    const Mat<2> exact = closed_form::brazilian_horizontal_stress(x, P, 2 * R, t);
     const Mat<2> s = fem.stress_at({Vec<2>(x, 0)})[0];
     // The spread load differs from the point load by O(α²) at the centre (< 1 % here); 2 % of
     // the centre's tension (and of 3× it for σ_yy).

@@ -33,16 +33,8 @@ TEST(FemMpi, P1DistributedEqualsSerial) {
 }
 
 TEST(FemMpi, PointValuesOnEveryRank) {
-  const Manufactured m;
-  FemProblem<2> p;
-  p.mesh.cells = {2, 2, 1};
-  p.mesh.refinements = 4;
-  p.mesh.degree = 2;
-  p.material = material();
-  for (const char* side : {"left", "right", "bottom", "top"})
-    p.dirichlet.push_back({side, {true, true}, [&m](const Vec<2>& x) { return m.u(x); }});
-  p.body_force = [&m](const Vec<2>& x) { return m.f(x); };
-  FemElasticity<2> fem(p, MPI_COMM_WORLD);
+  const closed_form::Manufactured m = manufactured();
+  FemElasticity<2> fem(manufactured_problem(m, FemCellShape::hypercube, 2, 4), MPI_COMM_WORLD);
   Timings timings;
   fem.run(timings);
   const std::vector<Vec<2>> points = {Vec<2>(0.1, 0.2), Vec<2>(0.5, 0.5), Vec<2>(0.9, 0.7)};
