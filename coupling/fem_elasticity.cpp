@@ -122,6 +122,14 @@ struct FemElasticity<dim>::Impl {
   void make_mesh();
   dl::types::boundary_id boundary_id(const std::string& name) const;
   Mat<dim> stress_of(const dl::Tensor<2, dim>& gradient) const;
+  /// Gauss points of degree + 3 per direction for the error norms (9.4's simplex rules stop
+  /// at 4).
+  std::unique_ptr<dl::Quadrature<dim>> error_quadrature() const {
+    const unsigned int order = static_cast<unsigned int>(problem.mesh.degree) + 3;
+    if (problem.mesh.shape == FemCellShape::simplex)
+      return std::make_unique<dl::QGaussSimplex<dim>>(std::min(order, 4u));
+    return std::make_unique<dl::QGauss<dim>>(order);
+  }
 
   FemProblem<dim> problem;
   MPI_Comm comm;
@@ -555,12 +563,7 @@ template <int dim>
 double FemElasticity<dim>::displacement_l2_error(const VectorField<dim>& exact) const {
   const Impl& m = *impl_;
   dl::Vector<float> cellwise(m.triangulation.n_active_cells());
-  const unsigned int order = static_cast<unsigned int>(m.problem.mesh.degree) + 3;
-  std::unique_ptr<dl::Quadrature<dim>> q;
-  if (m.problem.mesh.shape == FemCellShape::simplex)
-    q = std::make_unique<dl::QGaussSimplex<dim>>(std::min(order, 4u));  // 9.4 has n ≤ 4
-  else
-    q = std::make_unique<dl::QGauss<dim>>(order);
+  const auto q = m.error_quadrature();
   dl::VectorTools::integrate_difference(*m.mapping, m.dof_handler, m.ghosted,
                                         FieldFunction<dim>(exact), cellwise, *q,
                                         dl::VectorTools::L2_norm);
@@ -596,12 +599,7 @@ template <int dim>
 double FemElasticity<dim>::stress_l2_error(
     const std::function<Mat<dim>(const Vec<dim>&)>& exact) const {
   const Impl& m = *impl_;
-  const unsigned int order = static_cast<unsigned int>(m.problem.mesh.degree) + 3;
-  std::unique_ptr<dl::Quadrature<dim>> q;
-  if (m.problem.mesh.shape == FemCellShape::simplex)
-    q = std::make_unique<dl::QGaussSimplex<dim>>(std::min(order, 4u));  // 9.4 has n ≤ 4
-  else
-    q = std::make_unique<dl::QGauss<dim>>(order);
+  const auto q = m.error_quadrature();
   dl::FEValues<dim> fe_values(
       *m.mapping, *m.fe, *q,
       dl::update_gradients | dl::update_quadrature_points | dl::update_JxW_values);

@@ -12,43 +12,20 @@
 #include <sstream>
 #include <string>
 
+#include "command_runner.h"
 #include "core/summary.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string err;
-};
+using Result = forcechain::test::CommandResult;
 
 Result run(const std::string& args, const std::string& prefix = "") {
-  const fs::path err =
-      fs::temp_directory_path() / ("forcechain-test-" + std::to_string(::getpid()) + ".err");
-  const std::string command =
-      prefix + std::string(FORCECHAIN_BIN) + " " + args + " 2>" + err.string() + " >/dev/null";
-  const int status = std::system(command.c_str());
-  std::ifstream in(err);
-  std::stringstream text;
-  text << in.rdbuf();
-  fs::remove(err);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+  return forcechain::test::run_forcechain(args, prefix);
 }
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("forcechain-test-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh_dir(const std::string& name) { return forcechain::test::fresh_test_dir(name); }
+std::string read(const fs::path& p) { return forcechain::test::read_text(p); }
 
 struct BadInput {
   const char* scene;

@@ -12,42 +12,22 @@
 #include <sstream>
 #include <string>
 
+#include "command_runner.h"
 #include "core/summary.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string err;
-};
+using Result = forcechain::test::CommandResult;
 
-Result run(const std::string& args) {
-  const fs::path err =
-      fs::temp_directory_path() / ("forcechain-fem-" + std::to_string(::getpid()) + ".err");
-  const std::string command =
-      std::string(FORCECHAIN_BIN) + " " + args + " 2>" + err.string() + " >/dev/null";
-  const int status = std::system(command.c_str());
-  std::ifstream in(err);
-  std::stringstream text;
-  text << in.rdbuf();
-  fs::remove(err);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-}
-
+Result run(const std::string& args) { return forcechain::test::run_forcechain(args); }
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("forcechain-fem-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
+  return forcechain::test::fresh_test_dir("fem-" + name);
 }
 
 forcechain::Summary summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  std::stringstream s;
-  s << in.rdbuf();
-  return forcechain::Summary::from_json(s.str());
+  return forcechain::Summary::from_json(forcechain::test::read_text(dir / "summary.json"));
 }
 
 }  // namespace
