@@ -46,16 +46,19 @@ TEST_P(BadScene, ExitsWithCodeTwoNamingTheEntryAndWritesNoResults) {
   fs::remove_all(out);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, BadScene,
-                         ::testing::Values(BadInput{"unknown-entry.prm", "Particels"},
-                                           BadInput{"bad-value.prm", "Nodes per minimum diameter"},
-                                           BadInput{"missing-file.prm", "does-not-exist.csv"},
-                                           BadInput{"bad-diameters.prm", "Maximum diameter"},
-                                           BadInput{"missing-stage-input.prm", "lattice"},
-                                           BadInput{"matrix-too-large.prm",
-                                                    "Matrix volume fraction"},
-                                           BadInput{"overlapping-packing.prm", "overlapping"},
-                                           BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, BadScene,
+    ::testing::Values(BadInput{"unknown-entry.prm", "Particels"},
+                      BadInput{"bad-value.prm", "Nodes per minimum diameter"},
+                      BadInput{"missing-file.prm", "does-not-exist.csv"},
+                      BadInput{"bad-diameters.prm", "Maximum diameter"},
+                      BadInput{"missing-stage-input.prm", "lattice"},
+                      BadInput{"matrix-too-large.prm", "Matrix volume fraction"},
+                      BadInput{"overlapping-packing.prm", "overlapping"},
+                      BadInput{"fem-no-lattice.prm", "needs a lattice"},
+                      BadInput{"fem-bad-degree.prm", "Degree"},
+                      BadInput{"fem-rotation-condition.prm", "Boundary conditions"},
+                      BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
 
 TEST(Command, UsageErrorsExitWithCodeTwo) {
   EXPECT_EQ(run("").exit_code, 2);

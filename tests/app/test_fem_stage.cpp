@@ -1,6 +1,6 @@
 // The fem stage as a user runs it: the homogeneous limit of the lattice against the continuum
 // (scenes/verify/fem-vs-lem-homogeneous.prm), a traction-loaded box against σ = F/(w t), and
-// bad input (exit 2, the entry named, nothing written).
+// `forcechain verify --quick` (the fem stage's bad input is in test_command.cpp's list).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,31 +68,6 @@ TEST(FemStage, UniformTractionGivesForceOverArea) {
   EXPECT_GT(s.number("fem.dofs"), 1000);
   fs::remove_all(out);
 }
-
-struct BadFem {
-  const char* scene;
-  const char* must_mention;
-};
-
-class BadFemScene : public ::testing::TestWithParam<BadFem> {};
-
-TEST_P(BadFemScene, ExitsWithCodeTwoNamingTheEntry) {
-  const auto& c = GetParam();
-  const fs::path out = fresh_dir(c.scene);
-  const auto r = run("run " + std::string(TEST_SCENES) + "/" + c.scene + " --output " +
-                     out.string() + " --quiet");
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find(c.must_mention), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out / "summary.json"));
-  EXPECT_FALSE(fs::exists(out / "fem.vtu"));
-  fs::remove_all(out);
-}
-
-INSTANTIATE_TEST_SUITE_P(Scenes, BadFemScene,
-                         ::testing::Values(BadFem{"fem-no-lattice.prm", "needs a lattice"},
-                                           BadFem{"fem-bad-degree.prm", "Degree"},
-                                           BadFem{"fem-rotation-condition.prm",
-                                                  "Boundary conditions"}));
 
 TEST(Verify, QuickSeriesShowTheElementOrdersAndWriteTheirReport) {
   const fs::path out = fresh_dir("verify");
