@@ -2,6 +2,9 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <optional>
+#include <utility>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -65,6 +68,14 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
       "Optional Teuchos XML file with sublists MueLu and Belos that override the defaults.");
   prm.declare_entry("Allow unconverged", "false", Bool(),
                     "Report an unconverged solve instead of stopping with exit 3.");
+  prm.declare_entry(
+      "Stress balance tolerance", "1e-4", Double(0, 1),
+      "After the solve, |mean node σ_yy − top reaction/area|/|reaction/area| must be below "
+      "this, else the solve is repeated with a tolerance tightened by the ratio (twice at "
+      "most, down to 1e-13), then exit 3. At high stiffness contrast the residual of the "
+      "stiff particles hides unbalanced forces in the matrix: at 10^6 a 1e-8 residual left "
+      "1.7e-3 here (1e-7 to 1e-6 at contrast 100). 0: no check. Vertical compression only (it "
+      "needs the top reaction).");
   prm.leave_subsection();
   prm.leave_subsection();
 }
@@ -130,6 +141,7 @@ LemStage<dim>::LemStage(dealii::ParameterHandler& prm, const std::string& scene_
   solver_.xml_file = resolve_input_path(prm.get("Parameter file"), scene_dir);
   prm.set("Parameter file", solver_.xml_file);
   solver_.allow_unconverged = prm.get_bool("Allow unconverged");
+  stress_balance_tolerance_ = prm.get_double("Stress balance tolerance");
   prm.leave_subsection();
   prm.leave_subsection();
 
@@ -165,6 +177,26 @@ std::vector<lattice::BoundaryCondition> LemStage<dim>::boundary_conditions(
   return bcs;
 }
 
+namespace {
+
+// |mean node σ_vv − top reaction/area| / |reaction/area| (v vertical), if there is a top
+// reaction: Σ_a V^a σ^a = Σ_a x_a ⊗ F_a holds for an equilibrated lattice, so this measures the
+// forces the solve left unbalanced.
+template <int dim>
+std::optional<std::pair<double, double>> stress_balance(const LatticeGeometry<dim>& lattice,
+                                                        const LatticeSolution<dim>& s) {
+  const int vertical = dim - 1;
+  const auto top = s.reaction_force.find("top");
+  if (top == s.reaction_force.end()) return std::nullopt;
+  const double area = lattice.box.volume() / lattice.box.extent()[vertical] * lattice.thickness;
+  const double boundary_stress = top->second[vertical] / area;
+  const double mean = s.mean_stress(vertical, vertical);
+  return std::pair{boundary_stress,
+                   std::abs(mean - boundary_stress) / std::max(std::abs(boundary_stress), 1e-300)};
+}
+
+}  // namespace
+
 template <int dim>
 void LemStage<dim>::record(RunContext<dim>& ctx) const {
   const auto& s = *ctx.lem;
@@ -183,15 +215,9 @@ void LemStage<dim>::record(RunContext<dim>& ctx) const {
   // Boundary stress from the top reaction (Cauchy, tension positive): Σ_a V^a σ^a = Σ_a x_a ⊗ F_a
   // for an equilibrated lattice, so it must equal the box average of the node stresses.
   const auto& lattice = *ctx.lattice;
-  const int vertical = dim - 1;
-  const auto top = s.reaction_force.find("top");
-  if (top != s.reaction_force.end()) {
-    const double area = lattice.box.volume() / lattice.box.extent()[vertical] * lattice.thickness;
-    const double boundary_stress = top->second[vertical] / area;
-    summary.set("lem.boundary_stress_yy", boundary_stress);
-    const double mean = s.mean_stress(vertical, vertical);
-    summary.set("lem.mean_vs_boundary_stress_error",
-                std::abs(mean - boundary_stress) / std::max(std::abs(boundary_stress), 1e-300));
+  if (const auto balance = stress_balance(lattice, s)) {
+    summary.set("lem.boundary_stress_yy", balance->first);
+    summary.set("lem.mean_vs_boundary_stress_error", balance->second);
   }
   const auto overstressed = lattice::overstressed_bonds(lattice, model_, s);
   summary.set("lem.overstressed_bonds", overstressed.size());
@@ -212,8 +238,37 @@ void LemStage<dim>::run(RunContext<dim>& ctx) const {
                 "stage lem needs a lattice: add lattice before lem in Stages, or set Input");
   auto model = model_;
   model.thickness = ctx.lattice->thickness;
-  ctx.lem = lattice::solve_lem(*ctx.lattice, model, boundary_conditions(*ctx.lattice), solver_,
-                               ctx.comm, ctx.timings, ctx.reporter);
+  const auto conditions = boundary_conditions(*ctx.lattice);
+  auto solver = solver_;
+  ctx.lem = lattice::solve_lem(*ctx.lattice, model, conditions, solver, ctx.comm, ctx.timings,
+                               ctx.reporter);
+  // The stress balance check (parameter "Stress balance tolerance"): tighten and solve again.
+  int resolves = 0;
+  for (auto balance = stress_balance(*ctx.lattice, *ctx.lem);
+       stress_balance_tolerance_ > 0 && balance && ctx.lem->converged &&
+       balance->second > stress_balance_tolerance_;
+       balance = stress_balance(*ctx.lattice, *ctx.lem)) {
+    constexpr double floor = 1e-13;  // CG's true residual stalls near 1e-15 (measured)
+    if (resolves == 2 || solver.tolerance <= floor) {
+      if (solver_.allow_unconverged) break;
+      throw NumericalError("lem: the node stresses and the top reaction disagree by " +
+                           figure(balance->second, 3) + " (Stress balance tolerance " +
+                           figure(stress_balance_tolerance_, 3) + ") after solving to " +
+                           figure(solver.tolerance, 3) +
+                           ": the residual leaves that much force unbalanced");
+    }
+    const double tighter =
+        std::max(floor, solver.tolerance * 0.1 * stress_balance_tolerance_ / balance->second);
+    ctx.reporter.message("lem", "stress balance error " + figure(balance->second, 3) + " above " +
+                                    figure(stress_balance_tolerance_, 3) + ": solving again to " +
+                                    figure(tighter, 3));
+    solver.tolerance = tighter;
+    ctx.lem = lattice::solve_lem(*ctx.lattice, model, conditions, solver, ctx.comm, ctx.timings,
+                                 ctx.reporter);
+    ++resolves;
+  }
+  ctx.summary.set("lem.stress_balance_resolves", resolves);
+  ctx.summary.set("lem.final_tolerance", solver.tolerance);
   if (ctx.packing) {
     ScopedTimer timer(ctx.timings, "lem.contact_forces");
     ctx.contacts["lem"] = lattice::lattice_contact_forces(*ctx.packing, *ctx.lattice, *ctx.lem);

@@ -31,6 +31,7 @@ class LemStage {
   std::string input_;  // results.h5 of an earlier run whose lattice (and packing) this stage reads
   lattice::LemModel model_;
   lattice::SolverParameters solver_;
+  double stress_balance_tolerance_ = 1e-4;
   std::string loading_;
   double vertical_strain_ = 0;
   std::vector<lattice::BoundaryCondition> custom_conditions_;

@@ -1,0 +1,62 @@
+// The stiff and extreme suite (scenes/verify/, issue 5) in its quick form: stiffness contrast
+// k^p/k^m ∈ {1, 10^2, 10^4, 10^6} and matrix fraction ρ^m ∈ {0.001, 0.01, 0.1, pore-filling} on
+// the quickstart's packing. Each must converge with its iterations reported and its node
+// stresses balancing the top reaction to 1e-4, the LEM's default Stress balance tolerance (the
+// check solves again to a tighter tolerance where the residual hid unbalanced forces: at 10^6,
+// 1.7e-3 after a 1e-8 residual).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "command_runner.h"
+#include "core/summary.h"
+
+namespace fs = std::filesystem;
+
+class ExtremeCase : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ExtremeCase, ConvergesAndBalancesTheTopReaction) {
+  const std::string scene = GetParam();
+  const fs::path out = forcechain::test::fresh_test_dir("extreme-" + scene);
+  const auto r =
+      forcechain::test::run_forcechain("run " + std::string(SHIPPED_SCENES) + "/verify/" + scene +
+                                       ".prm --output " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = forcechain::Summary::from_json(forcechain::test::read_text(out / "summary.json"));
+  EXPECT_GE(s.number("lem.iterations"), 1);
+  EXPECT_LE(s.number("lem.relative_residual"), s.number("lem.final_tolerance"));
+  EXPECT_LT(s.number("lem.mean_vs_boundary_stress_error"), 1e-4);
+  std::printf(
+      "%s: %g iterations, relative residual %.2e (tolerance %.2e after %g re-solves), "
+      "stress balance %.1e\n",
+      scene.c_str(), s.number("lem.iterations"), s.number("lem.relative_residual"),
+      s.number("lem.final_tolerance"), s.number("lem.stress_balance_resolves"),
+      s.number("lem.mean_vs_boundary_stress_error"));
+  if (scene == "stiff-contrast-1e6") EXPECT_GE(s.number("lem.stress_balance_resolves"), 1);
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Suite, ExtremeCase,
+                         ::testing::Values("stiff-contrast-1", "stiff-contrast-1e2",
+                                           "stiff-contrast-1e4", "stiff-contrast-1e6",
+                                           "matrix-0.001", "matrix-0.01", "matrix-0.1",
+                                           "matrix-fill"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name)
+                             if (c == '-' || c == '.') c = '_';
+                           return name;
+                         });
+
+TEST(ExtremeCaseFailure, UnreachableStressBalanceExitsWithCodeThreeAndItsFigures) {
+  const fs::path out = forcechain::test::fresh_test_dir("unreachable-balance");
+  const auto r = forcechain::test::run_forcechain("run " + std::string(TEST_SCENES) +
+                                                  "/unreachable-stress-balance.prm --output " +
+                                                  out.string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("Stress balance tolerance"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  fs::remove_all(out);
+}
