@@ -12,6 +12,7 @@
 #include "core/errors.h"
 #include "core/summary.h"
 #include "coupling/fem_verification.h"
+#include "coupling/md_verification.h"
 
 namespace forcechain::app {
 
@@ -26,20 +27,23 @@ std::string report_markdown(const std::vector<coupling::VerificationCase>& cases
         "(setup + assembly + solve, seconds on this machine).\n\n";
   if (plots) md << "![error against run time](error_vs_time.png)\n\n";
   for (const auto& c : cases) {
-    md << "## " << c.name << "\n\n" << c.description << ". Error: " << c.error << ".\n\n";
-    md << "| " << c.parameter << " | h | DOF | iterations | error | stress error | s |\n"
+    md << "## " << c.name << "\n\n"
+       << c.description << ". Error: " << c.error << "; second error: " << c.second_error
+       << ".\n\n";
+    md << "| " << c.parameter << " | h or dt | DOF | iterations (MD: steps) | error | "
+       << "second error | s |\n"
        << "|---|---|---|---|---|---|---|\n";
     for (const auto& r : c.rows) {
       char line[256];
-      std::snprintf(line, sizeof line, "| %g | %.4g | %lld | %d | %.3e | %.3e | %.3f |\n",
+      std::snprintf(line, sizeof line, "| %g | %.4g | %lld | %d | %.3e | %.3e | %.3g |\n",
                     r.parameter, r.cell_size, r.dofs, r.iterations, r.error, r.stress_error,
                     r.seconds);
       md << line;
     }
     md << "\n";
-    if (c.parameter == "refinements") {
+    if (c.parameter != "tolerance") {
       char line[200];
-      std::snprintf(line, sizeof line, "Observed rate (last two meshes): %.2f", c.observed_rate);
+      std::snprintf(line, sizeof line, "Observed rate (last two rows): %.2f", c.observed_rate);
       md << line;
       if (c.expected_rate > 0) md << " (expected " << c.expected_rate << ")";
       md << ". ";
@@ -64,9 +68,11 @@ int run_verify(bool quick, const std::string& output_dir, bool quiet, MPI_Comm c
     require_input(!error, "verify --output " + output_dir + ": cannot create the directory (" +
                               error.message() + ")");
   }
-  const auto cases = coupling::fem_verification_cases(quick, comm, [&](const std::string& line) {
+  const auto progress = [&](const std::string& line) {
     if (root && !quiet) std::fprintf(stderr, "[verify] %s\n", line.c_str());
-  });
+  };
+  auto cases = coupling::fem_verification_cases(quick, comm, progress);
+  for (auto& c : coupling::md_verification_cases(quick, progress)) cases.push_back(std::move(c));
   if (!root) return 0;
 
   Summary summary;
@@ -94,10 +100,11 @@ int run_verify(bool quick, const std::string& output_dir, bool quiet, MPI_Comm c
     summary.set(k + "dofs", dofs);
     summary.set(k + "iterations", iterations);
     summary.set(k + "error", errors);
-    summary.set(k + "stress_error", stress_errors);
+    summary.set(k + "second_error", stress_errors);
+    summary.set(k + "second_error_measure", c.second_error);
     summary.set(k + "seconds", seconds);
     summary.set(k + "time_slope", c.time_slope);
-    if (c.parameter == "refinements") summary.set(k + "observed_rate", c.observed_rate);
+    if (c.parameter != "tolerance") summary.set(k + "observed_rate", c.observed_rate);
     if (c.expected_rate > 0) {
       summary.set(k + "expected_rate", c.expected_rate);
       if (!(std::abs(c.observed_rate - c.expected_rate) <= 0.3))

@@ -51,9 +51,11 @@ double stress_norm(const Field& sigma, const Inside& inside, double x0, double x
   return std::sqrt(sum);
 }
 
-void finish(VerificationCase& c) {
+}  // namespace
+
+void finish_case(VerificationCase& c) {
   const auto& r = c.rows;
-  if (r.size() >= 2 && c.parameter == "refinements") {
+  if (r.size() >= 2 && c.parameter != "tolerance") {
     const auto& a = r[r.size() - 2];
     const auto& b = r.back();
     c.observed_rate = std::log(a.error / b.error) / std::log(a.cell_size / b.cell_size);
@@ -65,6 +67,8 @@ void finish(VerificationCase& c) {
   }
   c.time_slope = log_slope(t, e);
 }
+
+namespace {
 
 // Solves one problem, timing setup + assemble + solve.
 template <typename Measure>
@@ -210,7 +214,7 @@ std::vector<VerificationCase> fem_verification_cases(
           }));
       report(c, c.rows.back());
     }
-    finish(c);
+    finish_case(c);
     cases.push_back(c);
   }
 
@@ -222,6 +226,7 @@ std::vector<VerificationCase> fem_verification_cases(
     c.description = "the manufactured problem on Q2 at 4 refinements, over the CG tolerance";
     c.parameter = "tolerance";
     c.error = "relative L2 error of u";
+    c.second_error = "(none)";
     for (double tolerance : {1e-2, 1e-4, 1e-6, 1e-8, 1e-10}) {
       FemProblem<2> p = manufactured_problem(m, FemCellShape::hypercube, 2, 4);
       p.solver.tolerance = tolerance;
@@ -232,7 +237,7 @@ std::vector<VerificationCase> fem_verification_cases(
           }));
       report(c, c.rows.back());
     }
-    finish(c);
+    finish_case(c);
     cases.push_back(c);
   }
 
@@ -262,7 +267,7 @@ std::vector<VerificationCase> fem_verification_cases(
                                  }));
       report(c, c.rows.back());
     }
-    finish(c);
+    finish_case(c);
     cases.push_back(c);
   }
 
@@ -275,6 +280,7 @@ std::vector<VerificationCase> fem_verification_cases(
     c.description = "Brazilian disk, load spread over ±6°, Q2, over resolution";
     c.parameter = "refinements";
     c.error = "|σ_xx(0, 0) − 2P/(πDt)|/(2P/(πDt))";
+    c.second_error = "(none)";
     const double R = 0.025, t = 0.01, P = 1e4, alpha = 6 * closed_form::pi / 180;
     const double exact = closed_form::brazilian_horizontal_stress(0, P, 2 * R, t)(0, 0);
     for (int r = 3; r <= (quick ? 4 : 6); ++r) {
@@ -285,7 +291,7 @@ std::vector<VerificationCase> fem_verification_cases(
                     }));
       report(c, c.rows.back());
     }
-    finish(c);
+    finish_case(c);
     cases.push_back(c);
   }
   return cases;

@@ -33,7 +33,7 @@ struct VerificationRow {
   long long dofs = 0;
   int iterations = 0;
   double error = 0;         // the case's error measure (relative)
-  double stress_error = 0;  // relative L2 error of σ where the case has one, else 0
+  double stress_error = 0;  // the case's second measure (VerificationCase::second_error), or 0
   double seconds = 0;       // setup + assemble + solve
 };
 
@@ -42,11 +42,16 @@ struct VerificationCase {
   std::string description;  // one line: problem, element, what is varied
   std::string parameter;    // "refinements" or "tolerance"
   std::string error;        // what `error` measures
+  std::string second_error = "relative L2 error of σ";  // what `stress_error` measures
   std::vector<VerificationRow> rows;
   double observed_rate = 0;  // −d log e / d log h over the last two rows (resolution series)
   double expected_rate = 0;  // from the element's order (0: none, e.g. a tolerance series)
   double time_slope = 0;     // least-squares d log e / d log t over the rows
 };
+
+/// Sets a case's observed rate (−d log e / d log h, or dt, over its last two rows; not for a
+/// tolerance series) and its error-against-time slope (least squares over the rows).
+void finish_case(VerificationCase& c);
 
 /// The FEM cases; quick: the small subset for CI. `progress` gets a line per run.
 std::vector<VerificationCase> fem_verification_cases(

@@ -54,4 +54,11 @@ double HertzMindlin::force(double overlap, double approach_speed, double effecti
   return f > 0 ? f : 0;
 }
 
+LinearNormal::CutCollision LinearNormal::cut_collision(double effective_mass) const {
+  const double beta = damping_ / (2 * effective_mass);
+  const double omega = std::sqrt(stiffness_ / effective_mass - beta * beta);
+  const double tf = (M_PI - std::atan2(2 * beta * omega, omega * omega - beta * beta)) / omega;
+  return {tf, -std::exp(-beta * tf) * (std::cos(omega * tf) - beta / omega * std::sin(omega * tf))};
+}
+
 }  // namespace forcechain::dem

@@ -33,6 +33,15 @@ class LinearNormal {
   double stiffness() const noexcept { return stiffness_; }  // k_n [N/m]
   double damping() const noexcept { return damping_; }      // γ_n [N·s/m]
 
+  /// The closed form of a head-on collision of reduced mass m* under this (cut) law: the
+  /// contact ends when f_n = 0, at ω t_f = π − α with tan α = 2βω/(ω² − β²), and the
+  /// restitution is e_f = −e^{−β t_f}(cos ω t_f − (β/ω) sin ω t_f), β = γ_n/(2m*),
+  /// ω = √(k_n/m* − β²) (Schwager & Pöschel 2007). Underdamped laws only (ω² > 0).
+  struct CutCollision {
+    double contact_time, restitution;
+  };
+  CutCollision cut_collision(double effective_mass) const;
+
   double viscoelastic_force(double overlap, double approach_speed) const noexcept {
     return stiffness_ * overlap + damping_ * approach_speed;
   }

@@ -88,5 +88,16 @@ TEST(Verify, QuickSeriesShowTheElementOrdersAndWriteTheirReport) {
   ASSERT_FALSE(tolerance.empty());
   EXPECT_GT(tolerance.front(), 2 * tolerance.back());
   EXPECT_NEAR(tolerance.back(), resolution.back(), 1e-6 * resolution.back());
+  // The MD collision approaches its closed form as dt falls (t_c/25 … t_c/400): the elastic
+  // one's restitution error falls 8× per halving (3.2e-8 at t_c/400), the damped one's 2×
+  // (1.1e-3): the dashpot sees the half-step velocity.
+  for (const char* name : {"md-collision-elastic", "md-collision-damped"}) {
+    const auto e = s.numbers(std::string("cases.") + name + ".error");
+    ASSERT_GE(e.size(), 4u) << name;
+    for (std::size_t i = 1; i < e.size(); ++i) EXPECT_LT(e[i], e[i - 1]) << name << " row " << i;
+  }
+  EXPECT_LT(s.numbers("cases.md-collision-elastic.error").back(), 1e-7);
+  EXPECT_LT(s.numbers("cases.md-collision-damped.error").back(), 2e-3);
+  EXPECT_NEAR(s.number("cases.md-collision-elastic.observed_rate"), 3, 0.2);
   fs::remove_all(out);
 }

@@ -19,13 +19,8 @@ struct LinearCollision {
   // The law as used is cut at f_n = 0 (no tension): contact ends at ω t_f = π − α with
   // tan α = 2βω/(ω² − β²), and e_f = −e^{−β t_f}(cos ω t_f − (β/ω) sin ω t_f)
   // (Schwager & Pöschel 2007), a little above the classical e.
-  double cut_contact_time() const {
-    return (M_PI - std::atan2(2 * beta * omega, omega * omega - beta * beta)) / omega;
-  }
-  double cut_restitution() const {
-    const double tf = cut_contact_time();
-    return -std::exp(-beta * tf) * (std::cos(omega * tf) - beta / omega * std::sin(omega * tf));
-  }
+  double cut_contact_time() const { return law.cut_collision(m).contact_time; }
+  double cut_restitution() const { return law.cut_collision(m).restitution; }
 };
 
 }  // namespace forcechain::dem::test_reference
