@@ -104,7 +104,8 @@ FemStage<dim>::FemStage(dealii::ParameterHandler& prm, const std::string&) {
 }
 
 template <int dim>
-coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thickness) const {
+coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thickness,
+                                                 double cell_size) const {
   coupling::FemProblem<dim> p;
   p.mesh = mesh_;
   for (int d = 0; d < dim; ++d) {
@@ -112,7 +113,7 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
     p.mesh.box_max[d] = box.max[d];
   }
   const Vec<dim> extent = box.extent();
-  const double h = cell_size_ > 0 ? cell_size_ : extent.minCoeff() / 32;
+  const double h = cell_size > 0 ? cell_size : extent.minCoeff() / 32;
   long long cells = 1;
   for (int d = 0; d < dim; ++d) {
     p.mesh.cells[d] = std::max(1, static_cast<int>(std::lround(extent[d] / h)));
@@ -214,7 +215,6 @@ template <int dim>
 void FemStage<dim>::run(RunContext<dim>& ctx) const {
   Box<dim> box = box_;
   double thickness = thickness_;
-  coupling::FemMesh mesh = mesh_;
   if (domain_ == "lattice") {
     require_input(ctx.lattice.has_value(),
                   "stage fem with Domain = lattice needs a lattice: add lattice (and lem) before "
@@ -222,20 +222,21 @@ void FemStage<dim>::run(RunContext<dim>& ctx) const {
     box = ctx.lattice->box;
     thickness = ctx.lattice->thickness;
   }
-  FemStage<dim> self = *this;
+  double cell_size = cell_size_;
   if (domain_ == "lattice" && cell_size_ == 0) {
     // A quarter of the mean bond length: the continuum resolves what the lattice does.
     const auto& lattice = *ctx.lattice;
     double length = 0;
     for (const auto& bond : lattice.bond_nodes)
       length += (lattice.node_position[bond[1]] - lattice.node_position[bond[0]]).norm();
-    if (!lattice.bond_nodes.empty()) self.cell_size_ = 0.25 * length / lattice.bond_nodes.size();
+    if (!lattice.bond_nodes.empty()) cell_size = 0.25 * length / lattice.bond_nodes.size();
   }
-  auto fem = std::make_shared<coupling::FemElasticity<dim>>(self.problem(box, thickness), ctx.comm);
+  auto fem =
+      std::make_shared<coupling::FemElasticity<dim>>(problem(box, thickness, cell_size), ctx.comm);
   const coupling::FemReport& r = fem->run(ctx.timings);
   auto& summary = ctx.summary;
-  const bool simplex = mesh.shape == coupling::FemCellShape::simplex;
-  summary.set("fem.element", std::string(simplex ? "P" : "Q") + std::to_string(mesh.degree));
+  const bool simplex = mesh_.shape == coupling::FemCellShape::simplex;
+  summary.set("fem.element", std::string(simplex ? "P" : "Q") + std::to_string(mesh_.degree));
   summary.set("fem.dofs", r.dofs);
   summary.set("fem.cells", r.cells);
   summary.set("fem.iterations", r.iterations);
@@ -249,7 +250,7 @@ void FemStage<dim>::run(RunContext<dim>& ctx) const {
     for (int j = i; j < dim; ++j)
       summary.set(std::string("fem.mean_stress.") + axes[i] + axes[j], mean(i, j));
   ctx.reporter.message("fem", std::to_string(r.dofs) + " DOF (" + (simplex ? "P" : "Q") +
-                                  std::to_string(mesh.degree) + ", " + std::to_string(r.cells) +
+                                  std::to_string(mesh_.degree) + ", " + std::to_string(r.cells) +
                                   " cells), " + r.solver_description + ": " +
                                   std::to_string(r.iterations) + " iterations, relative residual " +
                                   figure(r.relative_residual, 3));

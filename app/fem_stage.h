@@ -24,7 +24,7 @@ class FemStage {
   void run(RunContext<dim>& ctx) const;
 
  private:
-  coupling::FemProblem<dim> problem(const Box<dim>& box, double thickness) const;
+  coupling::FemProblem<dim> problem(const Box<dim>& box, double thickness, double cell_size) const;
   void compare_with_lattice(RunContext<dim>& ctx, const coupling::FemElasticity<dim>& fem) const;
 
   std::string domain_;  // "lattice" or "box"

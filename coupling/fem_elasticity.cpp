@@ -40,6 +40,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "core/errors.h"
 
@@ -47,12 +48,23 @@ namespace forcechain::coupling {
 
 namespace dl = dealii;
 
+namespace {
+
+// λ and μ of the material; plane stress (2D) through λ* = 2λμ/(λ + 2μ).
 template <int dim>
-Mat<dim> isotropic_stress(const Mat<dim>& strain, const FemMaterial& m, PlaneModel plane) {
+std::pair<double, double> lame_constants(const FemMaterial& m, PlaneModel plane) {
   const double E = m.youngs_modulus, nu = m.poisson_ratio;
   const double mu = E / (2 * (1 + nu));
   double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
   if (dim == 2 && plane == PlaneModel::stress) lambda = 2 * lambda * mu / (lambda + 2 * mu);
+  return {lambda, mu};
+}
+
+}  // namespace
+
+template <int dim>
+Mat<dim> isotropic_stress(const Mat<dim>& strain, const FemMaterial& m, PlaneModel plane) {
+  const auto [lambda, mu] = lame_constants<dim>(m, plane);
   return lambda * strain.trace() * Mat<dim>::Identity() + 2 * mu * strain;
 }
 
@@ -315,10 +327,7 @@ void FemElasticity<dim>::Impl::assemble() {
     tractions[boundary_id(t.boundary)] = &t.traction;
 
   // σ(ε) = λ tr(ε) I + 2 μ ε (λ* in plane stress): ε(φ_i) : σ(ε(φ_j)).
-  const double E = problem.material.youngs_modulus, nu = problem.material.poisson_ratio;
-  const double mu = E / (2 * (1 + nu));
-  double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
-  if (dim == 2 && problem.plane == PlaneModel::stress) lambda = 2 * lambda * mu / (lambda + 2 * mu);
+  const auto [lambda, mu] = lame_constants<dim>(problem.material, problem.plane);
 
   std::vector<dl::SymmetricTensor<2, dim>> strain(n);
   std::vector<double> divergence(n);
