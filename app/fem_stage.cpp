@@ -40,6 +40,10 @@ void FemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
                     "the homogeneous-limit comparison).");
   prm.declare_entry("Poisson ratio", "0.25", Double(-0.999, 0.499), "ν of the continuum.");
   prm.declare_entry("Plane", "strain", Selection("strain|stress"), "2D: plane strain or stress.");
+  prm.declare_entry("Material", "given", Selection("given|lattice calibration"),
+                    "given: Young's modulus, Poisson ratio and Plane above. lattice calibration: "
+                    "the E and ν the calibration stage measured on the lattice (run it before "
+                    "fem), in plane stress in 2D, which has the lattice's in-plane stiffness.");
   prm.declare_entry("Loading", "vertical compression",
                     Selection("vertical compression|bonded platens|custom"),
                     "vertical compression: the LEM's (bottom held vertically, the bottom-left "
@@ -76,6 +80,7 @@ FemStage<dim>::FemStage(dealii::ParameterHandler& prm, const std::string&) {
   material_.poisson_ratio = prm.get_double("Poisson ratio");
   plane_ =
       prm.get("Plane") == "stress" ? coupling::PlaneModel::stress : coupling::PlaneModel::strain;
+  calibrated_material_ = prm.get("Material") == "lattice calibration";
   loading_ = prm.get("Loading");
   vertical_strain_ = prm.get_double("Vertical strain");
   custom_conditions_ = parse_boundary_conditions<dim>(prm.get("Boundary conditions"),
@@ -105,24 +110,40 @@ FemStage<dim>::FemStage(dealii::ParameterHandler& prm, const std::string&) {
 
 template <int dim>
 coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thickness,
-                                                 double cell_size) const {
+                                                 double cell_size,
+                                                 const coupling::FemMaterial& material,
+                                                 coupling::PlaneModel plane,
+                                                 const FemShape& shape) const {
   coupling::FemProblem<dim> p;
   p.mesh = mesh_;
+  p.mesh.domain = shape.kind;
   for (int d = 0; d < dim; ++d) {
     p.mesh.box_min[d] = box.min[d];
     p.mesh.box_max[d] = box.max[d];
+    p.mesh.center[d] = 0.5 * (box.min[d] + box.max[d]);
   }
   const Vec<dim> extent = box.extent();
   const double h = cell_size > 0 ? cell_size : extent.minCoeff() / 32;
   long long cells = 1;
-  for (int d = 0; d < dim; ++d) {
-    p.mesh.cells[d] = std::max(1, static_cast<int>(std::lround(extent[d] / h)));
-    cells *= p.mesh.cells[d];
+  if (shape.kind == coupling::FemDomainKind::box) {
+    for (int d = 0; d < dim; ++d) {
+      p.mesh.cells[d] = std::max(1, static_cast<int>(std::lround(extent[d] / h)));
+      cells *= p.mesh.cells[d];
+    }
+  } else {
+    // The generators' coarse cells are about half the disk's radius or of the plate's half
+    // width across: refine until they reach h.
+    const bool disk = shape.kind == coupling::FemDomainKind::disk;
+    (disk ? p.mesh.radius : p.mesh.hole_radius) = shape.radius;
+    p.mesh.load_arc = disk ? shape.load_arc : 0.0;
+    const double coarse = 0.5 * (disk ? shape.radius : 0.5 * extent.minCoeff());
+    p.mesh.refinements = std::max(0, static_cast<int>(std::ceil(std::log2(coarse / h) - 1e-9)));
+    cells = static_cast<long long>(box.volume() / (h * h));
   }
   require_entry(cells <= 4000000, entry_name("fem", "Cell size"), figure(h),
                 "a size giving at most 4e6 cells (" + std::to_string(cells) + " here)");
-  p.material = material_;
-  p.plane = plane_;
+  p.material = material;
+  p.plane = plane;
   p.thickness = thickness;
   p.solver = solver_;
   const double height = extent[vertical];
@@ -132,13 +153,23 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
   all.fill(true);
   Vec<dim> down = Vec<dim>::Zero();
   down[vertical] = -vertical_strain_ * height;
+  // The lattice's corner nodes: the bottom's ends, or the disk's lowest point.
+  const auto corner_point = [&](const std::string& set) {
+    Vec<dim> point = box.min;
+    if (set == "corner-right") point[0] = box.max[0];
+    if (shape.kind == coupling::FemDomainKind::disk) {
+      point = 0.5 * (box.min + box.max);
+      point[vertical] -= shape.radius;
+    }
+    return point;
+  };
   if (loading_ == "vertical compression") {
     // The LEM's supports: the bottom held vertically, its first corner in every other
     // direction (a statically determinate rest of the rigid-body modes in 2D; in 3D the
     // corner and the bottom's far x corner along z).
     p.dirichlet.push_back({"bottom", only_vertical, constant(Vec<dim>::Zero())});
     for (int c = 0; c < dim; ++c)
-      if (c != vertical) p.point_constraints.push_back({box.min, c, 0.0});
+      if (c != vertical) p.point_constraints.push_back({corner_point("corner"), c, 0.0});
     if (dim == 3) {
       Vec<dim> far = box.min;
       far[0] = box.max[0];
@@ -152,23 +183,27 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
     for (const auto& bc : custom_conditions_) {
       Vec<dim> value = Vec<dim>::Zero();
       value[bc.component] = bc.value;
-      if (bc.set == "corner") {
+      if (bc.set == "corner" || bc.set == "corner-right") {
         require_entry(bc.kind == lattice::LoadKind::displacement,
-                      entry_name("fem", "Boundary conditions"), "corner:force",
+                      entry_name("fem", "Boundary conditions"), bc.set + ":force",
                       "a displacement at the corner");
-        p.point_constraints.push_back({box.min, bc.component, bc.value});
+        p.point_constraints.push_back({corner_point(bc.set), bc.component, bc.value});
       } else if (bc.kind == lattice::LoadKind::displacement) {
         std::array<bool, dim> mask{};
         mask[bc.component] = true;
         p.dirichlet.push_back({bc.set, mask, constant(value)});
       } else {
-        // A total force as a uniform traction: divided by the face's area (× thickness).
+        // A total force as a uniform traction: divided by the face's area (× thickness); on a
+        // disk's load arc, by the arc's length 2 R θ.
         const int axis = bc.set == "left" || bc.set == "right"   ? 0
                          : bc.set == "bottom" || bc.set == "top" ? 1
                                                                  : 2;
         double area = (dim == 2 ? thickness : 1.0);
-        for (int d = 0; d < dim; ++d)
-          if (d != axis) area *= extent[d];
+        if (shape.kind == coupling::FemDomainKind::disk)
+          area *= 2 * shape.radius * shape.load_arc;
+        else
+          for (int d = 0; d < dim; ++d)
+            if (d != axis) area *= extent[d];
         p.traction.push_back({bc.set, constant(Vec<dim>(value / area))});
       }
     }
@@ -178,20 +213,36 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
 
 template <int dim>
 void FemStage<dim>::compare_with_lattice(RunContext<dim>& ctx,
-                                         const coupling::FemElasticity<dim>& fem) const {
+                                         const coupling::FemElasticity<dim>& fem, double h) const {
   // At the lattice nodes, weighted by their Voronoi volumes: ‖u_fem − u_lem‖/‖u_fem‖ and the
   // same for σ_yy; and the mean σ_yy of both (the effective-modulus difference at the same
   // strain).
   ScopedTimer timer(ctx.timings, "fem.compare");
   const auto& lattice = *ctx.lattice;
   const auto& lem = *ctx.lem;
-  const auto u = fem.displacement_at(lattice.node_position);
-  const auto sigma = fem.stress_at(lattice.node_position);
-  double du = 0, uu = 0, ds = 0, ss = 0;
+  // Nodes on a circle may lie just outside the mesh's polygonal (or quadratic) boundary: they
+  // are moved radially into it by twice the sag of a chord of the cell size, h²/(4R).
+  std::vector<Vec<dim>> points = lattice.node_position;
+  const double radius = lattice.disk_radius > 0 ? lattice.disk_radius : lattice.hole_radius;
+  if (radius > 0) {
+    const Vec<dim> center = 0.5 * (lattice.box.min + lattice.box.max);
+    const double inset = h * h / (4 * radius) + 1e-9 * radius;
+    for (auto& x : points) {
+      const Vec<dim> d = x - center;
+      const double r = d.norm();
+      if (lattice.disk_radius > 0 && r > radius - inset) x = center + (radius - inset) / r * d;
+      if (lattice.hole_radius > 0 && r < radius + inset) x = center + (radius + inset) / r * d;
+    }
+  }
+  const auto u = fem.displacement_at(points);
+  const auto sigma = fem.stress_at(points);
+  double du = 0, uu = 0, ds = 0, ss = 0, dt = 0, tt = 0;
   for (std::size_t a = 0; a < u.size(); ++a) {
     const double v = lattice.node_volume[a];
     du += v * (u[a] - lem.displacement[a]).squaredNorm();
     uu += v * u[a].squaredNorm();
+    dt += v * (sigma[a] - lem.node_stress[a]).squaredNorm();
+    tt += v * sigma[a].squaredNorm();
     const double s_fem = sigma[a](vertical, vertical),
                  s_lem = lem.node_stress[a](vertical, vertical);
     ds += v * (s_fem - s_lem) * (s_fem - s_lem);
@@ -202,13 +253,24 @@ void FemStage<dim>::compare_with_lattice(RunContext<dim>& ctx,
   auto& summary = ctx.summary;
   summary.set("fem.l2_error_vs_lattice.displacement", std::sqrt(du / std::max(uu, 1e-300)));
   summary.set("fem.l2_error_vs_lattice.stress_yy", std::sqrt(ds / std::max(ss, 1e-300)));
+  summary.set("fem.l2_error_vs_lattice.stress", std::sqrt(dt / std::max(tt, 1e-300)));
   summary.set("fem.mean_stress_yy_vs_lattice",
               (mean_lem - mean_fem) / std::max(std::abs(mean_fem), 1e-300));
+  // The effective-modulus difference at the same boundary displacements, for any loading: the
+  // two mean stress tensors over the lattice's domain (FEM: its mesh's).
+  const Mat<dim> mean_fem_tensor = fem.mean_stress();
+  summary.set("fem.mean_stress_vs_lattice", (lem.mean_stress - mean_fem_tensor).norm() /
+                                                std::max(mean_fem_tensor.norm(), 1e-300));
   ctx.reporter.message(
-      "fem", "against the lattice at its " + std::to_string(u.size()) + " nodes: displacement " +
-                 figure(std::sqrt(du / std::max(uu, 1e-300)), 3) + ", σ_yy " +
-                 figure(std::sqrt(ds / std::max(ss, 1e-300)), 3) +
-                 " (relative L2); mean σ_yy LEM/FEM " + figure(mean_lem / mean_fem, 4));
+      "fem",
+      "against the lattice at its " + std::to_string(u.size()) + " nodes: displacement " +
+          figure(std::sqrt(du / std::max(uu, 1e-300)), 3) + ", σ_yy " +
+          figure(std::sqrt(ds / std::max(ss, 1e-300)), 3) + ", σ " +
+          figure(std::sqrt(dt / std::max(tt, 1e-300)), 3) + " (relative L2); mean σ_yy LEM/FEM " +
+          figure(mean_lem / mean_fem, 4) + ", mean σ difference " +
+          figure(
+              (lem.mean_stress - mean_fem_tensor).norm() / std::max(mean_fem_tensor.norm(), 1e-300),
+              3));
 }
 
 template <int dim>
@@ -231,8 +293,31 @@ void FemStage<dim>::run(RunContext<dim>& ctx) const {
       length += (lattice.node_position[bond[1]] - lattice.node_position[bond[0]]).norm();
     if (!lattice.bond_nodes.empty()) cell_size = 0.25 * length / lattice.bond_nodes.size();
   }
-  auto fem =
-      std::make_shared<coupling::FemElasticity<dim>>(problem(box, thickness, cell_size), ctx.comm);
+  coupling::FemMaterial material = material_;
+  coupling::PlaneModel plane = plane_;
+  if (calibrated_material_) {
+    require_input(ctx.calibration.has_value(),
+                  "stage fem with Material = lattice calibration needs the calibration stage "
+                  "before it in Stages");
+    material = {ctx.calibration->youngs_modulus, ctx.calibration->poisson_ratio};
+    plane = coupling::PlaneModel::stress;
+    require_input(material.poisson_ratio > -0.999 && material.poisson_ratio < 0.499,
+                  "stage fem: the lattice's calibrated Poisson ratio " +
+                      figure(material.poisson_ratio, 4) + " is outside (−1, 0.5)");
+    ctx.reporter.message(
+        "fem", "material from the lattice calibration: E = " + figure(material.youngs_modulus, 6) +
+                   " Pa, ν = " + figure(material.poisson_ratio, 4) + " (plane stress)");
+  }
+  ctx.summary.set("fem.youngs_modulus", material.youngs_modulus);
+  ctx.summary.set("fem.poisson_ratio", material.poisson_ratio);
+  FemShape shape;
+  if (domain_ == "lattice" && ctx.lattice->hole_radius > 0)
+    shape = {coupling::FemDomainKind::plate_with_hole, ctx.lattice->hole_radius, 0.0};
+  if (domain_ == "lattice" && ctx.lattice->disk_radius > 0)
+    shape = {coupling::FemDomainKind::disk, ctx.lattice->disk_radius, ctx.lattice->load_arc};
+  if (cell_size == 0) cell_size = box.extent().minCoeff() / 32;
+  auto fem = std::make_shared<coupling::FemElasticity<dim>>(
+      problem(box, thickness, cell_size, material, plane, shape), ctx.comm);
   const coupling::FemReport& r = fem->run(ctx.timings);
   auto& summary = ctx.summary;
   const bool simplex = mesh_.shape == coupling::FemCellShape::simplex;
@@ -254,7 +339,7 @@ void FemStage<dim>::run(RunContext<dim>& ctx) const {
                                   " cells), " + r.solver_description + ": " +
                                   std::to_string(r.iterations) + " iterations, relative residual " +
                                   figure(r.relative_residual, 3));
-  if (ctx.lattice && ctx.lem && domain_ == "lattice") compare_with_lattice(ctx, *fem);
+  if (ctx.lattice && ctx.lem && domain_ == "lattice") compare_with_lattice(ctx, *fem, cell_size);
   ctx.fem = fem;
 }
 

@@ -24,8 +24,17 @@ class FemStage {
   void run(RunContext<dim>& ctx) const;
 
  private:
-  coupling::FemProblem<dim> problem(const Box<dim>& box, double thickness, double cell_size) const;
-  void compare_with_lattice(RunContext<dim>& ctx, const coupling::FemElasticity<dim>& fem) const;
+  // The lattice's shape in its box (mesh/lattice_builder.h): box, plate with a hole, disk.
+  struct FemShape {
+    coupling::FemDomainKind kind = coupling::FemDomainKind::box;
+    double radius = 0;    // of the hole or the disk [m]
+    double load_arc = 0;  // disk [rad]
+  };
+  coupling::FemProblem<dim> problem(const Box<dim>& box, double thickness, double cell_size,
+                                    const coupling::FemMaterial& material,
+                                    coupling::PlaneModel plane, const FemShape& shape) const;
+  void compare_with_lattice(RunContext<dim>& ctx, const coupling::FemElasticity<dim>& fem,
+                            double cell_size) const;
 
   std::string domain_;  // "lattice" or "box"
   Box<dim> box_;
@@ -33,6 +42,7 @@ class FemStage {
   double cell_size_ = 0;
   coupling::FemMaterial material_;
   coupling::PlaneModel plane_ = coupling::PlaneModel::strain;
+  bool calibrated_material_ = false;  // Material = lattice calibration
   double thickness_ = 1;
   std::string loading_;
   double vertical_strain_ = 0;

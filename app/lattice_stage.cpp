@@ -25,6 +25,28 @@ void LatticeStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
       "Resolution: the mean bond length is about d_min divided by this (random points "
       "are drawn with a rejection distance 1/1.45 of it; lattice.resolution reports "
       "the mean bond length / d_min achieved).");
+  prm.declare_entry("Domain", "packing", Selection("packing|box"),
+                    "packing: the packing's box (less Crop margin), labelled by its particles and "
+                    "bridges; box: Box min and Box max, one homogeneous matrix phase and no "
+                    "packing needed (the homogeneous limit: calibration, the continuum "
+                    "comparison).");
+  prm.declare_entry("Box min", dim == 2 ? "0, 0" : "0, 0, 0", Anything(),
+                    "Domain = box: the lower corner [m].");
+  prm.declare_entry("Box max", dim == 2 ? "1, 1" : "1, 1, 1", Anything(),
+                    "Domain = box: the upper corner [m].");
+  prm.declare_entry("Bond length", "0.05", Double(0),
+                    "Domain = box: the mean bond length asked for [m] (Nodes per minimum "
+                    "diameter is then unused).");
+  prm.declare_entry("Shape", "box", Selection("box|plate with hole|disk"),
+                    "The lattice's domain inside its box (2D): the box; the box less a circular "
+                    "hole at its centre (set hole: the nodes whose cells reach into it); or the "
+                    "disk at the box centre (sets rim, and top and bottom: the rim nodes within "
+                    "Load arc of the vertical axis; corner: the lowest rim node).");
+  prm.declare_entry("Radius", "0", Double(0),
+                    "Shape = plate with hole: the hole's radius; disk: the disk's radius [m]; 0: a "
+                    "fifth of the box width (hole) or half the smaller box edge (disk).");
+  prm.declare_entry("Load arc", "6", Double(0, 90),
+                    "Shape = disk: half-angle [degrees] of the top and bottom load sets.");
   prm.declare_entry("Maximum consecutive failures", "2000", Integer(1),
                     "Random points: stop after this many consecutive rejected tries.");
   prm.declare_entry("Thickness", "1", Double(0), "Out-of-plane thickness t [m] (2D).");
@@ -55,6 +77,16 @@ template <int dim>
 LatticeStage<dim>::LatticeStage(dealii::ParameterHandler& prm, const std::string& scene_dir) {
   prm.enter_subsection("Lattice");
   type_ = prm.get("Type");
+  box_domain_ = prm.get("Domain") == "box";
+  box_.min = parse_vector<dim>(prm.get("Box min"), entry_name("lattice", "Box min"));
+  box_.max = parse_vector<dim>(prm.get("Box max"), entry_name("lattice", "Box max"));
+  bond_length_ = prm.get_double("Bond length");
+  const std::string shape = prm.get("Shape");
+  shape_ = shape == "disk"              ? mesh::LatticeShape::disk
+           : shape == "plate with hole" ? mesh::LatticeShape::plate_with_hole
+                                        : mesh::LatticeShape::box;
+  radius_ = prm.get_double("Radius");
+  load_arc_degrees_ = prm.get_double("Load arc");
   nodes_per_d_min_ = prm.get_double("Nodes per minimum diameter");
   max_failures_ = prm.get_integer("Maximum consecutive failures");
   thickness_ = prm.get_double("Thickness");
@@ -70,6 +102,15 @@ LatticeStage<dim>::LatticeStage(dealii::ParameterHandler& prm, const std::string
                 "a positive thickness");
   require_entry(!anchored_sets_.empty(), entry_name("lattice", "Anchored sets"), "(empty)",
                 "at least one boundary set");
+  if (box_domain_) {
+    for (int d = 0; d < dim; ++d)
+      require_entry(box_.max[d] > box_.min[d], entry_name("lattice", "Box max"),
+                    figure(box_.max[d]), "above Box min on every axis");
+    require_entry(bond_length_ > 0, entry_name("lattice", "Bond length"), figure(bond_length_),
+                  "a positive length");
+  }
+  require_entry(dim == 2 || shape_ == mesh::LatticeShape::box, entry_name("lattice", "Shape"),
+                shape, "box in 3D (the hole and the disk are 2D shapes)");
 }
 
 namespace {
@@ -91,7 +132,51 @@ void restore_corner(LatticeGeometry<dim>& lattice) {
 }  // namespace
 
 template <int dim>
+mesh::LatticeParameters LatticeStage<dim>::lattice_parameters(double bond_length,
+                                                              const Box<dim>& domain) const {
+  mesh::LatticeParameters lp;
+  lp.type = type_ == "triangular" ? mesh::LatticeType::triangular : mesh::LatticeType::random;
+  // Saturated random sequential addition with rejection distance s gives Delaunay edges of mean
+  // length ≈ 1.45 s (measured 1.45 on 1M points; 1.41 on 15k, where the evenly spaced edge
+  // points weigh more), so s follows from the resolution asked for.
+  constexpr double random_edge_over_spacing = 1.45;
+  lp.spacing =
+      lp.type == mesh::LatticeType::random ? bond_length / random_edge_over_spacing : bond_length;
+  lp.max_consecutive_failures = max_failures_;
+  lp.thickness = thickness_;
+  lp.shape = shape_;
+  const double width = domain.extent()[0], smaller = domain.extent().minCoeff();
+  lp.radius = radius_ > 0 ? radius_ : shape_ == mesh::LatticeShape::disk ? smaller / 2 : width / 5;
+  lp.load_arc = load_arc_degrees_ * M_PI / 180;
+  return lp;
+}
+
+template <int dim>
+void LatticeStage<dim>::run_box(RunContext<dim>& ctx) const {
+  const mesh::LatticeParameters lp = lattice_parameters(bond_length_, box_);
+  RandomStream random(ctx.seed, "lattice");
+  {
+    ScopedTimer timer(ctx.timings, "lattice.build");
+    ctx.lattice = mesh::build_lattice<dim>(box_, lp, random, ctx.reporter);
+  }
+  const auto& lattice = *ctx.lattice;
+  auto& s = ctx.summary;
+  s.set("lattice.type", type_);
+  s.set("lattice.nodes", lattice.nodes());
+  s.set("lattice.bonds", lattice.bonds());
+  s.set("lattice.dofs", lattice.nodes() * (dim == 2 ? 3 : 6));
+  s.set("lattice.spacing", lp.spacing);
+  s.set("lattice.mean_bond_length", mesh::mean_bond_length(lattice));
+  s.set("lattice.domain_volume", lattice.volume());
+  s.set("lattice.domain_volume_error", lattice.domain_volume_error);
+  ctx.reporter.message("lattice", std::to_string(lattice.nodes()) + " nodes, " +
+                                      std::to_string(lattice.bonds()) +
+                                      " bonds, one matrix phase (Domain = box)");
+}
+
+template <int dim>
 void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
+  if (box_domain_) return run_box(ctx);
   require_input(ctx.packing.has_value(),
                 "stage lattice needs a packing: add packing before lattice in Stages");
   const auto& packing = *ctx.packing;
@@ -104,18 +189,7 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   require_entry((domain.extent().array() > 0).all(), entry_name("lattice", "Crop margin"),
                 std::to_string(crop_margin_), "a margin that leaves a non-empty domain");
 
-  mesh::LatticeParameters lp;
-  lp.type = type_ == "triangular" ? mesh::LatticeType::triangular : mesh::LatticeType::random;
-  // Saturated random sequential addition with rejection distance s gives Delaunay edges of mean
-  // length ≈ 1.45 s (measured 1.45 on 1M points; 1.41 on 15k, where the evenly spaced edge
-  // points weigh more), so s follows from the resolution asked for.
-  constexpr double random_edge_over_spacing = 1.45;
-  const double bond_length = d_min / nodes_per_d_min_;
-  lp.spacing =
-      lp.type == mesh::LatticeType::random ? bond_length / random_edge_over_spacing : bond_length;
-  lp.max_consecutive_failures = max_failures_;
-  lp.thickness = thickness_;
-
+  const mesh::LatticeParameters lp = lattice_parameters(d_min / nodes_per_d_min_, domain);
   RandomStream random(ctx.seed, "lattice");
   {
     ScopedTimer timer(ctx.timings, "lattice.build");
@@ -180,6 +254,8 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   s.set("lattice.removed_void_nodes", labels.removed_nodes);
   s.set("lattice.floating_clusters", floating_clusters);
   s.set("lattice.floating_nodes", floating_nodes);
+  s.set("lattice.domain_volume", lattice.volume());
+  s.set("lattice.domain_volume_error", lattice.domain_volume_error);
   ctx.reporter.message("lattice", std::to_string(lattice.nodes()) + " nodes, " +
                                       std::to_string(lattice.bonds()) + " bonds, resolution " +
                                       std::to_string(resolution) + " d_min, matrix fraction " +

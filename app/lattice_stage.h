@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/run_context.h"
+#include "mesh/lattice_builder.h"
 
 namespace dealii {
 class ParameterHandler;  // deal.II stays in the .cpp files (design.md)
@@ -22,7 +23,16 @@ class LatticeStage {
   void run(RunContext<dim>& ctx) const;
 
  private:
+  void run_box(RunContext<dim>& ctx) const;  // Domain = box: homogeneous, no packing
+  mesh::LatticeParameters lattice_parameters(double bond_length, const Box<dim>& domain) const;
+
   std::string type_;
+  bool box_domain_ = false;
+  Box<dim> box_;
+  double bond_length_ = 0.05;
+  mesh::LatticeShape shape_ = mesh::LatticeShape::box;
+  double radius_ = 0;
+  double load_arc_degrees_ = 6;
   double nodes_per_d_min_ = 8;
   std::size_t max_failures_ = 2000;
   double thickness_ = 1;

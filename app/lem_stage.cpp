@@ -44,10 +44,12 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Particle strength", "0", Double(0), "Normal-force threshold [N]; 0: none.");
   prm.declare_entry("Matrix strength", "0", Double(0), "Normal-force threshold [N]; 0: none.");
   prm.declare_entry("Interface strength", "0", Double(0), "Normal-force threshold [N]; 0: none.");
-  prm.declare_entry("Loading", "vertical compression", Selection("vertical compression|custom"),
+  prm.declare_entry("Loading", "vertical compression",
+                    Selection("vertical compression|bonded platens|custom"),
                     "vertical compression: bottom held vertically, the corner node also "
                     "horizontally and in rotation, top displaced down by Vertical strain × height, "
-                    "lateral faces free. custom: Boundary conditions.");
+                    "lateral faces free. bonded platens: bottom and top also held horizontally "
+                    "(no slip; rotations free). custom: Boundary conditions.");
   prm.declare_entry("Vertical strain", "1e-4", Double(-0.1, 0.1),
                     "Vertical compression: imposed strain (positive shortens the sample).");
   prm.declare_entry("Boundary conditions", "", Anything(),
@@ -74,7 +76,8 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
       "this, else the solve is repeated with a tolerance tightened by the ratio (twice at "
       "most, down to 1e-13), then exit 3. At high stiffness contrast the residual of the "
       "stiff particles hides unbalanced forces in the matrix: at 10^6 a 1e-8 residual left "
-      "1.7e-3 here (1e-7 to 1e-6 at contrast 100). 0: no check. Vertical compression only (it "
+      "1.7e-3 here (1e-7 to 1e-6 at contrast 100). 0: no check. Not with custom loading or a disk "
+      "(it "
       "needs the top reaction).");
   prm.leave_subsection();
   prm.leave_subsection();
@@ -171,9 +174,16 @@ std::vector<lattice::BoundaryCondition> LemStage<dim>::boundary_conditions(
   const double height = lattice.box.extent()[vertical];
   std::vector<lattice::BoundaryCondition> bcs;
   bcs.push_back({"bottom", vertical, lattice::LoadKind::displacement, 0.0});
-  for (int c = 0; c < lattice::dofs_per_node<dim>; ++c)
-    if (c != vertical) bcs.push_back({"corner", c, lattice::LoadKind::displacement, 0.0});
+  if (loading_ != "bonded platens")
+    for (int c = 0; c < lattice::dofs_per_node<dim>; ++c)
+      if (c != vertical) bcs.push_back({"corner", c, lattice::LoadKind::displacement, 0.0});
   bcs.push_back({"top", vertical, lattice::LoadKind::displacement, -vertical_strain_ * height});
+  if (loading_ == "bonded platens")  // no slip on either platen: every translation held
+    for (int c = 0; c < dim; ++c)
+      if (c != vertical) {
+        bcs.push_back({"bottom", c, lattice::LoadKind::displacement, 0.0});
+        bcs.push_back({"top", c, lattice::LoadKind::displacement, 0.0});
+      }
   return bcs;
 }
 
@@ -187,8 +197,12 @@ std::optional<std::pair<double, double>> stress_balance(const LatticeGeometry<di
                                                         const LatticeSolution<dim>& s) {
   const int vertical = dim - 1;
   const auto top = s.reaction_force.find("top");
-  if (top == s.reaction_force.end()) return std::nullopt;
-  const double area = lattice.box.volume() / lattice.box.extent()[vertical] * lattice.thickness;
+  // The identity needs a flat top face: a disk's load arc is not one (its nodes' heights differ
+  // by R(1 − cos θ), 0.5 % at 6°).
+  if (top == s.reaction_force.end() || lattice.disk_radius > 0) return std::nullopt;
+  // Σ_a V^a σ^a_vv = H·F_top for a sample of height H whose other faces carry no vertical
+  // load, with or without a hole: the mean over the domain's volume is H·F_top/(V t).
+  const double area = lattice.volume() / lattice.box.extent()[vertical] * lattice.thickness;
   const double boundary_stress = top->second[vertical] / area;
   const double mean = s.mean_stress(vertical, vertical);
   return std::pair{boundary_stress,
@@ -245,7 +259,7 @@ void LemStage<dim>::run(RunContext<dim>& ctx) const {
   // The stress balance check (parameter "Stress balance tolerance"): tighten and solve again.
   int resolves = 0;
   for (auto balance = stress_balance(*ctx.lattice, *ctx.lem);
-       stress_balance_tolerance_ > 0 && balance && ctx.lem->converged &&
+       stress_balance_tolerance_ > 0 && loading_ != "custom" && balance && ctx.lem->converged &&
        balance->second > stress_balance_tolerance_;
        balance = stress_balance(*ctx.lattice, *ctx.lem)) {
     constexpr double floor = 1e-13;  // CG's true residual stalls near 1e-15 (measured)

@@ -22,6 +22,9 @@ class LemStage {
   void run(RunContext<dim>& ctx) const;
   /// True if the stage reads its lattice from an earlier run (set Input), not from this one.
   bool reads_input() const { return !input_.empty(); }
+  /// The bond model and solver as read (the calibration stage's patch tests use them).
+  const lattice::LemModel& model() const { return model_; }
+  const lattice::SolverParameters& solver() const { return solver_; }
 
  private:
   std::vector<lattice::BoundaryCondition> boundary_conditions(

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/analysis_stage.h"
+#include "app/calibration_stage.h"
 #include "app/fem_stage.h"
 #include "app/lattice_stage.h"
 #include "app/lem_stage.h"
@@ -20,8 +21,8 @@
 namespace forcechain::app {
 
 const std::vector<std::string>& known_stages() {
-  static const std::vector<std::string> stages{"packing", "lattice",  "lem",   "md",
-                                               "fem",     "analysis", "output"};
+  static const std::vector<std::string> stages{"packing", "lattice", "calibration", "lem",
+                                               "md",      "fem",     "analysis",    "output"};
   return stages;
 }
 
@@ -29,9 +30,14 @@ namespace {
 
 // Stage → the stages whose output it reads (one of them must run before it).
 const std::map<std::string, std::vector<std::string>>& stage_inputs() {
-  static const std::map<std::string, std::vector<std::string>> inputs{
-      {"packing", {}}, {"lattice", {"packing"}}, {"lem", {"lattice"}}, {"md", {"packing"}},
-      {"fem", {}},     {"analysis", {}},         {"output", {}}};
+  static const std::map<std::string, std::vector<std::string>> inputs{{"packing", {}},
+                                                                      {"lattice", {"packing"}},
+                                                                      {"calibration", {"lattice"}},
+                                                                      {"lem", {"lattice"}},
+                                                                      {"md", {"packing"}},
+                                                                      {"fem", {}},
+                                                                      {"analysis", {}},
+                                                                      {"output", {}}};
   return inputs;
 }
 
@@ -54,7 +60,8 @@ void declare_stages(dealii::ParameterHandler& prm, const std::vector<std::string
   };
   if (wanted("packing")) PackingStage<dim>::declare_parameters(prm);
   if (wanted("lattice")) LatticeStage<dim>::declare_parameters(prm);
-  if (wanted("lem")) LemStage<dim>::declare_parameters(prm);
+  if (wanted("lem") || wanted("calibration")) LemStage<dim>::declare_parameters(prm);
+  if (wanted("calibration")) CalibrationStage<dim>::declare_parameters(prm);
   if (wanted("md")) MdStage<dim>::declare_parameters(prm);
   if (wanted("fem")) FemStage<dim>::declare_parameters(prm);
   if (wanted("analysis")) AnalysisStage<dim>::declare_parameters(prm);
@@ -88,6 +95,13 @@ std::string lem_input(dealii::ParameterHandler& prm) {
   return input;
 }
 
+bool lattice_on_box(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Lattice");
+  const bool box = prm.get("Domain") == "box";
+  prm.leave_subsection();
+  return box;
+}
+
 std::string md_restart(dealii::ParameterHandler& prm) {
   prm.enter_subsection("MD");
   const std::string restart = prm.get("Restart");
@@ -101,6 +115,7 @@ struct Pipeline {
   std::vector<std::string> stages;
   std::optional<PackingStage<dim>> packing;
   std::optional<LatticeStage<dim>> lattice;
+  std::optional<CalibrationStage<dim>> calibration;
   std::optional<LemStage<dim>> lem;
   std::optional<MdStage<dim>> md;
   std::optional<FemStage<dim>> fem;
@@ -118,6 +133,7 @@ struct Pipeline {
       for (std::size_t l = 0; l < k; ++l)
         require_input(stages[l] != s, "scene " + scene + ": \"Stages\" names " + s + " twice");
       if (s == "lem" && !lem_input(prm).empty()) continue;  // reads an earlier run's lattice
+      if (s == "lattice" && lattice_on_box(prm)) continue;  // needs no packing
       if (s == "md" && !md_restart(prm).empty()) continue;  // continues from a checkpoint
       for (const auto& input : stage_inputs().at(s)) {
         const bool before =
@@ -133,6 +149,7 @@ struct Pipeline {
     try {
       if (runs("packing")) packing.emplace(prm, dir);
       if (runs("lattice")) lattice.emplace(prm, dir);
+      if (runs("calibration")) calibration.emplace(prm, dir);
       if (runs("lem")) lem.emplace(prm, dir);
       if (runs("md")) md.emplace(prm, dir);
       if (runs("fem")) fem.emplace(prm, dir);
@@ -148,6 +165,7 @@ struct Pipeline {
       ctx.reporter.message(s, "start");
       if (s == "packing") packing->run(ctx);
       if (s == "lattice") lattice->run(ctx);
+      if (s == "calibration") calibration->run(ctx);
       if (s == "lem") lem->run(ctx);
       if (s == "md") md->run(ctx);
       if (s == "fem") fem->run(ctx);

@@ -17,6 +17,7 @@
 #include "core/summary.h"
 #include "core/timings.h"
 #include "coupling/fem_elasticity.h"
+#include "coupling/lattice_calibration.h"
 #include "io/hdf5_file.h"
 #include "lattice/lattice_solution.h"
 #include "mesh/lattice_geometry.h"
@@ -37,8 +38,9 @@ struct RunContext {
   std::optional<Packing<dim>> packing;
   std::optional<LatticeGeometry<dim>> lattice;
   std::optional<LatticeSolution<dim>> lem;
-  std::map<std::string, ContactNetwork<dim>> contacts;  // by method: "lem", "md", "cd"
-  std::shared_ptr<coupling::FemElasticity<dim>> fem;    // the fem stage's solved model
+  std::map<std::string, ContactNetwork<dim>> contacts;           // by method: "lem", "md", "cd"
+  std::shared_ptr<coupling::FemElasticity<dim>> fem;             // the fem stage's solved model
+  std::optional<coupling::LatticeCalibration<dim>> calibration;  // the lattice's moduli
   // Groups that stages add to results.h5 beyond the shared types (e.g. /analysis), written by
   // the output stage into the same file.
   std::vector<std::function<void(io::H5File&)>> results_writers;

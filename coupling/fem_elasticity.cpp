@@ -104,15 +104,16 @@ class FieldFunction : public dl::Function<dim> {
 
 // Boundary ids as the generators colourise them (x−, x+, y−, y+, z−, z+; the plate's hole 4;
 // the disk's rim 0).
-std::map<std::string, dl::types::boundary_id> boundary_ids(FemDomainKind domain, int dim) {
-  switch (domain) {
+std::map<std::string, dl::types::boundary_id> boundary_ids(const FemMesh& mesh, int dim) {
+  switch (mesh.domain) {
     case FemDomainKind::box:
       if (dim == 2) return {{"left", 0}, {"right", 1}, {"bottom", 2}, {"top", 3}};
       return {{"left", 0}, {"right", 1}, {"bottom", 2}, {"top", 3}, {"front", 4}, {"back", 5}};
     case FemDomainKind::plate_with_hole:
       return {{"left", 0}, {"right", 1}, {"bottom", 2}, {"top", 3}, {"hole", 4}};
     case FemDomainKind::disk:
-      return {{"boundary", 0}};
+      if (mesh.load_arc > 0) return {{"boundary", 0}, {"rim", 0}, {"top", 1}, {"bottom", 2}};
+      return {{"boundary", 0}, {"rim", 0}};
   }
   return {};
 }
@@ -242,12 +243,19 @@ void FemElasticity<dim>::Impl::make_mesh() {
     }
   }
   triangulation.refine_global(static_cast<unsigned int>(m.refinements));
+  if (m.domain == FemDomainKind::disk && m.load_arc > 0) {
+    const double half_width = m.radius * std::sin(m.load_arc) * (1 + 1e-12);
+    for (const auto& cell : triangulation.active_cell_iterators())
+      for (const auto& face : cell->face_iterators())
+        if (face->at_boundary() && std::abs(face->center()[0] - m.center[0]) <= half_width)
+          face->set_boundary_id(face->center()[1] > m.center[1] ? 1 : 2);
+  }
 }
 
 template <int dim>
 void FemElasticity<dim>::Impl::setup() {
   const FemMesh& m = problem.mesh;
-  ids = boundary_ids(m.domain, dim);
+  ids = boundary_ids(m, dim);
   make_mesh();
   const bool simplex = m.shape == FemCellShape::simplex;
   const unsigned int k = static_cast<unsigned int>(m.degree);
@@ -494,7 +502,7 @@ FemElasticity<dim>::FemElasticity(const FemProblem<dim>& problem, MPI_Comm comm)
     throw InputError("fem: Tolerance = " + std::to_string(problem.solver.tolerance) +
                      ": expected in (0, 1)");
   if (!(problem.thickness > 0)) throw InputError("fem: thickness must be > 0");
-  impl_->ids = boundary_ids(m.domain, dim);
+  impl_->ids = boundary_ids(m, dim);
   for (const auto& bc : problem.dirichlet) impl_->boundary_id(bc.boundary);
   for (const auto& t : problem.traction) impl_->boundary_id(t.boundary);
   for (const auto& pc : problem.point_constraints)

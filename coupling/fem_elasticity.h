@@ -30,7 +30,9 @@ enum class PlaneModel { strain, stress };
 /// The domain and its mesh. Boundary sets by name:
 /// - box: "left", "right" (x), "bottom", "top" (y), "front", "back" (z, 3D);
 /// - plate_with_hole (2D, hole centred in the box): the box's four faces and "hole";
-/// - disk (2D): "boundary".
+/// - disk (2D): "boundary" (also "rim"); with a load arc, "top" and "bottom" are the rim's
+///   faces whose centres lie within load_arc of the vertical axis (|x − x_c| ≤ R sin load_arc),
+///   and "boundary" is the rest.
 struct FemMesh {
   FemDomainKind domain = FemDomainKind::box;
   FemCellShape shape = FemCellShape::hypercube;
@@ -42,6 +44,7 @@ struct FemMesh {
   double hole_radius = 0;                                     // plate_with_hole [m]
   Vec<3> center = Vec<3>::Zero();                             // disk [m]
   double radius = 1;                                          // disk [m]
+  double load_arc = 0;  // disk: half-angle of the "top" and "bottom" faces [rad]; 0: none
 };
 
 struct FemMaterial {

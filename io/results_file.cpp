@@ -113,6 +113,11 @@ void write_lattice(H5File& file, const LatticeGeometry<dim>& lattice, const std:
   file.write(group + "/bond_length", lattice.bond_length, b, 1, metre);
   file.write(group + "/bond_area", lattice.bond_area, b, 1, "m^2");
   file.write_attribute(group, "thickness", lattice.thickness);
+  file.write_attribute(group, "domain_volume", lattice.volume());
+  file.write_attribute(group, "domain_volume_error", lattice.domain_volume_error);
+  file.write_attribute(group, "hole_radius", lattice.hole_radius);
+  file.write_attribute(group, "disk_radius", lattice.disk_radius);
+  file.write_attribute(group, "load_arc", lattice.load_arc);
   file.write_attribute(group, "box_min", to_std<dim>(lattice.box.min));
   file.write_attribute(group, "box_max", to_std<dim>(lattice.box.max));
   // Beyond the schema: what a later run needs to take this lattice as its Input. A lattice
@@ -194,6 +199,13 @@ LatticeGeometry<dim> read_lattice(const H5File& file, const std::string& group) 
     g.bridge_pairs.push_back({bridges.values[k], bridges.values[k + 1]});
   g.bridge_width_factor = file.read_double_attribute(group, "bridge_width_factor").at(0);
   g.thickness = file.read_double_attribute(group, "thickness").at(0);
+  if (file.has_attribute(group, "domain_volume")) {  // files before the circular shapes lack it
+    g.domain_volume = file.read_double_attribute(group, "domain_volume").at(0);
+    g.domain_volume_error = file.read_double_attribute(group, "domain_volume_error").at(0);
+    g.hole_radius = file.read_double_attribute(group, "hole_radius").at(0);
+    g.disk_radius = file.read_double_attribute(group, "disk_radius").at(0);
+    g.load_arc = file.read_double_attribute(group, "load_arc").at(0);
+  }
   const auto box_min = file.read_double_attribute(group, "box_min");
   const auto box_max = file.read_double_attribute(group, "box_max");
   require_input(box_min.size() == dim && box_max.size() == dim,

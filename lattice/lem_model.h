@@ -1,6 +1,7 @@
 #pragma once
 // The LEM's constitutive choices and loads (physics.md §2), as read from a scene.
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace forcechain::lattice {
@@ -31,10 +32,22 @@ enum class LoadKind { displacement, force };
 /// One prescribed component on a named boundary set: displacement value [m or rad] of each node,
 /// or total force [N or N·m] shared equally among the set's nodes.
 struct BoundaryCondition {
+  BoundaryCondition() = default;
+  BoundaryCondition(std::string set_name, int component_index, LoadKind load_kind,
+                    double load_value, std::vector<double> value_gradient = {})
+      : set(std::move(set_name)),
+        component(component_index),
+        kind(load_kind),
+        value(load_value),
+        gradient(std::move(value_gradient)) {}
+
   std::string set;    // "bottom", "top", "left", "right", or "corner" (the bottom-left-most node)
   int component = 0;  // 0 = x, 1 = y, (2 = z in 3D), then rotations
   LoadKind kind = LoadKind::displacement;
   double value = 0;
+  // Displacement only, optional: each node gets value + Σ_k gradient[k]·x_k (an affine field on
+  // the set, as the patch test and the calibration impose); empty: the same value everywhere.
+  std::vector<double> gradient;
 };
 
 struct SolverParameters {

@@ -95,6 +95,10 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
       require_input(std::isfinite(bc.value), "lem: boundary condition on set \"" + bc.set +
                                                  "\": value " + format(bc.value) +
                                                  " is not finite");
+      require_input(bc.gradient.size() <= std::size_t(dim) &&
+                        (bc.gradient.empty() || bc.kind == LoadKind::displacement),
+                    "lem: boundary condition on set \"" + bc.set +
+                        "\": a gradient needs a displacement and at most one entry per axis");
       const std::vector<int> set = boundary_set(lattice, bc.set);
       require_input(!set.empty(),
                     "lem: boundary condition on set \"" + bc.set + "\": the set is empty");
@@ -104,13 +108,16 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
                                                std::to_string(nodes) + " nodes");
         const long long dof = static_cast<long long>(n) * dpn + bc.component;
         if (bc.kind == LoadKind::displacement) {
+          double value = bc.value;
+          for (std::size_t k = 0; k < bc.gradient.size() && k < std::size_t(dim); ++k)
+            value += bc.gradient[k] * lattice.node_position[n][int(k)];
           require_input(
-              !fixed[dof] || prescribed[dof] == bc.value,
+              !fixed[dof] || prescribed[dof] == value,
               "lem: node " + std::to_string(n) + " component " + std::to_string(bc.component) +
                   " is prescribed twice with different values (" + format(prescribed[dof]) +
-                  " and " + format(bc.value) + ", the second from set \"" + bc.set + "\")");
+                  " and " + format(value) + ", the second from set \"" + bc.set + "\")");
           fixed[dof] = 1;
-          prescribed[dof] = bc.value;
+          prescribed[dof] = value;
         } else {
           load[dof] += bc.value / static_cast<double>(set.size());
         }

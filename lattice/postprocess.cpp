@@ -88,7 +88,7 @@ void postprocess(const LatticeGeometry<dim>& lattice, const LemModel& model,
   }
   // The macroscopic (Cauchy) stress of the domain: void carries no stress, so the average is over
   // the box, not over the nodes' volume; then it equals the boundary term exactly.
-  const double domain = lattice.box.volume() > 0 ? lattice.box.volume() : volume;
+  const double domain = lattice.volume() > 0 ? lattice.volume() : volume;
   s.mean_stress = domain > 0 ? Mat<dim>(weighted / domain) : Mat<dim>::Zero();
 
   s.reaction_force.clear();

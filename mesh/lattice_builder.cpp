@@ -48,11 +48,14 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 // RSA, at a fraction of the cost near saturation.
 class RandomSequentialAddition {
  public:
+  // Cells have sides ≤ min(spacing, closest_forced)/√2, so that two points at least
+  // closest_forced apart (the forced points on a circle) never share one.
   RandomSequentialAddition(const Box<2>& box, double spacing,
-                           const std::array<long, 2>& edge_segments)
+                           const std::array<long, 2>& edge_segments, double closest_forced)
       : box_(box), s2_(spacing * spacing) {
     const Vec<2> extent = box.extent();
-    const double cell = spacing / std::sqrt(2.0);
+    const double cell =
+        (closest_forced < spacing ? 0.999 * closest_forced : spacing) / std::sqrt(2.0);
     for (int d = 0; d < 2; ++d) {
       n_[d] = std::max(static_cast<long>(std::ceil(extent[d] / cell)), edge_segments[d] + 1);
       h_[d] = extent[d] / double(n_[d]);
@@ -226,8 +229,45 @@ class RandomSequentialAddition {
   std::vector<Vec<2>> points_;
 };
 
+// The circular boundary of a plate's hole or of a disk (LatticeShape), centred in the box.
+struct Circle {
+  bool active = false;
+  bool hole = false;  // the domain is outside (plate) or inside (disk)
+  Vec<2> center = Vec<2>::Zero();
+  double radius = 0;
+  bool in_domain(const Vec<2>& x, double tolerance) const {
+    if (!active) return true;
+    const double r = (x - center).norm();
+    return hole ? r >= radius - tolerance : r <= radius + tolerance;
+  }
+};
+
+Circle circle_of(const Box<2>& box, const LatticeParameters& p) {
+  Circle c;
+  c.active = p.shape != LatticeShape::box;
+  c.hole = p.shape == LatticeShape::plate_with_hole;
+  c.center = 0.5 * (box.min + box.max);
+  c.radius = p.radius;
+  return c;
+}
+
+// An even number of points on the circle, one at the top and one at the bottom, spaced ≤ s.
+std::vector<Vec<2>> circle_points(const Circle& circle, double spacing) {
+  const long m =
+      std::max<long>(8, 2 * static_cast<long>(std::ceil(M_PI * circle.radius / spacing - 1e-9)));
+  std::vector<Vec<2>> points;
+  for (long k = 0; k < m; ++k) {
+    const double theta = M_PI / 2 + 2 * M_PI * double(k) / double(m);
+    points.push_back(circle.center + circle.radius * Vec<2>(k == m / 2 ? 0.0 : std::cos(theta),
+                                                            k == 0       ? 1.0
+                                                            : k == m / 2 ? -1.0
+                                                                         : std::sin(theta)));
+  }
+  return points;
+}
+
 std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
-                                  RandomStream& random) {
+                                  RandomStream& random, const Circle& circle) {
   const Vec<2> lo = box.min, hi = box.max;
   // Edge points, corners included, at L/⌈L/s⌉ ≤ s: the faces are covered by the cells of
   // these points only (an interior point is ≥ s from them, hence ≥ s·√3/2 from the faces).
@@ -235,19 +275,29 @@ std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
       std::max<long>(1, static_cast<long>(std::ceil(box.extent()[0] / p.spacing - 1e-9)));
   const long ny =
       std::max<long>(1, static_cast<long>(std::ceil(box.extent()[1] / p.spacing - 1e-9)));
-  RandomSequentialAddition rsa(box, p.spacing, {nx, ny});
-  for (long i = 0; i <= nx; ++i) {
+  const std::vector<Vec<2>> on_circle =
+      circle.active ? circle_points(circle, p.spacing) : std::vector<Vec<2>>{};
+  const double chord = on_circle.size() > 1 ? (on_circle[1] - on_circle[0]).norm() : p.spacing;
+  RandomSequentialAddition rsa(box, p.spacing, {nx, ny}, chord);
+  for (const auto& x : on_circle) rsa.force_insert(x);
+  const bool faces = !circle.active || circle.hole;  // a disk has no points on the box faces
+  for (long i = 0; faces && i <= nx; ++i) {
     const double x = i == nx ? hi[0] : lo[0] + box.extent()[0] * double(i) / double(nx);
     rsa.force_insert(Vec<2>(x, lo[1]));
     rsa.force_insert(Vec<2>(x, hi[1]));
   }
-  for (long j = 1; j < ny; ++j) {
+  for (long j = 1; faces && j < ny; ++j) {
     const double y = lo[1] + box.extent()[1] * double(j) / double(ny);
     rsa.force_insert(Vec<2>(lo[0], y));
     rsa.force_insert(Vec<2>(hi[0], y));
   }
   rsa.fill(p.max_consecutive_failures, random);
-  return rsa.points();
+  if (!circle.active) return rsa.points();
+  // The box is saturated around the circle's points; keep the domain's side.
+  std::vector<Vec<2>> points;
+  for (const auto& x : rsa.points())
+    if (circle.in_domain(x, 1e-9 * p.spacing)) points.push_back(x);
+  return points;
 }
 
 std::vector<Vec<2>> triangular_points(const Box<2>& box, double h) {
@@ -337,6 +387,62 @@ bool clip_segment(Vec<2>& a, Vec<2>& b, const Box<2>& box) {
   return true;
 }
 
+// The parameters t ∈ (0, 1) where the segment a + t (b − a) crosses the circle, ascending.
+std::vector<double> circle_crossings(const Vec<2>& a, const Vec<2>& b, const Vec<2>& c, double R) {
+  const Vec<2> d = b - a, f = a - c;
+  const double A = d.squaredNorm(), B = 2 * f.dot(d), C = f.squaredNorm() - R * R;
+  std::vector<double> t;
+  const double disc = B * B - 4 * A * C;
+  if (A <= 0 || disc <= 0) return t;
+  const double root = std::sqrt(disc);
+  for (double x : {(-B - root) / (2 * A), (-B + root) / (2 * A)})
+    if (x > 0 && x < 1) t.push_back(x);
+  return t;
+}
+
+// Area of a counter-clockwise polygon ∩ the disk (c, R): the sum over its edges of the signed
+// area of triangle (c, a, b) ∩ disk, each edge split where it crosses the circle into pieces
+// inside (triangle) or outside (circular sector).
+double polygon_disk_area(const std::vector<Vec<2>>& polygon, const Vec<2>& c, double R) {
+  double area = 0;
+  const std::size_t n = polygon.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec<2> a = polygon[k] - c, b = polygon[(k + 1) % n] - c;
+    std::vector<double> t{0.0};
+    for (double x : circle_crossings(a, b, Vec<2>::Zero(), R)) t.push_back(x);
+    t.push_back(1.0);
+    for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+      const Vec<2> p = a + t[i] * (b - a), q = a + t[i + 1] * (b - a);
+      const double cross = p[0] * q[1] - p[1] * q[0];
+      if ((0.5 * (p + q)).squaredNorm() <= R * R)
+        area += 0.5 * cross;
+      else
+        area += 0.5 * R * R * std::atan2(cross, p.dot(q));
+    }
+  }
+  return area;
+}
+
+// The part of segment pq in the domain (outside the hole or inside the disk): its length and
+// centroid.
+double clip_segment_to_circle(const Vec<2>& p, const Vec<2>& q, const Circle& circle,
+                              Vec<2>& centroid) {
+  std::vector<double> t{0.0};
+  for (double x : circle_crossings(p, q, circle.center, circle.radius)) t.push_back(x);
+  t.push_back(1.0);
+  double length = 0;
+  Vec<2> moment = Vec<2>::Zero();
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    const Vec<2> a = p + t[i] * (q - p), b = p + t[i + 1] * (q - p);
+    if (!circle.in_domain(0.5 * (a + b), 0.0)) continue;
+    const double l = (b - a).norm();
+    length += l;
+    moment += l * 0.5 * (a + b);
+  }
+  centroid = length > 0 ? Vec<2>(moment / length) : Vec<2>(0.5 * (p + q));
+  return length;
+}
+
 bool inside_box(const std::vector<Vec<2>>& polygon, const Box<2>& box) {
   for (const auto& x : polygon)
     if (!box.contains(x)) return false;
@@ -352,14 +458,29 @@ struct BondRecord {
 // Triangulates the real points and their mirror images within `band` of the faces, and fills
 // the Voronoi measures. Returns false if the band was too narrow (an unbounded real cell, or
 // cells that do not tile the box), so that the caller widens it.
+// Vertex info of the images: across a box face, across the circle.
+constexpr int box_image = -1, circle_image = -2;
+
 bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double spacing, double band,
-                 LatticeGeometry<2>& lattice) {
+                 const Circle& circle, LatticeGeometry<2>& lattice,
+                 std::vector<char>& touches_circle) {
   std::vector<std::pair<Point, int>> sites;
   sites.reserve(points.size() + points.size() / 8);
   const double on_face = 1e-9 * spacing;  // a point on a face is its own mirror image
   for (std::size_t n = 0; n < points.size(); ++n) {
     const Vec<2>& x = points[n];
     sites.emplace_back(Point(x[0], x[1]), int(n));
+    if (circle.active) {  // the radial image r → 2R − r of the points within band of the circle
+      const Vec<2> d = x - circle.center;
+      const double r = d.norm(), R = circle.radius;
+      const bool near = circle.hole ? r > R + on_face && r < R + band && r < 2 * R
+                                    : r < R - on_face && r > R - band && r > on_face;
+      if (near) {
+        const Vec<2> image = circle.center + (2 * R - r) / r * d;
+        sites.emplace_back(Point(image[0], image[1]), circle_image);
+      }
+      if (!circle.hole) continue;  // a disk needs no images across the box faces
+    }
     // Reflections across no face, the low face or the high face, per axis; both → corner.
     std::array<std::array<double, 2>, 2> image;  // image[d][side]
     std::array<std::array<bool, 2>, 2> use{};
@@ -377,7 +498,7 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
           continue;
         sites.emplace_back(Point(sx < 0 ? x[0] : image[0][std::size_t(sx)],
                                  sy < 0 ? x[1] : image[1][std::size_t(sy)]),
-                           -1);
+                           box_image);
       }
   }
   Delaunay dt;
@@ -397,6 +518,7 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
   // the dual Voronoi edge. Bonds come out sorted by (a, b) without a global sort.
   std::vector<BondRecord> bonds, around;
   bonds.reserve(3 * n_nodes);
+  touches_circle.assign(n_nodes, 0);
   double total = 0;
   for (std::size_t a = 0; a < n_nodes; ++a) {
     const auto v = vertex[a];
@@ -408,29 +530,45 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
       cell.emplace_back(f->info().x(), f->info().y());
       const int i = f->index(v);
       const int b = f->vertex(Delaunay::ccw(i))->info();
+      if (b == circle_image) touches_circle[a] = 1;
       if (b > int(a)) {
         const auto g = f->neighbor(Delaunay::cw(i));  // across the edge (a, b)
         if (dt.is_infinite(g)) return false;
         Vec<2> p(f->info().x(), f->info().y()), q(g->info().x(), g->info().y());
         if (clip_segment(p, q, box)) {
-          const double facet = (q - p).norm();
+          Vec<2> center = 0.5 * (p + q);
+          const double facet =
+              circle.active ? clip_segment_to_circle(p, q, circle, center) : (q - p).norm();
           // A zero facet is a degenerate Delaunay edge (four cocircular points), not a pair
           // of Voronoi neighbours: it transmits nothing.
           if (facet > 1e-12 * spacing)
             around.push_back(
-                {int(a), b, (points[std::size_t(b)] - points[a]).norm(), facet, 0.5 * (p + q)});
+                {int(a), b, (points[std::size_t(b)] - points[a]).norm(), facet, center});
         }
       }
     } while (++f != done);
     if (!inside_box(cell, box)) cell = clip_to_box(std::move(cell), box);
     lattice.node_volume[a] = polygon_area(cell);
+    if (circle.active) {  // the cell cut by the circle (exact circular segments)
+      const double in_disk = polygon_disk_area(cell, circle.center, circle.radius);
+      lattice.node_volume[a] = circle.hole ? lattice.node_volume[a] - in_disk : in_disk;
+    }
     total += lattice.node_volume[a];
     lattice.node_cell[a] = std::move(cell);
     std::sort(around.begin(), around.end(),
               [](const BondRecord& x, const BondRecord& y) { return x.b < y.b; });
     bonds.insert(bonds.end(), around.begin(), around.end());
   }
-  if (std::abs(total - box.volume()) > 1e-9 * box.volume()) return false;
+  const double R = circle.radius;
+  const double domain = !circle.active ? box.volume()
+                        : circle.hole  ? box.volume() - M_PI * R * R
+                                       : M_PI * R * R;
+  lattice.domain_volume = circle.active ? domain : 0.0;
+  lattice.domain_volume_error = total / domain - 1;
+  // The images bound the cells at a circle only approximately: a deficit of order
+  // spacing³/R per boundary cell remains (measured ~1e-4 at R/spacing = 20), a larger one
+  // means cells the band left unbounded.
+  if (std::abs(lattice.domain_volume_error) > (circle.active ? 1e-2 : 1e-9)) return false;
 
   const double t = lattice.thickness;
   const std::size_t n_bonds = bonds.size();
@@ -452,11 +590,32 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
   return true;
 }
 
-void fill_boundary_sets(LatticeGeometry<2>& lattice, double spacing) {
+void fill_boundary_sets(LatticeGeometry<2>& lattice, double spacing, const Circle& circle,
+                        double load_arc, const std::vector<char>& touches_circle) {
   const Box<2>& box = lattice.box;
   const double tol = 1e-12 * spacing;
   auto& sets = lattice.boundary_nodes;
   sets.clear();
+  auto lowest = [&](const std::vector<int>& set, int axis, bool largest) {
+    return *std::min_element(set.begin(), set.end(), [&](int a, int b) {
+      const double xa = lattice.node_position[std::size_t(a)][axis],
+                   xb = lattice.node_position[std::size_t(b)][axis];
+      return largest ? xa > xb : xa < xb;
+    });
+  };
+  if (circle.active && !circle.hole) {  // a disk: its rim and the load arcs
+    auto& rim = sets["rim"];
+    for (std::size_t n = 0; n < lattice.nodes(); ++n)
+      if (touches_circle[n]) rim.push_back(int(n));
+    const double half_width = circle.radius * std::sin(load_arc) + tol;
+    for (int n : rim) {
+      const Vec<2> d = lattice.node_position[std::size_t(n)] - circle.center;
+      if (std::abs(d[0]) <= half_width) sets[d[1] > 0 ? "top" : "bottom"].push_back(n);
+    }
+    sets["top"], sets["bottom"];
+    if (!rim.empty()) sets["corner"].push_back(lowest(rim, 1, false));
+    return;
+  }
   for (std::size_t n = 0; n < lattice.nodes(); ++n) {
     const Vec<2>& x = lattice.node_position[n];
     if (std::abs(x[1] - box.min[1]) <= tol) sets["bottom"].push_back(int(n));
@@ -465,12 +624,16 @@ void fill_boundary_sets(LatticeGeometry<2>& lattice, double spacing) {
     if (std::abs(x[0] - box.max[0]) <= tol) sets["right"].push_back(int(n));
   }
   for (const char* name : {"bottom", "top", "left", "right"}) sets[name];  // present even if empty
-  auto& corner = sets["corner"];
   const auto& bottom = sets["bottom"];
-  if (!bottom.empty())
-    corner.push_back(*std::min_element(bottom.begin(), bottom.end(), [&](int a, int b) {
-      return lattice.node_position[std::size_t(a)][0] < lattice.node_position[std::size_t(b)][0];
-    }));
+  if (!bottom.empty()) {
+    sets["corner"].push_back(lowest(bottom, 0, false));
+    sets["corner-right"].push_back(lowest(bottom, 0, true));
+  }
+  if (circle.active) {
+    auto& hole = sets["hole"];
+    for (std::size_t n = 0; n < lattice.nodes(); ++n)
+      if (touches_circle[n]) hole.push_back(int(n));
+  }
 }
 
 }  // namespace
@@ -494,8 +657,27 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
   require_input(p.type == LatticeType::triangular || p.max_consecutive_failures > 0,
                 "lattice: \"Max consecutive failures\" must be at least 1");
 
-  std::vector<Vec<2>> points = p.type == LatticeType::random ? random_points(box, p, random)
+  const Circle circle = circle_of(box, p);
+  if (circle.active) {
+    const double half = 0.5 * extent.minCoeff();
+    std::ostringstream s;
+    s << "lattice: \"Radius\" = " << p.radius << " m must be at least two spacings ("
+      << 2 * p.spacing << " m) and "
+      << (circle.hole ? "leave two spacings to the box faces (at most "
+                      : "fit in the box (at most ")
+      << (circle.hole ? half - 2 * p.spacing : half) << " m)";
+    require_input(std::isfinite(p.radius) && p.radius >= 2 * p.spacing &&
+                      p.radius <= (circle.hole ? half - 2 * p.spacing : half * (1 + 1e-12)),
+                  s.str());
+  }
+  std::vector<Vec<2>> points = p.type == LatticeType::random ? random_points(box, p, random, circle)
                                                              : triangular_points(box, p.spacing);
+  if (circle.active && p.type == LatticeType::triangular) {
+    std::vector<Vec<2>> kept;
+    for (const auto& x : points)
+      if (circle.in_domain(x, 1e-9 * p.spacing)) kept.push_back(x);
+    points.swap(kept);
+  }
   const double t_points = seconds_since(start);
 
   // Hilbert order: neighbours in space are neighbours in memory (assembly, solver bandwidth).
@@ -511,12 +693,15 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
   LatticeGeometry<2> lattice;
   lattice.box = box;
   lattice.thickness = p.thickness;
+  if (circle.active) (circle.hole ? lattice.hole_radius : lattice.disk_radius) = p.radius;
+  if (circle.active && !circle.hole) lattice.load_arc = p.load_arc;
   // Mirror band: the cells of a saturated lattice reach about one spacing from their node, so
   // a few spacings are exact; an unsaturated one (few trials) can have larger holes, so widen
   // until the cells tile the box. A band wider than the box mirrors every point, which is exact.
   const double band_max = std::max(extent[0], extent[1]) + 2 * p.spacing;
   double band = std::min(4 * p.spacing, band_max);
-  while (!triangulate(points, box, p.spacing, band, lattice)) {
+  std::vector<char> touches_circle;
+  while (!triangulate(points, box, p.spacing, band, circle, lattice, touches_circle)) {
     if (band >= band_max)
       throw NumericalError(
           "lattice: the Voronoi cells do not tile the box even with every point mirrored");
@@ -527,7 +712,7 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
   lattice.node_phase.assign(n, NodePhase::matrix);
   lattice.node_particle.assign(n, -1);
   lattice.node_bridge.assign(n, -1);
-  fill_boundary_sets(lattice, p.spacing);
+  fill_boundary_sets(lattice, p.spacing, circle, p.load_arc, touches_circle);
 
   if (reporter.active()) {
     std::ostringstream s;

@@ -12,6 +12,9 @@
 namespace forcechain::mesh {
 
 enum class LatticeType { triangular, random };
+/// The lattice's domain inside its box (2D): the box; the box less a circular hole at its
+/// centre; the disk at the box centre.
+enum class LatticeShape { box, plate_with_hole, disk };
 
 struct LatticeParameters {
   LatticeType type = LatticeType::random;
@@ -21,6 +24,9 @@ struct LatticeParameters {
   // Random lattice: random sequential addition stops after this many consecutive rejections.
   std::size_t max_consecutive_failures = 2000;
   double thickness = 1;  // out-of-plane thickness t in 2D [m]
+  LatticeShape shape = LatticeShape::box;
+  double radius = 0;                      // of the hole or the disk [m]
+  double load_arc = 0.10471975511965977;  // disk: half-angle of the top and bottom sets [rad]
 };
 
 /// The lattice of the box: node positions, Voronoi cells, volumes (cell areas clipped to the
@@ -36,6 +42,19 @@ struct LatticeParameters {
 ///
 /// boundary_nodes: "bottom", "top", "left", "right" (nodes exactly on those faces) and
 /// "corner" (the bottom node of smallest x). 3D throws InputError for now.
+///
+/// Circular shapes (2D). Random lattice: points are first placed on the circle too (an even
+/// number, one at the top and one at the bottom, spaced ≤ spacing), the box is filled around
+/// them, and the points outside the domain dropped (so the domain is saturated up to its
+/// boundary). Triangular lattice: the points outside the domain are dropped (a staircase
+/// boundary). Cells at the circle are bounded by the radial images of the points near it
+/// (r → 2R − r); node volumes and facets are those cells and facets cut by the circle (exact
+/// circular segments), so Σ V^a falls short of the domain's area by domain_volume_error
+/// (reported; the images do not bound the cells exactly). node_cell keeps the uncut polygon.
+/// Sets: a plate adds "hole" (the nodes whose cells reach into the hole) and "corner-right"
+/// (the bottom node of largest x); a disk has "rim" (cells reaching outside the circle),
+/// "top" and "bottom" (the rim nodes within load_arc of the vertical axis) and "corner" (the
+/// lowest rim node).
 /// Periodic boxes are not supported yet (InputError).
 template <int dim>
 LatticeGeometry<dim> build_lattice(const Box<dim>& box, const LatticeParameters& parameters,

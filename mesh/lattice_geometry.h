@@ -45,6 +45,19 @@ struct LatticeGeometry {
   // Named sets of contour nodes: "bottom", "top", "left", "right" (and "front", "back" in 3D).
   std::map<std::string, std::vector<int>> boundary_nodes;
 
+  // The domain's volume when it is not the whole box (a plate with a hole, a disk; 2D: area),
+  // 0 for the box; and the relative difference Σ V^a / domain volume − 1 of the Voronoi cells
+  // (0 to rounding on a box; the cells are bounded by radial images at a circle, so a small
+  // deficit remains there).
+  // The circular shapes (mesh/lattice_builder.h), centred in the box: the hole's radius of a
+  // plate, the disk's radius and its load arc (the half-angle of "top" and "bottom") [m, rad].
+  double hole_radius = 0;
+  double disk_radius = 0;
+  double load_arc = 0;
+  double domain_volume = 0;
+  double domain_volume_error = 0;
+  double volume() const { return domain_volume > 0 ? domain_volume : box.volume(); }
+
   std::size_t nodes() const { return node_position.size(); }
   std::size_t bonds() const { return bond_nodes.size(); }
 };
