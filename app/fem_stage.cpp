@@ -8,6 +8,8 @@
 #include "app/lem_stage.h"
 #include "app/parameters.h"
 #include "core/errors.h"
+#include "coupling/lattice_comparison.h"
+#include "io/hdf5_file.h"
 
 namespace forcechain::app {
 
@@ -213,64 +215,44 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
 
 template <int dim>
 void FemStage<dim>::compare_with_lattice(RunContext<dim>& ctx,
-                                         const coupling::FemElasticity<dim>& fem, double h) const {
-  // At the lattice nodes, weighted by their Voronoi volumes: ‖u_fem − u_lem‖/‖u_fem‖ and the
-  // same for σ_yy; and the mean σ_yy of both (the effective-modulus difference at the same
-  // strain).
+                                         const coupling::FemElasticity<dim>& fem,
+                                         double cell_size) const {
   ScopedTimer timer(ctx.timings, "fem.compare");
-  const auto& lattice = *ctx.lattice;
-  const auto& lem = *ctx.lem;
-  // Nodes on a circle may lie just outside the mesh's polygonal (or quadratic) boundary: they
-  // are moved radially into it by twice the sag of a chord of the cell size, h²/(4R).
-  std::vector<Vec<dim>> points = lattice.node_position;
-  const double radius = lattice.disk_radius > 0 ? lattice.disk_radius : lattice.hole_radius;
-  if (radius > 0) {
-    const Vec<dim> center = 0.5 * (lattice.box.min + lattice.box.max);
-    const double inset = h * h / (4 * radius) + 1e-9 * radius;
-    for (auto& x : points) {
-      const Vec<dim> d = x - center;
-      const double r = d.norm();
-      if (lattice.disk_radius > 0 && r > radius - inset) x = center + (radius - inset) / r * d;
-      if (lattice.hole_radius > 0 && r < radius + inset) x = center + (radius + inset) / r * d;
+  const auto c = coupling::compare_lattice_with_continuum(*ctx.lattice, *ctx.lem, fem, cell_size);
+  auto& summary = ctx.summary;
+  summary.set("fem.l2_error_vs_lattice.displacement", c.displacement);
+  summary.set("fem.l2_error_vs_lattice.stress_yy", c.stress_yy);
+  summary.set("fem.l2_error_vs_lattice.stress", c.stress);
+  summary.set("fem.mean_stress_yy_vs_lattice", c.mean_stress_yy);
+  summary.set("fem.mean_stress_vs_lattice", c.mean_stress);
+  ctx.reporter.message("fem", "against the lattice at its " + std::to_string(ctx.lattice->nodes()) +
+                                  " nodes: displacement " + figure(c.displacement, 3) + ", σ_yy " +
+                                  figure(c.stress_yy, 3) + ", σ " + figure(c.stress, 3) +
+                                  " (relative L2); mean σ_yy LEM/FEM " +
+                                  figure(1 + c.mean_stress_yy, 4) + ", mean σ difference " +
+                                  figure(c.mean_stress, 3));
+  // results.h5 /fem: the continuum at the lattice nodes and its difference from the lattice
+  // (u_lem − u_fem, σ_lem − σ_fem), in the lattice's node order.
+  std::vector<double> u, sigma, du, dsigma;
+  for (std::size_t a = 0; a < c.fem_displacement.size(); ++a) {
+    for (int i = 0; i < dim; ++i) {
+      u.push_back(c.fem_displacement[a][i]);
+      du.push_back(ctx.lem->displacement[a][i] - c.fem_displacement[a][i]);
+      for (int j = 0; j < dim; ++j) {
+        sigma.push_back(c.fem_stress[a](i, j));
+        dsigma.push_back(ctx.lem->node_stress[a](i, j) - c.fem_stress[a](i, j));
+      }
     }
   }
-  const auto u = fem.displacement_at(points);
-  const auto sigma = fem.stress_at(points);
-  double du = 0, uu = 0, ds = 0, ss = 0, dt = 0, tt = 0;
-  for (std::size_t a = 0; a < u.size(); ++a) {
-    const double v = lattice.node_volume[a];
-    du += v * (u[a] - lem.displacement[a]).squaredNorm();
-    uu += v * u[a].squaredNorm();
-    dt += v * (sigma[a] - lem.node_stress[a]).squaredNorm();
-    tt += v * sigma[a].squaredNorm();
-    const double s_fem = sigma[a](vertical, vertical),
-                 s_lem = lem.node_stress[a](vertical, vertical);
-    ds += v * (s_fem - s_lem) * (s_fem - s_lem);
-    ss += v * s_fem * s_fem;
-  }
-  const double mean_fem = fem.mean_stress()(vertical, vertical);
-  const double mean_lem = lem.mean_stress(vertical, vertical);
-  auto& summary = ctx.summary;
-  summary.set("fem.l2_error_vs_lattice.displacement", std::sqrt(du / std::max(uu, 1e-300)));
-  summary.set("fem.l2_error_vs_lattice.stress_yy", std::sqrt(ds / std::max(ss, 1e-300)));
-  summary.set("fem.l2_error_vs_lattice.stress", std::sqrt(dt / std::max(tt, 1e-300)));
-  summary.set("fem.mean_stress_yy_vs_lattice",
-              (mean_lem - mean_fem) / std::max(std::abs(mean_fem), 1e-300));
-  // The effective-modulus difference at the same boundary displacements, for any loading: the
-  // two mean stress tensors over the lattice's domain (FEM: its mesh's).
-  const Mat<dim> mean_fem_tensor = fem.mean_stress();
-  summary.set("fem.mean_stress_vs_lattice", (lem.mean_stress - mean_fem_tensor).norm() /
-                                                std::max(mean_fem_tensor.norm(), 1e-300));
-  ctx.reporter.message(
-      "fem",
-      "against the lattice at its " + std::to_string(u.size()) + " nodes: displacement " +
-          figure(std::sqrt(du / std::max(uu, 1e-300)), 3) + ", σ_yy " +
-          figure(std::sqrt(ds / std::max(ss, 1e-300)), 3) + ", σ " +
-          figure(std::sqrt(dt / std::max(tt, 1e-300)), 3) + " (relative L2); mean σ_yy LEM/FEM " +
-          figure(mean_lem / mean_fem, 4) + ", mean σ difference " +
-          figure(
-              (lem.mean_stress - mean_fem_tensor).norm() / std::max(mean_fem_tensor.norm(), 1e-300),
-              3));
+  const std::size_t n = c.fem_displacement.size();
+  ctx.results_writers.push_back([u, sigma, du, dsigma, n](io::H5File& file) {
+    file.write("/fem/node_displacement", u, n, dim, "m");
+    file.write("/fem/node_stress", sigma, {n, std::size_t(dim), std::size_t(dim)}, "Pa");
+    file.write("/fem/node_displacement_difference", du, n, dim, "m");
+    file.write("/fem/node_stress_difference", dsigma, {n, std::size_t(dim), std::size_t(dim)},
+               "Pa");
+  });
+  ctx.fem_comparison = c;
 }
 
 template <int dim>

@@ -18,6 +18,7 @@
 #include "core/timings.h"
 #include "coupling/fem_elasticity.h"
 #include "coupling/lattice_calibration.h"
+#include "coupling/lattice_comparison.h"
 #include "io/hdf5_file.h"
 #include "lattice/lattice_solution.h"
 #include "mesh/lattice_geometry.h"
@@ -41,6 +42,8 @@ struct RunContext {
   std::map<std::string, ContactNetwork<dim>> contacts;           // by method: "lem", "md", "cd"
   std::shared_ptr<coupling::FemElasticity<dim>> fem;             // the fem stage's solved model
   std::optional<coupling::LatticeCalibration<dim>> calibration;  // the lattice's moduli
+  // The fem stage's comparison with the LEM at the lattice nodes (output: difference fields).
+  std::optional<coupling::LatticeContinuumComparison<dim>> fem_comparison;
   // Groups that stages add to results.h5 beyond the shared types (e.g. /analysis), written by
   // the output stage into the same file.
   std::vector<std::function<void(io::H5File&)>> results_writers;

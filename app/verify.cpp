@@ -12,6 +12,7 @@
 #include "core/errors.h"
 #include "core/summary.h"
 #include "coupling/fem_verification.h"
+#include "coupling/lem_verification.h"
 #include "coupling/md_verification.h"
 
 namespace forcechain::app {
@@ -72,6 +73,8 @@ int run_verify(bool quick, const std::string& output_dir, bool quiet, MPI_Comm c
     if (root && !quiet) std::fprintf(stderr, "[verify] %s\n", line.c_str());
   };
   auto cases = coupling::fem_verification_cases(quick, comm, progress);
+  for (auto& c : coupling::lem_verification_cases(quick, comm, progress))
+    cases.push_back(std::move(c));
   for (auto& c : coupling::md_verification_cases(quick, progress)) cases.push_back(std::move(c));
   if (!root) return 0;
 

@@ -34,9 +34,9 @@ def main(directory):
     save(fig, os.path.join(directory, "error_vs_time.png"))
     fig, ax = plt.subplots(figsize=(7, 5))
     for name, c in cases.items():
-        if c.get("varied") == "refinements":
+        if c.get("varied") in ("refinements", "bond_length"):
             ax.loglog(c["cell_size"], c["error"], "o-", label=name)
-    ax.set_xlabel("cell size h [m]")
+    ax.set_xlabel("h: FEM cell size or lattice bond length [m]")
     ax.set_ylabel("error (relative)")
     ax.set_title("forcechain verify: error against resolution")
     ax.grid(True, which="both", alpha=0.3)

@@ -1,0 +1,34 @@
+#pragma once
+// The lattice against the continuum at the lattice's nodes (issue 5: the homogeneous limit):
+// relative L2 differences of displacement and stress, weighted by the nodes' Voronoi volumes,
+// and of the mean stresses (the effective-modulus difference at the same boundary data).
+#include <vector>
+
+#include "coupling/fem_elasticity.h"
+#include "lattice/lattice_solution.h"
+#include "mesh/lattice_geometry.h"
+
+namespace forcechain::coupling {
+
+template <int dim>
+struct LatticeContinuumComparison {
+  double displacement = 0;    // ‖u_fem − u_lem‖ / ‖u_fem‖
+  double stress = 0;          // ‖σ_fem − σ_lem‖ / ‖σ_fem‖ (Frobenius per node)
+  double stress_yy = 0;       // the same for σ_yy
+  double mean_stress = 0;     // ‖σ̄_lem − σ̄_fem‖ / ‖σ̄_fem‖
+  double mean_stress_yy = 0;  // (σ̄_lem,yy − σ̄_fem,yy) / |σ̄_fem,yy|
+  // The continuum's fields at the nodes (for the difference fields of the output).
+  std::vector<Vec<dim>> fem_displacement;
+  std::vector<Mat<dim>> fem_stress;
+};
+
+/// Collective over the FEM's communicator. Nodes on a circle (lattice.hole_radius,
+/// disk_radius) are moved radially into the mesh by h²/(4R) first (h: the FEM's cell size),
+/// since the mesh's boundary is a polygon (or quadratic) through points of the circle.
+template <int dim>
+LatticeContinuumComparison<dim> compare_lattice_with_continuum(const LatticeGeometry<dim>& lattice,
+                                                               const LatticeSolution<dim>& lem,
+                                                               const FemElasticity<dim>& fem,
+                                                               double fem_cell_size);
+
+}  // namespace forcechain::coupling

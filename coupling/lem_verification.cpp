@@ -1,0 +1,370 @@
+#include "coupling/lem_verification.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/random.h"
+#include "coupling/lattice_calibration.h"
+#include "coupling/lattice_comparison.h"
+#include "lattice/lem_solver.h"
+#include "mesh/lattice_builder.h"
+
+namespace forcechain::coupling {
+
+namespace {
+
+using lattice::BoundaryCondition;
+using lattice::LoadKind;
+
+constexpr double youngs_modulus = 1e9;  // of the bonds [Pa]
+constexpr double strain = 1e-4;
+const double row_height = std::sqrt(3.0) / 2;  // a triangular lattice's rows per bond length
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+lattice::LemModel facet_springs(double alpha) {
+  lattice::LemModel model;
+  model.element = lattice::BondElement::facet_spring;
+  model.shear_ratio = alpha;
+  model.matrix.youngs_modulus = youngs_modulus;
+  model.particle = model.interface = model.matrix;
+  return model;
+}
+
+lattice::SolverParameters solver_parameters(double tolerance) {
+  lattice::SolverParameters s;
+  s.tolerance = tolerance;
+  s.max_iterations = 5000;
+  return s;
+}
+
+// The lattice of the unit-wide box [0, 1] × [0, height] at bond length h (random: the rejection
+// distance h/1.45, as the lattice stage draws it).
+LatticeGeometry<2> make_lattice(mesh::LatticeType type, mesh::LatticeShape shape, double h,
+                                double height, double radius, std::uint64_t seed) {
+  Box<2> box;
+  box.min = Vec<2>(0, 0);
+  box.max = Vec<2>(1, height);
+  mesh::LatticeParameters p;
+  p.type = type;
+  p.spacing = type == mesh::LatticeType::random ? h / 1.45 : h;
+  p.shape = shape;
+  p.radius = radius;
+  RandomStream random(seed, "lattice");
+  return mesh::build_lattice<2>(box, p, random, Reporter(true));
+}
+
+// One boundary value problem on both methods.
+struct HomogeneousProblem {
+  std::vector<BoundaryCondition> lattice_conditions;
+  FemProblem<2> fem;  // mesh, loads; the material is set from the calibration
+  double fem_cell_size = 0;
+};
+
+HomogeneousProblem bonded_platens(double height, double fem_h) {
+  HomogeneousProblem p;
+  const double down = -strain * height;
+  p.lattice_conditions = {{"bottom", 0, LoadKind::displacement, 0.0},
+                          {"bottom", 1, LoadKind::displacement, 0.0},
+                          {"top", 0, LoadKind::displacement, 0.0},
+                          {"top", 1, LoadKind::displacement, down}};
+  p.fem.mesh.box_max = Vec<3>(1, height, 1);
+  p.fem.mesh.cells = {int(std::lround(1 / fem_h)), int(std::lround(height / fem_h)), 1};
+  p.fem.dirichlet = {{"bottom", {true, true}, [](const Vec<2>&) { return Vec<2>(0, 0); }},
+                     {"top", {true, true}, [down](const Vec<2>&) { return Vec<2>(0, down); }}};
+  p.fem_cell_size = fem_h;
+  return p;
+}
+
+// The unit square with a hole of radius 0.2 at its centre, stretched along x by the faces'
+// displacement (left held, right moved), the bottom-left corner held vertically.
+HomogeneousProblem plate_with_hole(double fem_h) {
+  HomogeneousProblem p;
+  p.lattice_conditions = {{"left", 0, LoadKind::displacement, 0.0},
+                          {"right", 0, LoadKind::displacement, strain},
+                          {"corner", 1, LoadKind::displacement, 0.0}};
+  p.fem.mesh.domain = FemDomainKind::plate_with_hole;
+  p.fem.mesh.hole_radius = 0.2;
+  p.fem.mesh.refinements = std::max(0, int(std::ceil(std::log2(0.25 / fem_h) - 1e-9)));
+  p.fem.dirichlet = {{"left", {true, false}, [](const Vec<2>&) { return Vec<2>(0, 0); }},
+                     {"right", {true, false}, [](const Vec<2>&) { return Vec<2>(strain, 0); }}};
+  p.fem.point_constraints = {{Vec<2>(0, 0), 1, 0.0}};
+  p.fem_cell_size = fem_h;
+  return p;
+}
+
+// The disk of radius 0.5 in the unit square between flat rigid loads on its ±6° arcs, bonded:
+// the bottom arc held, the top one moved down by ε·2R (free to slide, the disk would rock on
+// the short arcs, a near-mechanism).
+HomogeneousProblem brazilian_disk(double fem_h, double load_arc) {
+  HomogeneousProblem p;
+  p.lattice_conditions = {{"bottom", 0, LoadKind::displacement, 0.0},
+                          {"bottom", 1, LoadKind::displacement, 0.0},
+                          {"top", 0, LoadKind::displacement, 0.0},
+                          {"top", 1, LoadKind::displacement, -strain}};
+  p.fem.mesh.domain = FemDomainKind::disk;
+  p.fem.mesh.center = Vec<3>(0.5, 0.5, 0);
+  p.fem.mesh.radius = 0.5;
+  p.fem.mesh.load_arc = load_arc;
+  p.fem.mesh.refinements = std::max(0, int(std::ceil(std::log2(0.25 / fem_h) - 1e-9)));
+  p.fem.dirichlet = {{"bottom", {true, true}, [](const Vec<2>&) { return Vec<2>(0, 0); }},
+                     {"top", {true, true}, [](const Vec<2>&) { return Vec<2>(0, -strain); }}};
+  p.fem_cell_size = fem_h;
+  return p;
+}
+
+// The relative difference of σ_xx at the hole's top (Kirsch's concentration point) or σ_xx
+// near the disk's centre against 2P/(π D t): each problem's second figure.
+using SecondFigure = std::function<double(const LatticeGeometry<2>&, const LatticeSolution<2>&,
+                                          const FemElasticity<2>&, double fem_h)>;
+
+double hole_top_stress(const LatticeGeometry<2>& lattice, const LatticeSolution<2>& lem,
+                       const FemElasticity<2>& fem, double fem_h) {
+  const Vec<2> top(0.5, 0.7);
+  std::size_t nearest = 0;
+  for (std::size_t a = 0; a < lattice.nodes(); ++a)
+    if ((lattice.node_position[a] - top).norm() < (lattice.node_position[nearest] - top).norm())
+      nearest = a;
+  const Vec<2> x = lattice.node_position[nearest];
+  const Vec<2> inside =
+      Vec<2>(0.5, 0.5) + (x - Vec<2>(0.5, 0.5)).normalized() * (0.2 + fem_h * fem_h / 0.8 + 1e-9);
+  const double fem_xx = fem.stress_at({inside})[0](0, 0);
+  return std::abs(lem.node_stress[nearest](0, 0) - fem_xx) / std::abs(fem_xx);
+}
+
+double disk_centre_stress(const LatticeGeometry<2>& lattice, const LatticeSolution<2>& lem,
+                          const FemElasticity<2>&, double) {
+  double sum = 0, volume = 0;
+  for (std::size_t a = 0; a < lattice.nodes(); ++a)
+    if ((lattice.node_position[a] - Vec<2>(0.5, 0.5)).norm() < 0.05) {
+      sum += lattice.node_volume[a] * lem.node_stress[a](0, 0);
+      volume += lattice.node_volume[a];
+    }
+  const double P = std::abs(lem.reaction_force.at("top")[1]);
+  const double closed_form = 2 * P / (M_PI * 1.0 * lattice.thickness);  // 2P/(π D t), D = 1
+  return std::abs(sum / volume - closed_form) / closed_form;
+}
+
+struct SeriesSpec {
+  std::string name, description;
+  mesh::LatticeType type;
+  mesh::LatticeShape shape;
+  double height, radius, alpha;
+  std::vector<double> spacings;
+  HomogeneousProblem problem;
+  std::string second_error;
+  SecondFigure second;  // empty: the mean-stress difference
+};
+
+VerificationCase homogeneous_series(const SeriesSpec& spec, MPI_Comm comm,
+                                    const std::function<void(const VerificationRow&)>& report) {
+  VerificationCase c;
+  c.name = spec.name;
+  c.description = spec.description;
+  c.parameter = "bond_length";
+  c.error = "relative L2 difference of the node displacements, LEM against FEM";
+  c.second_error = spec.second_error;
+  const auto model = facet_springs(spec.alpha);
+  for (double h : spec.spacings) {
+    Timings timings;
+    const auto start = std::chrono::steady_clock::now();
+    const auto lattice = make_lattice(spec.type, spec.shape, h, spec.height, spec.radius, 7);
+    const auto lem = lattice::solve_lem(lattice, model, spec.problem.lattice_conditions,
+                                        solver_parameters(1e-12), comm, timings, Reporter(true));
+    VerificationRow row;
+    row.seconds = seconds_since(start);
+    const auto calibration = calibrate_lattice(lattice, model, solver_parameters(1e-12), comm,
+                                               timings, Reporter(true), strain);
+    FemProblem<2> fem_problem = spec.problem.fem;
+    fem_problem.mesh.degree = 2;
+    fem_problem.material = {calibration.youngs_modulus, calibration.poisson_ratio};
+    fem_problem.plane = PlaneModel::stress;
+    fem_problem.solver.tolerance = 1e-12;
+    FemElasticity<2> fem(fem_problem, comm);
+    fem.run(timings);
+    const auto diff = compare_lattice_with_continuum(lattice, lem, fem, spec.problem.fem_cell_size);
+    row.parameter = row.cell_size = h;
+    row.dofs = static_cast<long long>(3 * lattice.nodes());
+    row.iterations = lem.iterations;
+    row.error = diff.displacement;
+    row.stress_error =
+        spec.second ? spec.second(lattice, lem, fem, spec.problem.fem_cell_size) : diff.mean_stress;
+    c.rows.push_back(row);
+    report(row);
+  }
+  finish_case(c);
+  return c;
+}
+
+}  // namespace
+
+std::vector<VerificationCase> lem_verification_cases(
+    bool quick, MPI_Comm comm, const std::function<void(const std::string&)>& progress) {
+  std::vector<VerificationCase> cases;
+  const auto reporter = [&](const std::string& name, const std::string& parameter) {
+    return [&progress, name, parameter](const VerificationRow& r) {
+      std::ostringstream line;
+      line << name << ": " << parameter << " " << r.parameter << ", " << r.dofs << " DOF, error "
+           << r.error << ", second " << r.stress_error << ", " << r.seconds << " s";
+      progress(line.str());
+    };
+  };
+
+  // Patch test: facet springs with α = 1 on a random lattice, u = ε x and θ = 0 on the contour
+  // (a uniform strain is then an exact equilibrium, physics.md §2): every node stress is the
+  // applied σ = E ε (ν = 0), to the solver tolerance.
+  {
+    VerificationCase c;
+    c.name = "lem-patch-random";
+    c.description = "patch test, facet springs α = 1 on a random lattice (bond length " +
+                    std::string(quick ? "0.02" : "0.01") +
+                    "), contour u = εx with ε_xx = ε, ε_yy = −ε/2, ε_xy = ε/3, over the CG "
+                    "tolerance";
+    c.parameter = "tolerance";
+    c.error = "max over the interior nodes of ‖σ^a − Eε‖/‖Eε‖";
+    c.second_error = "max over nodes of |u^a − εx^a| / max |εx|";
+    const auto lattice = make_lattice(mesh::LatticeType::random, mesh::LatticeShape::box,
+                                      quick ? 0.02 : 0.01, 1.0, 0, 3);
+    Mat<2> eps;
+    eps << strain, strain / 3, strain / 3, -strain / 2;
+    std::vector<BoundaryCondition> conditions;
+    for (const char* set : {"bottom", "top", "left", "right"}) {
+      for (int i = 0; i < 2; ++i)
+        conditions.push_back({set, i, LoadKind::displacement, 0.0, {eps(i, 0), eps(i, 1)}});
+      conditions.push_back({set, 2, LoadKind::displacement, 0.0});
+    }
+    const Mat<2> sigma = youngs_modulus * eps;
+    std::vector<char> on_contour(lattice.nodes(), 0);
+    for (const char* set : {"bottom", "top", "left", "right"})
+      for (int a : lattice.boundary_nodes.at(set)) on_contour[std::size_t(a)] = 1;
+    const auto report = reporter(c.name, c.parameter);
+    for (double tolerance : quick ? std::vector<double>{1e-4, 1e-8, 1e-12}
+                                  : std::vector<double>{1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
+      Timings timings;
+      const auto start = std::chrono::steady_clock::now();
+      const auto s =
+          lattice::solve_lem(lattice, facet_springs(1.0), conditions, solver_parameters(tolerance),
+                             comm, timings, Reporter(true));
+      VerificationRow row;
+      row.seconds = seconds_since(start);
+      row.parameter = tolerance;
+      row.dofs = static_cast<long long>(3 * lattice.nodes());
+      row.iterations = s.iterations;
+      double u_scale = 0;
+      for (const auto& x : lattice.node_position) u_scale = std::max(u_scale, (eps * x).norm());
+      for (std::size_t a = 0; a < lattice.nodes(); ++a) {
+        // A contour node's stress lacks its reaction (σ^a sums its bonds only): interior ones.
+        if (!on_contour[a])
+          row.error = std::max(row.error, (s.node_stress[a] - sigma).norm() / sigma.norm());
+        row.stress_error =
+            std::max(row.stress_error,
+                     (s.displacement[a] - eps * lattice.node_position[a]).norm() / u_scale);
+      }
+      c.rows.push_back(row);
+      report(row);
+    }
+    finish_case(c);
+    cases.push_back(c);
+  }
+
+  // The regular triangular lattice's moduli (facet springs, α = 1/3: E = 2E(1+α)/(3+α) = 0.8E,
+  // ν = (1−α)/(3+α) = 0.2, physics.md §2) from the calibration's patch tests on samples of
+  // L/h = 10 … : the contour's missing bonds make a surface effect of order h/L.
+  {
+    VerificationCase c;
+    c.name = "lem-moduli-triangular";
+    c.description =
+        "calibrated E of the regular triangular lattice (facet springs, α = 1/3) on "
+        "a 1 × √3/2 sample over the bond length, against 2E(1+α)/(3+α)";
+    c.parameter = "bond_length";
+    c.error = "|E_calibrated − E_exact| / E_exact";
+    c.second_error = "|ν_calibrated − 0.2|";
+    c.expected_rate = 1;
+    const auto report = reporter(c.name, c.parameter);
+    const double alpha = 1.0 / 3.0, exact_e = 2 * youngs_modulus * (1 + alpha) / (3 + alpha);
+    for (double h : quick ? std::vector<double>{0.1, 0.05, 0.025}
+                          : std::vector<double>{0.1, 0.05, 0.025, 0.0125, 0.00625}) {
+      Timings timings;
+      const auto start = std::chrono::steady_clock::now();
+      const auto lattice =
+          make_lattice(mesh::LatticeType::triangular, mesh::LatticeShape::box, h, row_height, 0, 1);
+      const auto cal = calibrate_lattice(lattice, facet_springs(alpha), solver_parameters(1e-12),
+                                         comm, timings, Reporter(true), strain);
+      VerificationRow row;
+      row.seconds = seconds_since(start);
+      row.parameter = row.cell_size = h;
+      row.dofs = static_cast<long long>(3 * lattice.nodes());
+      row.iterations = cal.iterations;
+      row.error = std::abs(cal.youngs_modulus - exact_e) / exact_e;
+      row.stress_error = std::abs(cal.poisson_ratio - 0.2);
+      c.rows.push_back(row);
+      report(row);
+    }
+    finish_case(c);
+    cases.push_back(c);
+  }
+
+  // The homogeneous limit: the same boundary value problem on the lattice and on the continuum
+  // (Q2, plane stress) with the moduli the calibration measures on that lattice.
+  const double alpha = 1.0 / 3.0;
+  std::vector<SeriesSpec> series;
+  series.push_back({"lem-vs-fem-bonded-platens",
+                    "compression between bonded platens (ε = 1e-4) of a 1 × √3/2 sample, "
+                    "regular triangular lattice of facet springs (α = 1/3), against Q2",
+                    mesh::LatticeType::triangular,
+                    mesh::LatticeShape::box,
+                    row_height,
+                    0,
+                    alpha,
+                    quick ? std::vector<double>{0.1, 0.05, 0.025}
+                          : std::vector<double>{0.1, 0.05, 0.025, 0.0125, 0.00625},
+                    bonded_platens(row_height, quick ? 0.01 : 0.005),
+                    "‖σ̄_LEM − σ̄_FEM‖/‖σ̄_FEM‖ (the effective-modulus difference)",
+                    {}});
+  if (!quick) {
+    series.push_back({"lem-vs-fem-bonded-platens-random",
+                      "the bonded platens on a random lattice (facet springs, α = 1/3)",
+                      mesh::LatticeType::random,
+                      mesh::LatticeShape::box,
+                      row_height,
+                      0,
+                      alpha,
+                      {0.1, 0.05, 0.025, 0.0125},
+                      bonded_platens(row_height, 0.005),
+                      "‖σ̄_LEM − σ̄_FEM‖/‖σ̄_FEM‖ (the effective-modulus difference)",
+                      {}});
+    series.push_back({"lem-vs-fem-plate-with-hole",
+                      "the unit plate with a hole (R = 0.2) stretched by ε = 1e-4 between its "
+                      "faces, random lattice (facet springs, α = 1/3), against Q2",
+                      mesh::LatticeType::random,
+                      mesh::LatticeShape::plate_with_hole,
+                      1.0,
+                      0.2,
+                      alpha,
+                      {0.1, 0.05, 0.025, 0.0125},
+                      plate_with_hole(0.005),
+                      "|σ_xx LEM − FEM| / |σ_xx FEM| at the hole's top (Kirsch's point)",
+                      hole_top_stress});
+    series.push_back({"lem-vs-fem-brazilian",
+                      "the Brazilian disk (R = 0.5) between bonded flat loads on ±6° arcs, random "
+                      "lattice (facet springs, α = 1/3), against Q2",
+                      mesh::LatticeType::random,
+                      mesh::LatticeShape::disk,
+                      1.0,
+                      0.5,
+                      alpha,
+                      {0.1, 0.05, 0.025, 0.0125},
+                      brazilian_disk(0.005, 6 * M_PI / 180),
+                      "|σ_xx − 2P/(πDt)| / (2P/(πDt)) over the LEM nodes within R/10 of the "
+                      "centre, P the LEM's load",
+                      disk_centre_stress});
+  }
+  for (const auto& spec : series)
+    cases.push_back(homogeneous_series(spec, comm, reporter(spec.name, "bond_length")));
+  return cases;
+}
+
+}  // namespace forcechain::coupling
