@@ -95,6 +95,13 @@ std::string lem_input(dealii::ParameterHandler& prm) {
   return input;
 }
 
+bool fem_uses_calibration(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("FEM");
+  const bool calibrated = prm.get("Material") == "lattice calibration";
+  prm.leave_subsection();
+  return calibrated;
+}
+
 bool lattice_on_box(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Lattice");
   const bool box = prm.get("Domain") == "box";
@@ -134,6 +141,12 @@ struct Pipeline {
         require_input(stages[l] != s, "scene " + scene + ": \"Stages\" names " + s + " twice");
       if (s == "lem" && !lem_input(prm).empty()) continue;  // reads an earlier run's lattice
       if (s == "lattice" && lattice_on_box(prm)) continue;  // needs no packing
+      if (s == "fem" && fem_uses_calibration(prm))
+        require_input(
+            std::find(stages.begin(), stages.begin() + k, "calibration") != stages.begin() + k,
+            "scene " + scene +
+                ": FEM/Material = lattice calibration needs the calibration stage "
+                "before fem in \"Stages\"");
       if (s == "md" && !md_restart(prm).empty()) continue;  // continues from a checkpoint
       for (const auto& input : stage_inputs().at(s)) {
         const bool before =

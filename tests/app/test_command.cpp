@@ -58,6 +58,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"fem-no-lattice.prm", "needs a lattice"},
                       BadInput{"fem-bad-degree.prm", "Degree"},
                       BadInput{"fem-rotation-condition.prm", "Boundary conditions"},
+                      BadInput{"fem-calibration-missing.prm", "calibration stage"},
+                      BadInput{"lattice-disk-too-large.prm", "Radius"},
                       BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
 
 TEST(Command, UsageErrorsExitWithCodeTwo) {

@@ -99,5 +99,66 @@ TEST(Verify, QuickSeriesShowTheElementOrdersAndWriteTheirReport) {
   EXPECT_LT(s.numbers("cases.md-collision-elastic.error").back(), 1e-7);
   EXPECT_LT(s.numbers("cases.md-collision-damped.error").back(), 2e-3);
   EXPECT_NEAR(s.number("cases.md-collision-elastic.observed_rate"), 3, 0.2);
+  // The patch test (facet springs α = 1, random lattice): interior node stresses exact to the
+  // solver tolerance (3e-11 at 1e-12), the error falling with it.
+  const auto patch = s.numbers("cases.lem-patch-random.error");
+  ASSERT_EQ(patch.size(), 3u);
+  EXPECT_GT(patch[0], 100 * patch[1]);
+  EXPECT_LT(patch.back(), 1e-9);
+  // The regular lattice's calibrated E approaches 2E(1+α)/(3+α) at first order in h/L (the
+  // contour's missing bonds): 3.6 %, 1.8 %, 0.89 %.
+  EXPECT_NEAR(s.number("cases.lem-moduli-triangular.observed_rate"), 1, 0.1);
+  // LEM converges to FEM in the homogeneous limit (bonded platens, regular lattice, α = 1/3,
+  // FEM with the calibrated moduli): the node displacements at an order between the lattice's
+  // surface effect (1) and its interior consistency (2): 1.64 measured; the mean stress (the
+  // effective-modulus difference) at first order (4.2 %, 1.9 %, 0.87 %: 1.09).
+  const double rate = s.number("cases.lem-vs-fem-bonded-platens.observed_rate");
+  EXPECT_GE(rate, 1.0);
+  EXPECT_LE(rate, 2.0);
+  const auto modulus = s.numbers("cases.lem-vs-fem-bonded-platens.second_error");
+  ASSERT_EQ(modulus.size(), 3u);
+  EXPECT_NEAR(std::log2(modulus[1] / modulus[2]), 1, 0.3);
+  EXPECT_LT(modulus.back(), 0.015);
   fs::remove_all(out);
 }
+
+// The three homogeneous-limit scenes of scenes/verify as a user runs them: the calibration
+// stage's moduli feed the fem stage, and the two methods agree to the figures measured at
+// these spacings (README there).
+struct HomogeneousScene {
+  const char* name;
+  double displacement;   // bound on fem.l2_error_vs_lattice.displacement
+  double mean_stress;    // bound on fem.mean_stress_vs_lattice
+  double poisson_ratio;  // calibration.poisson_ratio expected (±0.01)
+};
+
+class HomogeneousLimit : public ::testing::TestWithParam<HomogeneousScene> {};
+
+TEST_P(HomogeneousLimit, CalibratedContinuumMatchesTheLattice) {
+  const auto& p = GetParam();
+  const fs::path out = fresh_dir(p.name);
+  const auto r = run("run " + std::string(SHIPPED_SCENES) + "/verify/" + p.name + ".prm --output " +
+                     out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = summary(out);
+  EXPECT_NEAR(s.number("calibration.poisson_ratio"), p.poisson_ratio, 0.01);
+  EXPECT_NEAR(s.number("fem.youngs_modulus"), s.number("calibration.youngs_modulus"), 1e-6);
+  EXPECT_LT(s.number("fem.l2_error_vs_lattice.displacement"), p.displacement);
+  EXPECT_LT(s.number("fem.mean_stress_vs_lattice"), p.mean_stress);
+  EXPECT_TRUE(fs::exists(out / "fem.vtu"));
+  fs::remove_all(out);
+}
+
+// Measured: bonded platens 9.0e-4 / 8.7e-3 (ν 0.1999), plate 1.3e-2 / 1.2e-2 (ν 0.234),
+// Brazilian 8.4e-3 / 1.5e-2 (ν 0.233).
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, HomogeneousLimit,
+    ::testing::Values(HomogeneousScene{"lem-vs-fem-bonded-platens", 2e-3, 0.015, 0.2},
+                      HomogeneousScene{"lem-vs-fem-plate-with-hole", 0.03, 0.025, 0.234},
+                      HomogeneousScene{"lem-vs-fem-brazilian", 0.02, 0.03, 0.233}),
+    [](const auto& info) {
+      std::string n = info.param.name;
+      for (auto& ch : n)
+        if (ch == '-') ch = '_';
+      return n;
+    });

@@ -215,3 +215,95 @@ TEST(Lattice, RejectsBadInput) {
   p.spacing = 0.1;
   EXPECT_THROW(build_lattice(box3, p, random), InputError);
 }
+
+namespace {
+
+LatticeGeometry<2> shaped_lattice(LatticeType type, LatticeShape shape, double radius,
+                                  double spacing = 0.02) {
+  LatticeParameters p;
+  p.type = type;
+  p.spacing = spacing;
+  p.shape = shape;
+  p.radius = radius;
+  RandomStream random(5, "lattice");
+  return build_lattice(make_box(0, 0, 1, 1), p, random);
+}
+
+}  // namespace
+
+TEST(CircularShapes, DiskNodesAndCellsFillTheDiskAndItsRimCarriesTheLoadArcs) {
+  const double R = 0.5, s = 0.02;
+  const auto lattice = shaped_lattice(LatticeType::random, LatticeShape::disk, R, s);
+  const Vec<2> c(0.5, 0.5);
+  std::size_t on_circle = 0;
+  for (const auto& x : lattice.node_position) {
+    EXPECT_LE((x - c).norm(), R * (1 + 1e-12));
+    on_circle += std::abs((x - c).norm() - R) < 1e-9;
+  }
+  // An even number of points on the circle at ≤ s: 2⌈πR/s⌉.
+  EXPECT_EQ(on_circle, 2 * std::size_t(std::ceil(M_PI * R / s)));
+  // The cells cut by the circle: Σ V^a = πR² but for the images' small deficit.
+  EXPECT_NEAR(total_volume(lattice) / (M_PI * R * R), 1, 1e-3);
+  EXPECT_NEAR(lattice.volume(), M_PI * R * R, 1e-15);
+  EXPECT_NEAR(lattice.domain_volume_error, total_volume(lattice) / (M_PI * R * R) - 1, 1e-12);
+  const auto& rim = lattice.boundary_nodes.at("rim");
+  for (int n : rim) EXPECT_GT((lattice.node_position[std::size_t(n)] - c).norm(), R - 1.5 * s);
+  std::size_t circle_nodes_in_rim = 0;
+  for (int n : rim)
+    circle_nodes_in_rim += std::abs((lattice.node_position[std::size_t(n)] - c).norm() - R) < 1e-9;
+  EXPECT_EQ(circle_nodes_in_rim, on_circle);
+  // Load arcs of ±6°: the circle's nodes within R sin 6° of the vertical axis, symmetric.
+  const auto& top = lattice.boundary_nodes.at("top");
+  const auto& bottom = lattice.boundary_nodes.at("bottom");
+  EXPECT_EQ(top.size(), bottom.size());
+  EXPECT_GE(top.size(), 3u);
+  for (int n : top) {
+    const Vec<2> x = lattice.node_position[std::size_t(n)];
+    EXPECT_LE(std::abs(x[0] - 0.5), R * std::sin(lattice.load_arc) + 1e-12);
+    EXPECT_GT(x[1], 0.5);
+  }
+  const auto& corner = lattice.boundary_nodes.at("corner");
+  ASSERT_EQ(corner.size(), 1u);
+  EXPECT_NEAR(lattice.node_position[std::size_t(corner[0])][0], 0.5, 1e-12);
+  EXPECT_NEAR(lattice.node_position[std::size_t(corner[0])][1], 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(lattice.disk_radius, R);
+}
+
+TEST(CircularShapes, PlateWithHoleHasNoNodeInTheHoleAndItsCellsTileThePlate) {
+  const double R = 0.2, s = 0.02;
+  for (const auto type : {LatticeType::random, LatticeType::triangular}) {
+    const auto lattice = shaped_lattice(type, LatticeShape::plate_with_hole, R, s);
+    const Vec<2> c(0.5, 0.5);
+    for (const auto& x : lattice.node_position) EXPECT_GE((x - c).norm(), R * (1 - 1e-12));
+    const double area = 1 - M_PI * R * R;
+    // Random: the circle's points bound the cells (measured 1e-15); triangular: a staircase
+    // of nodes whose cells stop short of the circle (measured −1.1e-3 at h = 0.05).
+    EXPECT_NEAR(total_volume(lattice) / area, 1, type == LatticeType::random ? 1e-6 : 5e-3);
+    EXPECT_NEAR(lattice.volume(), area, 1e-15);
+    const auto& hole = lattice.boundary_nodes.at("hole");
+    EXPECT_FALSE(hole.empty());
+    for (int n : hole) EXPECT_LT((lattice.node_position[std::size_t(n)] - c).norm(), R + 1.5 * s);
+    // The box's sets are still there, with both bottom corners.
+    const auto& right = lattice.boundary_nodes.at("corner-right");
+    ASSERT_EQ(right.size(), 1u);
+    EXPECT_DOUBLE_EQ(lattice.node_position[std::size_t(right[0])][0], 1.0);
+    EXPECT_DOUBLE_EQ(lattice.node_position[std::size_t(right[0])][1], 0.0);
+    // Facets are cut by the circle: each bond's facet centre stays out of the hole.
+    for (const auto& f : lattice.bond_facet_center) EXPECT_GE((f - c).norm(), R * (1 - 1e-9));
+  }
+}
+
+TEST(CircularShapes, RadiusOutOfRangeIsInputError) {
+  LatticeParameters p;
+  p.type = LatticeType::random;
+  p.spacing = 0.02;
+  RandomStream random(1, "lattice");
+  p.shape = LatticeShape::disk;
+  p.radius = 0.51;  // beyond the box
+  EXPECT_THROW(build_lattice(make_box(0, 0, 1, 1), p, random), InputError);
+  p.radius = 0.03;  // under two spacings
+  EXPECT_THROW(build_lattice(make_box(0, 0, 1, 1), p, random), InputError);
+  p.shape = LatticeShape::plate_with_hole;
+  p.radius = 0.48;  // leaves less than two spacings to the faces
+  EXPECT_THROW(build_lattice(make_box(0, 0, 1, 1), p, random), InputError);
+}
