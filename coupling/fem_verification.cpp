@@ -102,7 +102,9 @@ FemProblem<2> manufactured_problem(const closed_form::Manufactured& m, FemCellSh
   for (const char* side : {"left", "right", "bottom", "top"})
     p.dirichlet.push_back({side, {true, true}, [m](const Vec<2>& x) { return m.u(x); }});
   p.body_force = [m](const Vec<2>& x) { return m.body_force(x); };
-  p.solver.tolerance = 1e-12;
+  // Far below the discretisation error (1.5e-8 for Q2 at 7 refinements), and reachable: at
+  // 5e5 DOF CG + ML stalls near 1e-11.
+  p.solver.tolerance = 1e-10;
   return p;
 }
 

@@ -251,7 +251,8 @@ Circle circle_of(const Box<2>& box, const LatticeParameters& p) {
   return c;
 }
 
-// An even number of points on the circle, one at the top and one at the bottom, spaced ≤ s.
+// An even number of points on the circle, one at the top and one at the bottom, spaced ≤ the
+// given arc length.
 std::vector<Vec<2>> circle_points(const Circle& circle, double spacing) {
   const long m =
       std::max<long>(8, 2 * static_cast<long>(std::ceil(M_PI * circle.radius / spacing - 1e-9)));
@@ -275,8 +276,14 @@ std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
       std::max<long>(1, static_cast<long>(std::ceil(box.extent()[0] / p.spacing - 1e-9)));
   const long ny =
       std::max<long>(1, static_cast<long>(std::ceil(box.extent()[1] / p.spacing - 1e-9)));
+  // The circle's points at about the mean bond length of saturated RSA (1.45 s, measured), not
+  // at s: a rim denser than the interior is a stiff skin (at s the hoop stress of the rim
+  // nodes of a stretched plate with a hole ran 14–19 % above the continuum's, at 1.45 s 3–4 %,
+  // with the lattice's ±7 % scatter).
+  constexpr double mean_bond_over_spacing = 1.45;
   const std::vector<Vec<2>> on_circle =
-      circle.active ? circle_points(circle, p.spacing) : std::vector<Vec<2>>{};
+      circle.active ? circle_points(circle, mean_bond_over_spacing * p.spacing)
+                    : std::vector<Vec<2>>{};
   const double chord = on_circle.size() > 1 ? (on_circle[1] - on_circle[0]).norm() : p.spacing;
   RandomSequentialAddition rsa(box, p.spacing, {nx, ny}, chord);
   for (const auto& x : on_circle) rsa.force_insert(x);

@@ -44,7 +44,8 @@ struct LatticeParameters {
 /// "corner" (the bottom node of smallest x). 3D throws InputError for now.
 ///
 /// Circular shapes (2D). Random lattice: points are first placed on the circle too (an even
-/// number, one at the top and one at the bottom, spaced ≤ spacing), the box is filled around
+/// number, one at the top and one at the bottom, spaced ≤ 1.45 spacing: the interior's mean
+/// bond length, so that the rim is no stiffer than the bulk), the box is filled around
 /// them, and the points outside the domain dropped (so the domain is saturated up to its
 /// boundary). Triangular lattice: the points outside the domain are dropped (a staircase
 /// boundary). Cells at the circle are bounded by the radial images of the points near it

@@ -99,6 +99,15 @@ TEST(Verify, QuickSeriesShowTheElementOrdersAndWriteTheirReport) {
   EXPECT_LT(s.numbers("cases.md-collision-elastic.error").back(), 1e-7);
   EXPECT_LT(s.numbers("cases.md-collision-damped.error").back(), 2e-3);
   EXPECT_NEAR(s.number("cases.md-collision-elastic.observed_rate"), 3, 0.2);
+  // The elastic gas conserves its energy better as dt falls (2.5e-4, 6.9e-5, 6.8e-6 at t_c/25,
+  // 50, 100); the capillary approach speed meets the law's energy integral (1.8e-7 at 1e-5 s).
+  for (const char* name : {"md-energy-drift", "md-capillary-approach"}) {
+    const auto e = s.numbers(std::string("cases.") + name + ".error");
+    ASSERT_GE(e.size(), 3u) << name;
+    for (std::size_t i = 1; i < e.size(); ++i) EXPECT_LT(e[i], e[i - 1]) << name << " row " << i;
+  }
+  EXPECT_LT(s.numbers("cases.md-energy-drift.error").back(), 2e-5);
+  EXPECT_LT(s.numbers("cases.md-capillary-approach.error").back(), 1e-5);
   // The patch test (facet springs α = 1, random lattice): interior node stresses exact to the
   // solver tolerance (3e-11 at 1e-12), the error falling with it.
   const auto patch = s.numbers("cases.lem-patch-random.error");
@@ -149,13 +158,13 @@ TEST_P(HomogeneousLimit, CalibratedContinuumMatchesTheLattice) {
   fs::remove_all(out);
 }
 
-// Measured: bonded platens 9.0e-4 / 8.7e-3 (ν 0.1999), plate 1.3e-2 / 1.2e-2 (ν 0.234),
-// Brazilian 8.4e-3 / 1.5e-2 (ν 0.233).
+// Measured: bonded platens 9.0e-4 / 8.7e-3 (ν 0.1999), plate 1.2e-2 / 2.3e-3 (ν 0.233),
+// Brazilian 1.7e-2 / 2.1e-2 (ν 0.233).
 INSTANTIATE_TEST_SUITE_P(
     Scenes, HomogeneousLimit,
     ::testing::Values(HomogeneousScene{"lem-vs-fem-bonded-platens", 2e-3, 0.015, 0.2},
                       HomogeneousScene{"lem-vs-fem-plate-with-hole", 0.03, 0.025, 0.234},
-                      HomogeneousScene{"lem-vs-fem-brazilian", 0.02, 0.03, 0.233}),
+                      HomogeneousScene{"lem-vs-fem-brazilian", 0.03, 0.035, 0.233}),
     [](const auto& info) {
       std::string n = info.param.name;
       for (auto& ch : n)

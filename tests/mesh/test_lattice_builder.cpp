@@ -240,8 +240,8 @@ TEST(CircularShapes, DiskNodesAndCellsFillTheDiskAndItsRimCarriesTheLoadArcs) {
     EXPECT_LE((x - c).norm(), R * (1 + 1e-12));
     on_circle += std::abs((x - c).norm() - R) < 1e-9;
   }
-  // An even number of points on the circle at ≤ s: 2⌈πR/s⌉.
-  EXPECT_EQ(on_circle, 2 * std::size_t(std::ceil(M_PI * R / s)));
+  // An even number of points on the circle at ≤ 1.45 s (the mean bond length): 2⌈πR/1.45s⌉.
+  EXPECT_EQ(on_circle, 2 * std::size_t(std::ceil(M_PI * R / (1.45 * s))));
   // The cells cut by the circle: Σ V^a = πR² but for the images' small deficit.
   EXPECT_NEAR(total_volume(lattice) / (M_PI * R * R), 1, 1e-3);
   EXPECT_NEAR(lattice.volume(), M_PI * R * R, 1e-15);
