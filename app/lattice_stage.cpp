@@ -2,6 +2,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <cmath>
+
 #include "app/parameters.h"
 #include "mesh/lattice_builder.h"
 #include "mesh/phase_labelling.h"
@@ -188,6 +190,19 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   domain.max.array() -= crop_margin_ * d_max;
   require_entry((domain.extent().array() > 0).all(), entry_name("lattice", "Crop margin"),
                 std::to_string(crop_margin_), "a margin that leaves a non-empty domain");
+  if (type_ == "triangular" && dim == 2) {
+    // A regular lattice has nodes on the top and right faces only if the box holds whole rows
+    // (h√3/2) and whole bonds (h): shrink the domain to the last row and column (the loaded
+    // faces must carry nodes).
+    const double h = d_min / nodes_per_d_min_;
+    const double steps[2] = {h, h * std::sqrt(3.0) / 2};
+    for (int d = 0; d < 2; ++d)
+      domain.max[d] = domain.min[d] + std::floor(domain.extent()[d] / steps[d] + 1e-9) * steps[d];
+    require_entry((domain.extent().array() > 0).all(),
+                  entry_name("lattice", "Nodes per minimum diameter"), figure(nodes_per_d_min_),
+                  "a resolution that fits one bond and one row of the triangular lattice in "
+                  "the domain");
+  }
 
   const mesh::LatticeParameters lp = lattice_parameters(d_min / nodes_per_d_min_, domain);
   RandomStream random(ctx.seed, "lattice");
@@ -227,6 +242,16 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
       ctx.reporter.message("lattice", "removed " + text);
     }
   }
+  require_input(
+      lattice.nodes() > 0 || floating_clusters == 0,
+      "lattice: every piece of the lattice floats: none reaches the Anchored sets (" +
+          [this] {
+            std::string names;
+            for (const auto& n : anchored_sets_) names += (names.empty() ? "" : ", ") + n;
+            return names;
+          }() +
+          "), whose nodes all lie in voids. The faces cut no particle or bridge: set "
+          "a Crop margin to cut the particles flat at the faces");
   require_input(lattice.nodes() > 0,
                 "lattice: no node is left after labelling: the packing and "
                 "the lattice domain do not overlap");

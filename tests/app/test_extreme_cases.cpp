@@ -1,9 +1,10 @@
 // The stiff and extreme suite (scenes/verify/, issue 5) in its quick form: stiffness contrast
 // k^p/k^m ∈ {1, 10^2, 10^4, 10^6} and matrix fraction ρ^m ∈ {0.001, 0.01, 0.1, pore-filling} on
-// the quickstart's packing. Each must converge with its iterations reported and its node
-// stresses balancing the top reaction to 1e-4, the LEM's default Stress balance tolerance (the
-// check solves again to a tighter tolerance where the residual hid unbalanced forces: at 10^6,
-// 1.7e-3 after a 1e-8 residual).
+// the quickstart's packing, the regular (cocircular) and an unsaturated (near-degenerate)
+// lattice, and a size span of 0.96 (with a floating piece removed). Each must converge with its
+// iterations reported and its node stresses balancing the top reaction to 1e-4, the LEM's default
+// Stress balance tolerance (the check solves again to a tighter tolerance where the residual hid
+// unbalanced forces: at 10^6, 1.7e-3 after a 1e-8 residual).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -35,6 +36,8 @@ TEST_P(ExtremeCase, ConvergesAndBalancesTheTopReaction) {
       s.number("lem.final_tolerance"), s.number("lem.stress_balance_resolves"),
       s.number("lem.mean_vs_boundary_stress_error"));
   if (scene == "stiff-contrast-1e6") EXPECT_GE(s.number("lem.stress_balance_resolves"), 1);
+  // The wide size span cuts one bridge-less piece of 14 nodes loose at the crop: removed.
+  if (scene == "size-span-0.96") EXPECT_GE(s.number("lattice.floating_clusters"), 1);
   fs::remove_all(out);
 }
 
@@ -42,7 +45,8 @@ INSTANTIATE_TEST_SUITE_P(Suite, ExtremeCase,
                          ::testing::Values("stiff-contrast-1", "stiff-contrast-1e2",
                                            "stiff-contrast-1e4", "stiff-contrast-1e6",
                                            "matrix-0.001", "matrix-0.01", "matrix-0.1",
-                                           "matrix-fill"),
+                                           "matrix-fill", "lattice-regular", "lattice-unsaturated",
+                                           "size-span-0.96"),
                          [](const auto& info) {
                            std::string name = info.param;
                            for (char& c : name)
