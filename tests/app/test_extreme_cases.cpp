@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "command_runner.h"
@@ -63,4 +64,40 @@ TEST(ExtremeCaseFailure, UnreachableStressBalanceExitsWithCodeThreeAndItsFigures
   EXPECT_NE(r.err.find("Stress balance tolerance"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   fs::remove_all(out);
+}
+
+// MD at the time-step limit (scenes/verify/md-timestep-limit.prm, dt = 0.1·√(m_min/k_n)): the
+// compaction converges, and its packing is that of the default step (0.05) to what a chaotic
+// compaction allows (measured: φ 0.8428 against 0.8412, z 3.85 against 3.97).
+TEST(ExtremeCaseMd, TimeStepAtTheLimitConvergesToTheDefaultStepsPacking) {
+  const std::string scene = std::string(SHIPPED_SCENES) + "/verify/md-timestep-limit.prm";
+  const fs::path out = forcechain::test::fresh_test_dir("extreme-md-limit");
+  const auto r =
+      forcechain::test::run_forcechain("run " + scene + " --output " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto limit =
+      forcechain::Summary::from_json(forcechain::test::read_text(out / "summary.json"));
+  EXPECT_DOUBLE_EQ(limit.number("md.time_step_factor"), 0.1);
+  // The same scene at the default step, written next to the output.
+  std::string text = forcechain::test::read_text(scene);
+  const std::string entry = "set Time step factor           = 0.1";
+  ASSERT_NE(text.find(entry), std::string::npos);
+  text.replace(text.find(entry), entry.size(), "set Time step factor           = 0.05");
+  const fs::path half_scene = out.string() + "-half.prm";
+  {
+    std::ofstream f(half_scene);
+    f << text;
+  }
+  const fs::path half_out = out.string() + "-half";
+  const auto h = forcechain::test::run_forcechain("run " + half_scene.string() + " --output " +
+                                                  half_out.string() + " --quiet");
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  const auto half =
+      forcechain::Summary::from_json(forcechain::test::read_text(half_out / "summary.json"));
+  EXPECT_NEAR(limit.number("md.solid_fraction") / half.number("md.solid_fraction"), 1, 5e-3);
+  EXPECT_NEAR(limit.number("md.coordination") / half.number("md.coordination"), 1, 0.05);
+  EXPECT_LT(limit.number("md.steps"), half.number("md.steps"));
+  fs::remove_all(out);
+  fs::remove_all(half_out);
+  fs::remove(half_scene);
 }

@@ -3,7 +3,8 @@
 // - facet springs with α = 1 on a random lattice, also with a hole: a uniform strain is an
 //   exact equilibrium, so E is the bonds' and ν = 0 (up to the contour nodes' free rotations);
 // - the regular triangular lattice: E = 2E(1+α)/(3+α), ν = (1−α)/(3+α) (physics.md §2) after
-//   removing the sample's surface effect, which is of order h/L (Richardson on h and h/2).
+//   removing the sample's surface effect, which is of order h/L (Richardson on h and h/2);
+//   and of Euler–Bernoulli beams, as α = h̄².
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,10 +38,13 @@ LatticeGeometry<2> lattice(fm::LatticeType type, double h, double height,
   return fm::build_lattice<2>(box, p, random, forcechain::Reporter(true));
 }
 
-fc::LatticeCalibration<2> calibrate(const LatticeGeometry<2>& g, double alpha) {
+fc::LatticeCalibration<2> calibrate(const LatticeGeometry<2>& g, double alpha,
+                                    double beam_height_ratio = 0) {
   fl::LemModel model;
-  model.element = fl::BondElement::facet_spring;
+  model.element =
+      beam_height_ratio > 0 ? fl::BondElement::euler_bernoulli_beam : fl::BondElement::facet_spring;
   model.shear_ratio = alpha;
+  model.beam_height_ratio = beam_height_ratio;
   model.matrix.youngs_modulus = bond_modulus;
   model.particle = model.interface = model.matrix;
   fl::SolverParameters solver;
@@ -102,5 +106,21 @@ TEST(LatticeCalibration, RegularTriangularLatticeGivesTheClosedFormsAfterTheSurf
     EXPECT_NEAR(2 * fine.poisson_ratio - coarse.poisson_ratio, nu_exact, 2e-3) << "alpha " << alpha;
     EXPECT_NEAR(fine.poisson_ratio, nu_exact, 5e-3) << "alpha " << alpha;
     EXPECT_NEAR(fine.anisotropy / coarse.anisotropy, 0.5, 0.05) << "alpha " << alpha;
+  }
+}
+
+TEST(LatticeCalibration, RegularLatticeOfBeamsGivesTheBeamLatticeFormulas) {
+  // Euler–Bernoulli beams of height h̄L on the triangular lattice act as α = h̄² (physics.md §2):
+  // E = 2√3 E_b h̄ (1 + h̄²)/(3 + h̄²), ν = (1 − h̄²)/(3 + h̄²); Richardson on h and h/2 as above.
+  const double row = std::sqrt(3.0) / 2;
+  for (double hbar : {0.2, 0.5}) {
+    const auto coarse = calibrate(lattice(fm::LatticeType::triangular, 0.05, row), 0, hbar);
+    const auto fine = calibrate(lattice(fm::LatticeType::triangular, 0.025, row), 0, hbar);
+    const double a = hbar * hbar;
+    const double e_exact = 2 * std::sqrt(3.0) * bond_modulus * hbar * (1 + a) / (3 + a);
+    const double nu_exact = (1 - a) / (3 + a);
+    EXPECT_NEAR((2 * fine.youngs_modulus - coarse.youngs_modulus) / e_exact, 1, 2e-3)
+        << "hbar " << hbar;
+    EXPECT_NEAR(2 * fine.poisson_ratio - coarse.poisson_ratio, nu_exact, 2e-3) << "hbar " << hbar;
   }
 }
