@@ -3,6 +3,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <algorithm>
+#include <map>
 
 #include "app/parameters.h"
 #include "io/results_file.h"
@@ -54,7 +55,21 @@ void OutputStage<dim>::run(RunContext<dim>& ctx) const {
     written.push_back("lattice.vtu");
   }
   if (ctx.lattice && wants("cells")) {
-    io::write_cells_vtu(ctx.output_path("cells.vtu"), *ctx.lattice, solution);
+    // With the fem stage's comparison: the continuum at each node and the lattice's difference
+    // from it, to colour the stress map by (ParaView: the same view as fem.vtu).
+    std::map<std::string, std::vector<double>> fem_fields;
+    if (ctx.fem_comparison && solution) {
+      const auto& c = *ctx.fem_comparison;
+      auto& fem_yy = fem_fields["fem_stress_yy"];
+      auto& diff_yy = fem_fields["stress_yy_minus_fem"];
+      auto& diff_u = fem_fields["displacement_minus_fem"];
+      for (std::size_t a = 0; a < c.fem_stress.size(); ++a) {
+        fem_yy.push_back(c.fem_stress[a](1, 1));
+        diff_yy.push_back(solution->node_stress[a](1, 1) - c.fem_stress[a](1, 1));
+        diff_u.push_back((solution->displacement[a] - c.fem_displacement[a]).norm());
+      }
+    }
+    io::write_cells_vtu(ctx.output_path("cells.vtu"), *ctx.lattice, solution, fem_fields);
     written.push_back("cells.vtu");
   }
   if (ctx.packing && wants("particles")) {

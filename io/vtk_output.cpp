@@ -181,8 +181,10 @@ void write_lattice_vtu(const std::string& path, const LatticeGeometry<dim>& latt
 
 template <int dim>
 void write_cells_vtu(const std::string& path, const LatticeGeometry<dim>& lattice,
-                     const LatticeSolution<dim>* solution) {
+                     const LatticeSolution<dim>* solution,
+                     const std::map<std::string, std::vector<double>>& node_scalars) {
   const std::size_t m = lattice.nodes();
+  for (const auto& [name, values] : node_scalars) require_size(path, name, values.size(), m);
   require_size(path, "node_phase", lattice.node_phase.size(), m);
   require_size(path, "node_particle", lattice.node_particle.size(), m);
   if (solution) require_size(path, "node_stress", solution->node_stress.size(), m);
@@ -235,6 +237,12 @@ void write_cells_vtu(const std::string& path, const LatticeGeometry<dim>& lattic
     grid->GetCellData()->AddArray(scalar_array("stress_yy", yy));
     grid->GetCellData()->AddArray(scalar_array("stress_xy", xy));
     grid->GetCellData()->SetScalars(scalar_array("pressure", pressure));
+  }
+  for (const auto& [name, values] : node_scalars) {
+    std::vector<double> kept;
+    kept.reserve(node_index.size());
+    for (int a : node_index) kept.push_back(values[std::size_t(a)]);
+    grid->GetCellData()->AddArray(scalar_array(name, kept));
   }
   write_atomically<vtkXMLUnstructuredGridWriter>(path, grid);
 }
@@ -353,7 +361,8 @@ void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {
   template void write_lattice_vtu<D>(const std::string&, const LatticeGeometry<D>&,        \
                                      const LatticeSolution<D>*);                           \
   template void write_cells_vtu<D>(const std::string&, const LatticeGeometry<D>&,          \
-                                   const LatticeSolution<D>*);                             \
+                                   const LatticeSolution<D>*,                              \
+                                   const std::map<std::string, std::vector<double>>&);     \
   template void write_particles_vtp<D>(const std::string&, const Packing<D>&,              \
                                        const std::map<std::string, std::vector<double>>&,  \
                                        const std::map<std::string, std::vector<Vec<D>>>&); \

@@ -29,9 +29,12 @@ void write_lattice_vtu(const std::string& path, const LatticeGeometry<dim>& latt
 /// (tensor, 9 comps), stress_xx, stress_yy, stress_xy and pressure (−tr σ / dim, compression > 0).
 /// Nodes with an empty cell are left out (node_index maps cells back to nodes). In 3D, where
 /// the lattice has no cells yet, each node is a VTK_VERTEX with the same arrays.
+/// node_scalars: more cell arrays, one value per node (e.g. the continuum's stress at the node
+/// and the difference); std::invalid_argument if one has not a value per node.
 template <int dim>
 void write_cells_vtu(const std::string& path, const LatticeGeometry<dim>& lattice,
-                     const LatticeSolution<dim>* solution = nullptr);
+                     const LatticeSolution<dim>* solution = nullptr,
+                     const std::map<std::string, std::vector<double>>& node_scalars = {});
 
 /// Particles as points (with VTK_VERTEX cells) and point arrays radius, id and label (when the
 /// packing has them), and each of `scalar_arrays` (one value per particle: pressure, ...) and

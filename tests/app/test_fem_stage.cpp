@@ -155,6 +155,10 @@ TEST_P(HomogeneousLimit, CalibratedContinuumMatchesTheLattice) {
   EXPECT_LT(s.number("fem.l2_error_vs_lattice.displacement"), p.displacement);
   EXPECT_LT(s.number("fem.mean_stress_vs_lattice"), p.mean_stress);
   EXPECT_TRUE(fs::exists(out / "fem.vtu"));
+  // The stress map carries the continuum and the difference, to colour by in ParaView.
+  const std::string cells = forcechain::test::read_text(out / "cells.vtu");
+  for (const char* name : {"fem_stress_yy", "stress_yy_minus_fem", "displacement_minus_fem"})
+    EXPECT_NE(cells.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
   fs::remove_all(out);
 }
 

@@ -142,6 +142,19 @@ TEST_F(VtkOutputTest, CellsAreTheVoronoiPolygonsWithStress) {
   EXPECT_EQ(array(data, "pressure")->GetTuple1(1), 3);  // −(−6 + 0)/2
 }
 
+TEST_F(VtkOutputTest, CellsCarryExtraNodeScalarsInNodeOrder) {
+  const auto g = two_cells();
+  const auto s = two_cells_solution();
+  write_cells_vtu(file("cells-extra.vtu"), g, &s, {{"fem_stress_yy", {-3.5, 2.25}}});
+  const auto grid = read_vtu(file("cells-extra.vtu"));
+  auto* data = grid->GetCellData();
+  EXPECT_EQ(array(data, "fem_stress_yy")->GetTuple1(0), -3.5);
+  EXPECT_EQ(array(data, "fem_stress_yy")->GetTuple1(1), 2.25);
+  // One value per node, or no file.
+  EXPECT_THROW(write_cells_vtu(file("cells-bad.vtu"), g, &s, {{"fem_stress_yy", {1.0}}}),
+               std::invalid_argument);
+}
+
 TEST_F(VtkOutputTest, CellsIn3DAreVertices) {
   LatticeGeometry<3> g;
   g.node_position = {Vec<3>(0.1, 0.2, 0.3), Vec<3>(0.4, 0.5, 0.6)};
