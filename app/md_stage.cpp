@@ -354,6 +354,9 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
   parameters.normal_damping_rate = p.normal_damping_rate;
 
   std::optional<io::MdCheckpoint<dim>> checkpoint;
+  // The packing as given and, for each MD particle, its index there (the crop keeps a subset).
+  std::optional<Packing<dim>> original_packing;
+  std::vector<int> original_index;
   dem::ParticleState<dim> particles;
   Box<dim> box;
   Box<dim> faces;  // Crop margin: the cropped domain, whose bottom and top hold the platens
@@ -375,6 +378,9 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
                                   : "not periodic (Packing/Periodic = false)"));
     Packing<dim> plain = packing;
     plain.label.clear();  // one material
+    original_packing = packing;
+    original_index.resize(packing.size());
+    for (std::size_t i = 0; i < packing.size(); ++i) original_index[i] = int(i);
     std::vector<int> clamp;
     if (p.crop_margin > 0) {
       // The LEM's cropped domain: what lies outside goes, the particles across its bottom and
@@ -386,6 +392,7 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
       require_entry((domain.extent().array() > 0).all(), where("Crop margin"),
                     figure(p.crop_margin), "a margin that leaves a non-empty domain");
       Packing<dim> kept;
+      original_index.clear();
       constexpr int vertical = dim - 1;
       for (std::size_t i = 0; i < plain.size(); ++i) {
         const Vec<dim>& c = plain.center[i];
@@ -395,6 +402,7 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
           inside = inside && c[d] + r > domain.min[d] && c[d] - r < domain.max[d];
         if (!inside) continue;
         kept.add(c, r);
+        original_index.push_back(int(i));
         const bool bottom = c[vertical] - r < domain.min[vertical];
         const bool top = c[vertical] + r > domain.max[vertical];
         require_input(!(bottom && top), "md: Crop margin = " + figure(p.crop_margin) +
@@ -630,8 +638,23 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
     }
     final_packing.add(c, state.radius[i]);
   }
+  auto network = system.contact_network();
+  if (ctx.contacts.count("lem") && original_packing &&
+      original_index.size() != original_packing->size()) {
+    // The LEM's network numbers the particles of the whole packing, the MD's those of its
+    // cropped sample: to compare them on one packing, the MD's go back to the whole numbering
+    // and the packing keeps every particle (those the MD moved at their final positions).
+    Packing<dim> whole = *original_packing;
+    whole.box = final_packing.box;
+    for (std::size_t k = 0; k < original_index.size(); ++k)
+      whole.center[std::size_t(original_index[k])] = final_packing.center[k];
+    for (auto& pair : network.pairs)
+      for (int& i : pair) i = original_index[std::size_t(i)];
+    final_packing = whole;
+    ctx.summary.set("md.particles_renumbered_to_the_packing", true);
+  }
   ctx.packing = final_packing;
-  ctx.contacts["md"] = system.contact_network();
+  ctx.contacts["md"] = network;
   ctx.summary.set("md.contacts", ctx.contacts["md"].size());
 }
 
