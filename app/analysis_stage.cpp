@@ -61,12 +61,19 @@ AnalysisStage<dim>::AnalysisStage(dealii::ParameterHandler& prm, const std::stri
   prm.leave_subsection();
   stress_i_ = stress_component_[0] - 'x';
   stress_j_ = stress_component_[1] - 'x';
-  for (const auto& item : split_list(compare)) {
+  comparisons_ = parse_network_pairs(compare, entry_name("analysis", "Compare"));
+}
+
+std::vector<std::pair<std::string, std::string>> parse_network_pairs(const std::string& text,
+                                                                     const std::string& where) {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const auto& item : split_list(text)) {
     const auto pair = split_list(item, ':');
-    require_entry(pair.size() == 2 && pair[0] != pair[1], entry_name("analysis", "Compare"), item,
+    require_entry(pair.size() == 2 && pair[0] != pair[1], where, item,
                   "two different network names as a:b");
-    comparisons_.emplace_back(pair[0], pair[1]);
+    pairs.emplace_back(pair[0], pair[1]);
   }
+  return pairs;
 }
 
 namespace {
@@ -332,13 +339,14 @@ void AnalysisStage<dim>::analyse_node_stress(RunContext<dim>& ctx) const {
 }
 
 template <int dim>
-void AnalysisStage<dim>::compare(RunContext<dim>& ctx, const std::string& first,
-                                 const std::string& second) const {
-  const std::string key = "analysis.compare." + first + "_" + second;
+void compare_run_networks(RunContext<dim>& ctx, const std::string& first, const std::string& second,
+                          const std::string& key_prefix, const std::string& group_prefix,
+                          const std::string& where) {
+  const std::string key = key_prefix + "." + first + "_" + second;
   const auto a = ctx.contacts.find(first), b = ctx.contacts.find(second);
   require_input(a != ctx.contacts.end() && b != ctx.contacts.end(),
-                entry_name("analysis", "Compare") + " = " + first + ":" + second +
-                    ": this run has no network " + (a == ctx.contacts.end() ? first : second));
+                where + " = " + first + ":" + second + ": this run has no network " +
+                    (a == ctx.contacts.end() ? first : second));
   const auto c = an::compare_networks(a->second, b->second);
   auto& s = ctx.summary;
   s.set(key + ".matched", c.matched);
@@ -351,7 +359,7 @@ void AnalysisStage<dim>::compare(RunContext<dim>& ctx, const std::string& first,
     fa.push_back(a->second.normal_force[m.first]);
     fb.push_back(b->second.normal_force[m.second]);
   }
-  const std::string group = "/analysis/compare/" + first + "_" + second;
+  const std::string group = group_prefix + "/" + first + "_" + second;
   ctx.results_writers.push_back([fa, fb, group, first, second](io::H5File& file) {
     file.write(group + "/" + first + "_normal_force", fa, fa.size(), 1, "N");
     file.write(group + "/" + second + "_normal_force", fb, fb.size(), 1, "N");
@@ -378,11 +386,17 @@ void AnalysisStage<dim>::run(RunContext<dim>& ctx) const {
       ctx.contacts.at(method).size() > 0)
     analyse_particles(ctx, method);
   if (ctx.lem && ctx.lattice) analyse_node_stress(ctx);
-  for (const auto& [first, second] : comparisons_) compare(ctx, first, second);
+  for (const auto& [first, second] : comparisons_)
+    compare_run_networks(ctx, first, second, "analysis.compare", "/analysis/compare",
+                         entry_name("analysis", "Compare"));
   ctx.reporter.message("analysis", "analysed " + std::to_string(ctx.contacts.size()) + " networks");
 }
 
 template class AnalysisStage<2>;
 template class AnalysisStage<3>;
+template void compare_run_networks<2>(RunContext<2>&, const std::string&, const std::string&,
+                                      const std::string&, const std::string&, const std::string&);
+template void compare_run_networks<3>(RunContext<3>&, const std::string&, const std::string&,
+                                      const std::string&, const std::string&, const std::string&);
 
 }  // namespace forcechain::app

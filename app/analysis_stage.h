@@ -24,7 +24,6 @@ class AnalysisStage {
   void analyse_network(RunContext<dim>& ctx, const ContactNetwork<dim>& network) const;
   void analyse_particles(RunContext<dim>& ctx, const std::string& method) const;
   void analyse_node_stress(RunContext<dim>& ctx) const;
-  void compare(RunContext<dim>& ctx, const std::string& first, const std::string& second) const;
 
   std::vector<std::string> networks_;  // empty: all
   std::size_t bins_ = 40;
@@ -36,5 +35,21 @@ class AnalysisStage {
   std::string particle_network_;
   std::vector<std::pair<std::string, std::string>> comparisons_;
 };
+
+/// Matches the networks `first` and `second` of the run by particle pair
+/// (analysis/network_comparison.h) and records <key_prefix>.<first>_<second>.{matched,
+/// unmatched_<first>, unmatched_<second>, normal_force_correlation,
+/// tangential_force_correlation} and, in results.h5, <group_prefix>/<first>_<second>/
+/// <method>_normal_force of the matched contacts (the report's comparison plot). `where`
+/// names the entry for the error when a network is missing. The analysis stage's Compare and
+/// the compare stage.
+template <int dim>
+void compare_run_networks(RunContext<dim>& ctx, const std::string& first, const std::string& second,
+                          const std::string& key_prefix, const std::string& group_prefix,
+                          const std::string& where);
+
+/// "a:b, c:d" → pairs of different names; InputError naming `where` otherwise.
+std::vector<std::pair<std::string, std::string>> parse_network_pairs(const std::string& text,
+                                                                     const std::string& where);
 
 }  // namespace forcechain::app

@@ -8,6 +8,7 @@
 
 #include "app/analysis_stage.h"
 #include "app/calibration_stage.h"
+#include "app/compare_stage.h"
 #include "app/fem_stage.h"
 #include "app/lattice_stage.h"
 #include "app/lem_stage.h"
@@ -21,8 +22,8 @@
 namespace forcechain::app {
 
 const std::vector<std::string>& known_stages() {
-  static const std::vector<std::string> stages{"packing", "lattice", "calibration", "lem",
-                                               "md",      "fem",     "analysis",    "output"};
+  static const std::vector<std::string> stages{"packing", "lattice",  "calibration", "lem",   "md",
+                                               "fem",     "analysis", "compare",     "output"};
   return stages;
 }
 
@@ -30,14 +31,10 @@ namespace {
 
 // Stage → the stages whose output it reads (one of them must run before it).
 const std::map<std::string, std::vector<std::string>>& stage_inputs() {
-  static const std::map<std::string, std::vector<std::string>> inputs{{"packing", {}},
-                                                                      {"lattice", {"packing"}},
-                                                                      {"calibration", {"lattice"}},
-                                                                      {"lem", {"lattice"}},
-                                                                      {"md", {"packing"}},
-                                                                      {"fem", {}},
-                                                                      {"analysis", {}},
-                                                                      {"output", {}}};
+  static const std::map<std::string, std::vector<std::string>> inputs{
+      {"packing", {}},      {"lattice", {"packing"}}, {"calibration", {"lattice"}},
+      {"lem", {"lattice"}}, {"md", {"packing"}},      {"fem", {}},
+      {"analysis", {}},     {"compare", {}},          {"output", {}}};
   return inputs;
 }
 
@@ -65,6 +62,7 @@ void declare_stages(dealii::ParameterHandler& prm, const std::vector<std::string
   if (wanted("md")) MdStage<dim>::declare_parameters(prm);
   if (wanted("fem")) FemStage<dim>::declare_parameters(prm);
   if (wanted("analysis")) AnalysisStage<dim>::declare_parameters(prm);
+  if (wanted("compare")) CompareStage<dim>::declare_parameters(prm);
   if (wanted("output")) OutputStage<dim>::declare_parameters(prm);
 }
 
@@ -127,6 +125,7 @@ struct Pipeline {
   std::optional<MdStage<dim>> md;
   std::optional<FemStage<dim>> fem;
   std::optional<AnalysisStage<dim>> analysis;
+  std::optional<CompareStage<dim>> compare;
   std::optional<OutputStage<dim>> output;
 
   // Everything is read and checked here, before any stage runs or any file is written.
@@ -167,6 +166,7 @@ struct Pipeline {
       if (runs("md")) md.emplace(prm, dir);
       if (runs("fem")) fem.emplace(prm, dir);
       if (runs("analysis")) analysis.emplace(prm, dir);
+      if (runs("compare")) compare.emplace(prm, dir);
       if (runs("output")) output.emplace(prm, dir);
     } catch (const InputError& e) {
       throw InputError("scene " + scene + ": " + e.what());
@@ -183,6 +183,7 @@ struct Pipeline {
       if (s == "md") md->run(ctx);
       if (s == "fem") fem->run(ctx);
       if (s == "analysis") analysis->run(ctx);
+      if (s == "compare") compare->run(ctx);
       if (s == "output") output->run(ctx);
     }
   }

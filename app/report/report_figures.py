@@ -381,11 +381,16 @@ def pressure_pdf(h5, summary, path):
 # --- comparison of two networks --------------------------------------------------------------
 
 def comparisons(h5):
-    """(group name, a, b) of each /analysis/compare/<a>_<b> holding <a>_ and <b>_normal_force."""
-    if h5 is None or "/analysis/compare" not in h5:
+    """(group name, a, b) of each /compare/<a>_<b> (the compare stage) or
+    /analysis/compare/<a>_<b> (the analysis stage's Compare) holding <a>_ and <b>_normal_force."""
+    if h5 is None:
         return []
     out = []
-    for name, group in h5["/analysis/compare"].items():
+    groups = [(n, g) for root in ("/compare", "/analysis/compare") if root in h5
+              for n, g in h5[root].items()]
+    for name, group in groups:
+        if any(name == o[0] for o in out):
+            continue
         prefixes = [k[:-len("_normal_force")] for k in group if k.endswith("_normal_force")]
         for a in prefixes:
             b = name[len(a) + 1:] if name.startswith(a + "_") else None
@@ -396,12 +401,13 @@ def comparisons(h5):
 
 
 def compare_networks(h5, summary, path, name, a, b):
-    fa, fb = need(h5, f"/analysis/compare/{name}/{a}_normal_force",
-                  f"/analysis/compare/{name}/{b}_normal_force")
+    root = "/compare" if f"/compare/{name}" in h5 else "/analysis/compare"
+    fa, fb = need(h5, f"{root}/{name}/{a}_normal_force", f"{root}/{name}/{b}_normal_force")
     fa, fb = fa[()], fb[()]
     if fa.size == 0:
         raise Skip(f"no matched contacts between {a} and {b}")
-    r = summary.get("analysis", {}).get("compare", {}).get(name, {}).get("normal_force_correlation")
+    r = (summary.get("compare", {}).get(name, {}).get("normal_force_correlation") or
+         summary.get("analysis", {}).get("compare", {}).get(name, {}).get("normal_force_correlation"))
     fig, (left, right) = plt.subplots(1, 2, figsize=(12, 5))
     source = "stored PDFs of each whole network"
     for method, f, colour in ((a, fa, COMPRESSIVE), (b, fb, TENSILE)):

@@ -178,9 +178,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 // LEM against MD on one packing (scenes/verify/lem-vs-md-cemented.prm): the MD's cropped
 // sample is numbered back to the packing's particles, so the analysis matches the two networks
-// by particle pair (measured: 158 matched, 13 LEM-only, 4 MD-only; Pearson 0.894 for the
-// normal forces, 0.835 for the tangential ones). Before, the analysis stopped with exit 2 (the
-// MD's indices in the LEM's packing).
+// by particle pair in the compare stage (measured: 158 matched, 13 LEM-only, 4 MD-only; Pearson
+// 0.894 for the normal forces, 0.835 for the tangential ones). Before, the analysis stopped with
+// exit 2 (the MD's indices in the LEM's packing).
 TEST(LemAgainstMd, OnePackingTheirContactsMatchAndCorrelate) {
   const fs::path out = fresh_dir("lem-md");
   const auto r = run("run " + std::string(SHIPPED_SCENES) + "/verify/lem-vs-md-cemented.prm" +
@@ -188,12 +188,16 @@ TEST(LemAgainstMd, OnePackingTheirContactsMatchAndCorrelate) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto s = summary(out);
   EXPECT_TRUE(s.contains("md.particles_renumbered_to_the_packing"));
-  const double matched = s.number("analysis.compare.lem_md.matched");
+  const double matched = s.number("compare.lem_md.matched");
   EXPECT_GT(matched, 100);
-  EXPECT_LT(s.number("analysis.compare.lem_md.unmatched_lem"), 0.2 * matched);
-  EXPECT_LT(s.number("analysis.compare.lem_md.unmatched_md"), 0.2 * matched);
-  EXPECT_GT(s.number("analysis.compare.lem_md.normal_force_correlation"), 0.8);
-  EXPECT_GT(s.number("analysis.compare.lem_md.tangential_force_correlation"), 0.7);
+  EXPECT_LT(s.number("compare.lem_md.unmatched_lem"), 0.2 * matched);
+  EXPECT_LT(s.number("compare.lem_md.unmatched_md"), 0.2 * matched);
+  EXPECT_GT(s.number("compare.lem_md.normal_force_correlation"), 0.8);
+  EXPECT_GT(s.number("compare.lem_md.tangential_force_correlation"), 0.7);
   for (const char* f : {"contacts_lem.vtp", "contacts_md.vtp"}) EXPECT_TRUE(fs::exists(out / f));
+  // The report plots the comparison from the compare stage's /compare group.
+  const auto report = run("report " + out.string());
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_TRUE(fs::exists(out / "compare_lem_md.png"));
   fs::remove_all(out);
 }
