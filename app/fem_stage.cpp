@@ -125,7 +125,7 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
     p.mesh.center[d] = 0.5 * (box.min[d] + box.max[d]);
   }
   const Vec<dim> extent = box.extent();
-  const double h = cell_size > 0 ? cell_size : extent.minCoeff() / 32;
+  const double h = cell_size;  // run() has chosen it
   long long cells = 1;
   if (shape.kind == coupling::FemDomainKind::box) {
     for (int d = 0; d < dim; ++d) {

@@ -138,12 +138,9 @@ mesh::LatticeParameters LatticeStage<dim>::lattice_parameters(double bond_length
                                                               const Box<dim>& domain) const {
   mesh::LatticeParameters lp;
   lp.type = type_ == "triangular" ? mesh::LatticeType::triangular : mesh::LatticeType::random;
-  // Saturated random sequential addition with rejection distance s gives Delaunay edges of mean
-  // length ≈ 1.45 s (measured 1.45 on 1M points; 1.41 on 15k, where the evenly spaced edge
-  // points weigh more), so s follows from the resolution asked for.
-  constexpr double random_edge_over_spacing = 1.45;
-  lp.spacing =
-      lp.type == mesh::LatticeType::random ? bond_length / random_edge_over_spacing : bond_length;
+  lp.spacing = lp.type == mesh::LatticeType::random
+                   ? bond_length / mesh::random_mean_bond_over_spacing
+                   : bond_length;
   lp.max_consecutive_failures = max_failures_;
   lp.thickness = thickness_;
   lp.shape = shape_;

@@ -354,7 +354,8 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
   parameters.normal_damping_rate = p.normal_damping_rate;
 
   std::optional<io::MdCheckpoint<dim>> checkpoint;
-  // The packing as given and, for each MD particle, its index there (the crop keeps a subset).
+  // Crop margin: the packing as given and, for each MD particle, its index there (the crop
+  // keeps a subset).
   std::optional<Packing<dim>> original_packing;
   std::vector<int> original_index;
   dem::ParticleState<dim> particles;
@@ -378,9 +379,6 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
                                   : "not periodic (Packing/Periodic = false)"));
     Packing<dim> plain = packing;
     plain.label.clear();  // one material
-    original_packing = packing;
-    original_index.resize(packing.size());
-    for (std::size_t i = 0; i < packing.size(); ++i) original_index[i] = int(i);
     std::vector<int> clamp;
     if (p.crop_margin > 0) {
       // The LEM's cropped domain: what lies outside goes, the particles across its bottom and
@@ -392,7 +390,7 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
       require_entry((domain.extent().array() > 0).all(), where("Crop margin"),
                     figure(p.crop_margin), "a margin that leaves a non-empty domain");
       Packing<dim> kept;
-      original_index.clear();
+      original_packing = packing;
       constexpr int vertical = dim - 1;
       for (std::size_t i = 0; i < plain.size(); ++i) {
         const Vec<dim>& c = plain.center[i];

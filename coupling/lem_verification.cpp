@@ -50,7 +50,7 @@ LatticeGeometry<2> make_lattice(mesh::LatticeType type, mesh::LatticeShape shape
   box.max = Vec<2>(1, height);
   mesh::LatticeParameters p;
   p.type = type;
-  p.spacing = type == mesh::LatticeType::random ? h / 1.45 : h;
+  p.spacing = type == mesh::LatticeType::random ? h / mesh::random_mean_bond_over_spacing : h;
   p.shape = shape;
   p.radius = radius;
   RandomStream random(seed, "lattice");
@@ -117,26 +117,24 @@ HomogeneousProblem brazilian_disk(double fem_h, double load_arc) {
 }
 
 // The relative difference of σ_xx at the hole's top (Kirsch's concentration point) or σ_xx
-// near the disk's centre against 2P/(π D t): each problem's second figure.
+// near the disk's centre against 2P/(π D t): each problem's second figure, from the lattice,
+// its solution and the comparison (which holds the continuum at every node).
 using SecondFigure = std::function<double(const LatticeGeometry<2>&, const LatticeSolution<2>&,
-                                          const FemElasticity<2>&, double fem_h)>;
+                                          const LatticeContinuumComparison<2>&)>;
 
 double hole_top_stress(const LatticeGeometry<2>& lattice, const LatticeSolution<2>& lem,
-                       const FemElasticity<2>& fem, double fem_h) {
+                       const LatticeContinuumComparison<2>& comparison) {
   const Vec<2> top(0.5, 0.7);
   std::size_t nearest = 0;
   for (std::size_t a = 0; a < lattice.nodes(); ++a)
     if ((lattice.node_position[a] - top).norm() < (lattice.node_position[nearest] - top).norm())
       nearest = a;
-  const Vec<2> x = lattice.node_position[nearest];
-  const Vec<2> inside =
-      Vec<2>(0.5, 0.5) + (x - Vec<2>(0.5, 0.5)).normalized() * (0.2 + fem_h * fem_h / 0.8 + 1e-9);
-  const double fem_xx = fem.stress_at({inside})[0](0, 0);
+  const double fem_xx = comparison.fem_stress[nearest](0, 0);
   return std::abs(lem.node_stress[nearest](0, 0) - fem_xx) / std::abs(fem_xx);
 }
 
 double disk_centre_stress(const LatticeGeometry<2>& lattice, const LatticeSolution<2>& lem,
-                          const FemElasticity<2>&, double) {
+                          const LatticeContinuumComparison<2>&) {
   double sum = 0, volume = 0;
   for (std::size_t a = 0; a < lattice.nodes(); ++a)
     if ((lattice.node_position[a] - Vec<2>(0.5, 0.5)).norm() < 0.05) {
@@ -190,8 +188,7 @@ VerificationCase homogeneous_series(const SeriesSpec& spec, MPI_Comm comm,
     row.dofs = static_cast<long long>(3 * lattice.nodes());
     row.iterations = lem.iterations;
     row.error = diff.displacement;
-    row.stress_error =
-        spec.second ? spec.second(lattice, lem, fem, spec.problem.fem_cell_size) : diff.mean_stress;
+    row.stress_error = spec.second ? spec.second(lattice, lem, diff) : diff.mean_stress;
     c.rows.push_back(row);
     report(row);
   }

@@ -276,13 +276,12 @@ std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
       std::max<long>(1, static_cast<long>(std::ceil(box.extent()[0] / p.spacing - 1e-9)));
   const long ny =
       std::max<long>(1, static_cast<long>(std::ceil(box.extent()[1] / p.spacing - 1e-9)));
-  // The circle's points at about the mean bond length of saturated RSA (1.45 s, measured), not
-  // at s: a rim denser than the interior is a stiff skin (at s the hoop stress of the rim
-  // nodes of a stretched plate with a hole ran 14–19 % above the continuum's, at 1.45 s 3–4 %,
-  // with the lattice's ±7 % scatter).
-  constexpr double mean_bond_over_spacing = 1.45;
+  // The circle's points at about the mean bond length of saturated RSA, not at s: a rim denser
+  // than the interior is a stiff skin (at s the hoop stress of the rim nodes of a stretched
+  // plate with a hole ran 14–19 % above the continuum's, at 1.45 s 3–4 %, with the lattice's
+  // ±7 % scatter).
   const std::vector<Vec<2>> on_circle =
-      circle.active ? circle_points(circle, mean_bond_over_spacing * p.spacing)
+      circle.active ? circle_points(circle, random_mean_bond_over_spacing * p.spacing)
                     : std::vector<Vec<2>>{};
   const double chord = on_circle.size() > 1 ? (on_circle[1] - on_circle[0]).norm() : p.spacing;
   RandomSequentialAddition rsa(box, p.spacing, {nx, ny}, chord);

@@ -12,6 +12,12 @@
 namespace forcechain::mesh {
 
 enum class LatticeType { triangular, random };
+/// Saturated random sequential addition with rejection distance s gives Delaunay edges of
+/// mean length ≈ 1.45 s (measured 1.45 on 1M points; 1.41 on 15k, where the evenly spaced edge
+/// points weigh more): how a mean bond length asked for becomes a rejection distance, and the
+/// spacing of the points placed on a circle.
+constexpr double random_mean_bond_over_spacing = 1.45;
+
 /// The lattice's domain inside its box (2D): the box; the box less a circular hole at its
 /// centre; the disk at the box centre.
 enum class LatticeShape { box, plate_with_hole, disk };
