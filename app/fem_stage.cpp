@@ -10,20 +10,26 @@
 #include "core/errors.h"
 #include "coupling/lattice_comparison.h"
 #include "io/hdf5_file.h"
+#include "mesh/composite_mesh.h"
 
 namespace forcechain::app {
 
 namespace {
 constexpr int vertical = 1;  // the axis of the bottom and top faces (lattice and FEM alike)
-}
+// The composite's material ids: NodePhase's particle (1) and matrix (2), and the contacts.
+constexpr int contact_material = 3;
+}  // namespace
 
 template <int dim>
 void FemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   using namespace dealii::Patterns;
   prm.enter_subsection("FEM");
-  prm.declare_entry("Domain", "lattice", Selection("lattice|box"),
+  prm.declare_entry("Domain", "lattice", Selection("lattice|box|composite"),
                     "lattice: the lattice's domain box (and thickness), from the lattice stage "
-                    "of this run or the LEM's Input; box: Box min and Box max below.");
+                    "of this run or the LEM's Input; box: Box min and Box max below; "
+                    "composite (2D, Cell shape = simplex): a conforming triangle mesh of the "
+                    "packing's particles and the lattice's cementing bridges in the lattice's "
+                    "box (CGAL), the pores left out, each cell its phase's material.");
   prm.declare_entry("Box min", dim == 2 ? "0, 0" : "0, 0, 0", Anything(),
                     "Lower corner of the box domain [m] (Domain = box).");
   prm.declare_entry("Box max", dim == 2 ? "1, 1" : "1, 1, 1", Anything(),
@@ -36,16 +42,22 @@ void FemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Degree", "1", Integer(1, 2), "Polynomial degree k of Q_k or P_k.");
   prm.declare_entry("Cell size", "0", Double(0),
                     "Target edge of the box cells [m]; 0: a quarter of the lattice's mean bond "
-                    "length (Domain = lattice) or 1/32 of the shortest box edge.");
+                    "length (Domain = lattice), the mean bond length (composite: the largest "
+                    "triangle edge) or 1/32 of the shortest box edge.");
   prm.declare_entry("Young's modulus", "1e9", Double(0),
                     "E of the homogeneous continuum [Pa] (the lattice's effective modulus for "
                     "the homogeneous-limit comparison).");
   prm.declare_entry("Poisson ratio", "0.25", Double(-0.999, 0.499), "ν of the continuum.");
   prm.declare_entry("Plane", "strain", Selection("strain|stress"), "2D: plane strain or stress.");
-  prm.declare_entry("Material", "given", Selection("given|lattice calibration"),
-                    "given: Young's modulus, Poisson ratio and Plane above. lattice calibration: "
-                    "the E and ν the calibration stage measured on the lattice (run it before "
-                    "fem), in plane stress in 2D, which has the lattice's in-plane stiffness.");
+  prm.declare_entry(
+      "Material", "given", Selection("given|lattice calibration|lattice phases"),
+      "given: Young's modulus, Poisson ratio and Plane above. lattice calibration: "
+      "the E and ν the calibration stage measured on the lattice (run it before "
+      "fem), in plane stress in 2D, which has the lattice's in-plane stiffness. "
+      "lattice phases (Domain = composite, facet springs): each phase's continuum "
+      "of the LEM's bonds, E = 2 E_b (1 + α)/(3 + α), ν = (1 − α)/(3 + α) (physics.md "
+      "§2; exact for α = 1 on any lattice), plane stress, and the interface's where "
+      "two particles' outlines overlap (their contact); run lem before fem.");
   prm.declare_entry("Loading", "vertical compression",
                     Selection("vertical compression|bonded platens|custom"),
                     "vertical compression: the LEM's (bottom held vertically, the bottom-left "
@@ -82,7 +94,7 @@ FemStage<dim>::FemStage(dealii::ParameterHandler& prm, const std::string&) {
   material_.poisson_ratio = prm.get_double("Poisson ratio");
   plane_ =
       prm.get("Plane") == "stress" ? coupling::PlaneModel::stress : coupling::PlaneModel::strain;
-  calibrated_material_ = prm.get("Material") == "lattice calibration";
+  material_kind_ = prm.get("Material");
   loading_ = prm.get("Loading");
   vertical_strain_ = prm.get_double("Vertical strain");
   custom_conditions_ = parse_boundary_conditions<dim>(prm.get("Boundary conditions"),
@@ -100,6 +112,14 @@ FemStage<dim>::FemStage(dealii::ParameterHandler& prm, const std::string&) {
     for (int d = 0; d < dim; ++d)
       require_entry(box_.max[d] > box_.min[d], entry_name("fem", "Box max"), figure(box_.max[d]),
                     "above Box min on every axis");
+  if (domain_ == "composite") {
+    require_entry(dim == 2, entry_name("fem", "Domain"), domain_, "lattice or box in 3D");
+    require_entry(mesh_.shape == coupling::FemCellShape::simplex, entry_name("fem", "Cell shape"),
+                  "hypercube", "simplex when Domain = composite");
+  }
+  require_entry(material_kind_ != "lattice phases" || domain_ == "composite",
+                entry_name("fem", "Material"), material_kind_,
+                "given or lattice calibration unless Domain = composite");
   if (loading_ == "custom") {
     require_entry(!custom_conditions_.empty(), entry_name("fem", "Boundary conditions"), "(empty)",
                   "at least one condition when Loading = custom");
@@ -127,7 +147,9 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
   const Vec<dim> extent = box.extent();
   const double h = cell_size;  // run() has chosen it
   long long cells = 1;
-  if (shape.kind == coupling::FemDomainKind::box) {
+  if (shape.kind == coupling::FemDomainKind::given) {
+    cells = 0;  // counted by the composite mesh's own cap
+  } else if (shape.kind == coupling::FemDomainKind::box) {
     for (int d = 0; d < dim; ++d) {
       p.mesh.cells[d] = std::max(1, static_cast<int>(std::lround(extent[d] / h)));
       cells *= p.mesh.cells[d];
@@ -163,6 +185,7 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
       point = 0.5 * (box.min + box.max);
       point[vertical] -= shape.radius;
     }
+    if (shape.corner && set == "corner") point = *shape.corner;
     return point;
   };
   if (loading_ == "vertical compression") {
@@ -215,22 +238,38 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
 
 template <int dim>
 void FemStage<dim>::compare_with_lattice(RunContext<dim>& ctx,
-                                         const coupling::FemElasticity<dim>& fem,
-                                         double cell_size) const {
+                                         const coupling::FemElasticity<dim>& fem, double cell_size,
+                                         const std::vector<Vec<dim>>* points) const {
   ScopedTimer timer(ctx.timings, "fem.compare");
-  const auto c = coupling::compare_lattice_with_continuum(*ctx.lattice, *ctx.lem, fem, cell_size);
+  const auto c =
+      coupling::compare_lattice_with_continuum(*ctx.lattice, *ctx.lem, fem, cell_size, points);
   auto& summary = ctx.summary;
   summary.set("fem.l2_error_vs_lattice.displacement", c.displacement);
   summary.set("fem.l2_error_vs_lattice.stress_yy", c.stress_yy);
   summary.set("fem.l2_error_vs_lattice.stress", c.stress);
   summary.set("fem.mean_stress_yy_vs_lattice", c.mean_stress_yy);
   summary.set("fem.mean_stress_vs_lattice", c.mean_stress);
-  ctx.reporter.message("fem", "against the lattice at its " + std::to_string(ctx.lattice->nodes()) +
-                                  " nodes: displacement " + figure(c.displacement, 3) + ", σ_yy " +
-                                  figure(c.stress_yy, 3) + ", σ " + figure(c.stress, 3) +
-                                  " (relative L2); mean σ_yy LEM/FEM " +
-                                  figure(1 + c.mean_stress_yy, 4) + ", mean σ difference " +
-                                  figure(c.mean_stress, 3));
+  ctx.reporter.message("fem",
+                       "against the lattice at its " + std::to_string(ctx.lattice->nodes()) +
+                           " nodes: displacement " + figure(c.displacement, 3) + ", σ_yy " +
+                           figure(c.stress_yy, 3) + ", σ " + figure(c.stress, 3) +
+                           " (relative L2); mean σ_yy LEM/FEM " +
+                           figure(1 + c.mean_stress_yy * (c.mean_stress_yy_fem < 0 ? -1 : 1), 4) +
+                           ", mean σ difference " + figure(c.mean_stress, 3));
+  for (const auto& [phase, d] : c.stress_yy_distribution) {
+    const std::string key = "fem.stress_yy_distribution." + phase + ".";
+    summary.set(key + "nodes", static_cast<long long>(d.nodes));
+    summary.set(key + "mean_lem", d.mean_lem);
+    summary.set(key + "mean_fem", d.mean_fem);
+    summary.set(key + "spread_lem", d.spread_lem);
+    summary.set(key + "spread_fem", d.spread_fem);
+    summary.set(key + "ks_distance", d.ks_distance);
+    ctx.reporter.message(
+        "fem", "σ_yy over the " + std::to_string(d.nodes) + " " + phase + " nodes: mean LEM/FEM " +
+                   figure(d.mean_lem / (d.mean_fem != 0 ? d.mean_fem : 1), 4) + ", spread " +
+                   figure(d.spread_lem, 3) + " / " + figure(d.spread_fem, 3) + ", KS distance " +
+                   figure(d.ks_distance, 3));
+  }
   // results.h5 /fem: the continuum at the lattice nodes and its difference from the lattice
   // (u_lem − u_fem, σ_lem − σ_fem), in the lattice's node order.
   std::vector<double> u, sigma, du, dsigma;
@@ -256,28 +295,120 @@ void FemStage<dim>::compare_with_lattice(RunContext<dim>& ctx,
 }
 
 template <int dim>
+std::map<int, coupling::FemMaterial> FemStage<dim>::phase_materials(RunContext<dim>& ctx) const {
+  require_input(ctx.lem_model.has_value(),
+                "stage fem with Material = lattice phases needs the lem stage before it in Stages");
+  const lattice::LemModel& model = *ctx.lem_model;
+  require_input(model.element == lattice::BondElement::facet_spring,
+                "stage fem: Material = lattice phases takes the continuum of facet springs "
+                "(LEM/Element = facet spring); set FEM/Material = given for beams");
+  const double alpha = model.shear_ratio;
+  const double scale = (dim == 2 ? 2 * (1 + alpha) / (3 + alpha) : (2 + 3 * alpha) / (4 + alpha));
+  const double nu = (1 - alpha) / (dim == 2 ? 3 + alpha : 4 + alpha);
+  std::map<int, coupling::FemMaterial> materials;
+  materials[int(NodePhase::particle)] = {scale * model.particle.youngs_modulus, nu};
+  materials[int(NodePhase::matrix)] = {scale * model.matrix.youngs_modulus, nu};
+  materials[contact_material] = {scale * model.interface.youngs_modulus, nu};
+  ctx.reporter.message("fem", "materials from the LEM's facet springs (α = " + figure(alpha, 4) +
+                                  "): particle E = " + figure(materials[1].youngs_modulus, 6) +
+                                  " Pa, matrix E = " + figure(materials[2].youngs_modulus, 6) +
+                                  " Pa, contacts (two particles' "
+                                  "overlap, the LEM's interface bonds) E = " +
+                                  figure(materials[contact_material].youngs_modulus, 6) +
+                                  " Pa, ν = " + figure(nu, 4) + " (plane stress)");
+  return materials;
+}
+
+template <int dim>
+std::vector<Vec<dim>> FemStage<dim>::mesh_composite(RunContext<dim>& ctx, double cell_size,
+                                                    coupling::FemProblem<dim>& p) const {
+  if constexpr (dim != 2) {
+    throw InputError("stage fem: Domain = composite is 2D");
+  } else {
+    const auto& lattice = *ctx.lattice;
+    require_input(ctx.packing.has_value() && lattice.hole_radius == 0 && lattice.disk_radius == 0,
+                  "stage fem with Domain = composite needs the packing and a lattice over it "
+                  "(Lattice/Domain = packing) in this run");
+    ScopedTimer timer(ctx.timings, "fem.mesh");
+    double lattice_matrix = 0;
+    for (std::size_t a = 0; a < lattice.nodes(); ++a)
+      if (lattice.node_phase[a] == NodePhase::matrix) lattice_matrix += lattice.node_volume[a];
+    lattice_matrix /= lattice.box.volume();
+    mesh::CompositeMeshParameters parameters;
+    parameters.cell_size = cell_size;
+    mesh::CompositeMeshReport r;
+    const Vec<2> anchor =
+        p.point_constraints.empty() ? lattice.box.min : p.point_constraints[0].point;
+    const auto mesh =
+        mesh::build_composite_mesh(*ctx.packing, lattice.box, lattice.bridge_pairs,
+                                   lattice.bridge_width_factor, anchor, parameters, &r);
+    p.mesh.vertices.clear();
+    for (const auto& x : mesh.vertex) p.mesh.vertices.push_back(Vec<3>(x[0], x[1], 0));
+    p.mesh.cells_of_mesh.clear();
+    for (const auto& c : mesh.cell) p.mesh.cells_of_mesh.push_back({c[0], c[1], c[2], -1});
+    p.mesh.cell_material.clear();
+    for (std::size_t c = 0; c < mesh.cells(); ++c)
+      p.mesh.cell_material.push_back(mesh.cell_is_contact[c] ? contact_material
+                                                             : int(mesh.cell_phase[c]));
+    if (material_kind_ == "lattice phases") {
+      p.materials = phase_materials(ctx);
+    } else {
+      p.materials = {{int(NodePhase::particle), p.material},
+                     {int(NodePhase::matrix), p.material},
+                     {contact_material, p.material}};
+    }
+    p.mean_stress_volume = lattice.box.volume();  // the sample's, pores included (as the LEM's)
+    auto& summary = ctx.summary;
+    summary.set("fem.composite.vertices", static_cast<long long>(r.vertices));
+    summary.set("fem.composite.particle_cells", static_cast<long long>(r.particle_cells));
+    summary.set("fem.composite.matrix_cells", static_cast<long long>(r.matrix_cells));
+    summary.set("fem.composite.contact_cells", static_cast<long long>(r.contact_cells));
+    summary.set("fem.composite.removed_cells", static_cast<long long>(r.removed_cells));
+    summary.set("fem.composite.particle_volume_error", r.particle_volume_error);
+    summary.set("fem.composite.matrix_volume_fraction", r.matrix_volume_fraction);
+    summary.set("fem.composite.min_angle_deg", r.min_angle * 180 / M_PI);
+    ctx.reporter.message(
+        "fem",
+        "composite mesh: " + std::to_string(r.cells) + " triangles (" +
+            std::to_string(r.particle_cells) + " particle, " + std::to_string(r.matrix_cells) +
+            " matrix, " + std::to_string(r.contact_cells) + " in contacts), " +
+            std::to_string(r.vertices) + " vertices; matrix volume fraction " +
+            figure(r.matrix_volume_fraction, 4) + " (lattice " + figure(lattice_matrix, 4) +
+            "), particle area error " + figure(r.particle_volume_error, 3) + ", smallest angle " +
+            figure(r.min_angle * 180 / M_PI, 3) + "°" +
+            (r.removed_cells ? ", " + std::to_string(r.removed_cells) + " floating cells removed"
+                             : std::string()));
+    return mesh::points_in_mesh(mesh, lattice.node_position);
+  }
+}
+
+template <int dim>
 void FemStage<dim>::run(RunContext<dim>& ctx) const {
   Box<dim> box = box_;
   double thickness = thickness_;
-  if (domain_ == "lattice") {
+  const bool on_lattice = domain_ == "lattice" || domain_ == "composite";
+  if (on_lattice) {
     require_input(ctx.lattice.has_value(),
-                  "stage fem with Domain = lattice needs a lattice: add lattice (and lem) before "
-                  "fem in Stages, or set Domain = box");
+                  "stage fem with Domain = " + domain_ +
+                      " needs a lattice: add lattice (and lem) before fem in Stages, or set "
+                      "Domain = box");
     box = ctx.lattice->box;
     thickness = ctx.lattice->thickness;
   }
   double cell_size = cell_size_;
-  if (domain_ == "lattice" && cell_size_ == 0) {
-    // A quarter of the mean bond length: the continuum resolves what the lattice does.
+  if (on_lattice && cell_size_ == 0) {
+    // A quarter of the mean bond length: the continuum resolves what the lattice does; on a
+    // composite the mean bond length (the mesh also grades down into the gaps and contacts).
     const auto& lattice = *ctx.lattice;
     double length = 0;
     for (const auto& bond : lattice.bond_nodes)
       length += (lattice.node_position[bond[1]] - lattice.node_position[bond[0]]).norm();
-    if (!lattice.bond_nodes.empty()) cell_size = 0.25 * length / lattice.bond_nodes.size();
+    const double fraction = domain_ == "composite" ? 1.0 : 0.25;
+    if (!lattice.bond_nodes.empty()) cell_size = fraction * length / lattice.bond_nodes.size();
   }
   coupling::FemMaterial material = material_;
   coupling::PlaneModel plane = plane_;
-  if (calibrated_material_) {
+  if (material_kind_ == "lattice calibration") {
     require_input(ctx.calibration.has_value(),
                   "stage fem with Material = lattice calibration needs the calibration stage "
                   "before it in Stages");
@@ -294,12 +425,21 @@ void FemStage<dim>::run(RunContext<dim>& ctx) const {
   ctx.summary.set("fem.poisson_ratio", material.poisson_ratio);
   FemShape shape;
   if (domain_ == "lattice" && ctx.lattice->hole_radius > 0)
-    shape = {coupling::FemDomainKind::plate_with_hole, ctx.lattice->hole_radius, 0.0};
+    shape = {coupling::FemDomainKind::plate_with_hole, ctx.lattice->hole_radius, 0.0, {}};
   if (domain_ == "lattice" && ctx.lattice->disk_radius > 0)
-    shape = {coupling::FemDomainKind::disk, ctx.lattice->disk_radius, ctx.lattice->load_arc};
+    shape = {coupling::FemDomainKind::disk, ctx.lattice->disk_radius, ctx.lattice->load_arc, {}};
   if (cell_size == 0) cell_size = box.extent().minCoeff() / 32;
-  auto fem = std::make_shared<coupling::FemElasticity<dim>>(
-      problem(box, thickness, cell_size, material, plane, shape), ctx.comm);
+  std::vector<Vec<dim>> composite_points;
+  if (domain_ == "composite") {
+    shape.kind = coupling::FemDomainKind::given;
+    const auto corner = ctx.lattice->boundary_nodes.find("corner");
+    if (corner != ctx.lattice->boundary_nodes.end() && !corner->second.empty())
+      shape.corner = ctx.lattice->node_position[std::size_t(corner->second.front())];
+    if (material_kind_ == "lattice phases") plane = coupling::PlaneModel::stress;
+  }
+  auto fem_problem = problem(box, thickness, cell_size, material, plane, shape);
+  if (domain_ == "composite") composite_points = mesh_composite(ctx, cell_size, fem_problem);
+  auto fem = std::make_shared<coupling::FemElasticity<dim>>(fem_problem, ctx.comm);
   const coupling::FemReport& r = fem->run(ctx.timings);
   auto& summary = ctx.summary;
   const bool simplex = mesh_.shape == coupling::FemCellShape::simplex;
@@ -321,7 +461,9 @@ void FemStage<dim>::run(RunContext<dim>& ctx) const {
                                   " cells), " + r.solver_description + ": " +
                                   std::to_string(r.iterations) + " iterations, relative residual " +
                                   figure(r.relative_residual, 3));
-  if (ctx.lattice && ctx.lem && domain_ == "lattice") compare_with_lattice(ctx, *fem, cell_size);
+  if (ctx.lattice && ctx.lem && on_lattice)
+    compare_with_lattice(ctx, *fem, cell_size,
+                         composite_points.empty() ? nullptr : &composite_points);
   ctx.fem = fem;
 }
 

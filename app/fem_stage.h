@@ -3,6 +3,8 @@
 // domain (or a box) under the LEM's loading, and, when the LEM ran, the comparison of the two
 // at the lattice nodes (issue 5: the homogeneous-limit cross-check).
 #include <array>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,22 +29,29 @@ class FemStage {
   // The lattice's shape in its box (mesh/lattice_builder.h): box, plate with a hole, disk.
   struct FemShape {
     coupling::FemDomainKind kind = coupling::FemDomainKind::box;
-    double radius = 0;    // of the hole or the disk [m]
-    double load_arc = 0;  // disk [rad]
+    double radius = 0;               // of the hole or the disk [m]
+    double load_arc = 0;             // disk [rad]
+    std::optional<Vec<dim>> corner;  // the lattice's corner node (a composite mesh)
   };
   coupling::FemProblem<dim> problem(const Box<dim>& box, double thickness, double cell_size,
                                     const coupling::FemMaterial& material,
                                     coupling::PlaneModel plane, const FemShape& shape) const;
   void compare_with_lattice(RunContext<dim>& ctx, const coupling::FemElasticity<dim>& fem,
-                            double cell_size) const;
+                            double cell_size, const std::vector<Vec<dim>>* points) const;
+  /// Domain = composite: the mesh of the packing's particles and the lattice's bridges in the
+  /// problem; returns the lattice nodes' points inside its cells.
+  std::vector<Vec<dim>> mesh_composite(RunContext<dim>& ctx, double cell_size,
+                                       coupling::FemProblem<dim>& problem) const;
+  /// The phases' continuum moduli from the LEM's bond model (Material = lattice phases).
+  std::map<int, coupling::FemMaterial> phase_materials(RunContext<dim>& ctx) const;
 
-  std::string domain_;  // "lattice" or "box"
+  std::string domain_;  // "lattice", "box" or "composite"
   Box<dim> box_;
   coupling::FemMesh mesh_;
   double cell_size_ = 0;
   coupling::FemMaterial material_;
   coupling::PlaneModel plane_ = coupling::PlaneModel::strain;
-  bool calibrated_material_ = false;  // Material = lattice calibration
+  std::string material_kind_;  // given, lattice calibration, lattice phases
   double thickness_ = 1;
   std::string loading_;
   double vertical_strain_ = 0;

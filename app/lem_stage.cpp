@@ -256,6 +256,7 @@ void LemStage<dim>::run(RunContext<dim>& ctx) const {
   auto solver = solver_;
   ctx.lem = lattice::solve_lem(*ctx.lattice, model, conditions, solver, ctx.comm, ctx.timings,
                                ctx.reporter);
+  ctx.lem_model = model;
   // The stress balance check (parameter "Stress balance tolerance"): tighten and solve again.
   int resolves = 0;
   for (auto balance = stress_balance(*ctx.lattice, *ctx.lem);

@@ -93,11 +93,11 @@ std::string lem_input(dealii::ParameterHandler& prm) {
   return input;
 }
 
-bool fem_uses_calibration(dealii::ParameterHandler& prm) {
+std::string fem_material(dealii::ParameterHandler& prm) {
   prm.enter_subsection("FEM");
-  const bool calibrated = prm.get("Material") == "lattice calibration";
+  const std::string material = prm.get("Material");
   prm.leave_subsection();
-  return calibrated;
+  return material;
 }
 
 bool lattice_on_box(dealii::ParameterHandler& prm) {
@@ -140,12 +140,13 @@ struct Pipeline {
         require_input(stages[l] != s, "scene " + scene + ": \"Stages\" names " + s + " twice");
       if (s == "lem" && !lem_input(prm).empty()) continue;  // reads an earlier run's lattice
       if (s == "lattice" && lattice_on_box(prm)) continue;  // needs no packing
-      if (s == "fem" && fem_uses_calibration(prm))
-        require_input(
-            std::find(stages.begin(), stages.begin() + k, "calibration") != stages.begin() + k,
-            "scene " + scene +
-                ": FEM/Material = lattice calibration needs the calibration stage "
-                "before fem in \"Stages\"");
+      // The FEM's material from an earlier stage: the calibration's moduli or the LEM's phases.
+      for (const auto& [material, stage] :
+           {std::pair{"lattice calibration", "calibration"}, std::pair{"lattice phases", "lem"}})
+        if (s == "fem" && fem_material(prm) == material)
+          require_input(std::find(stages.begin(), stages.begin() + k, stage) != stages.begin() + k,
+                        "scene " + scene + ": FEM/Material = " + material + " needs the " + stage +
+                            " stage before fem in \"Stages\"");
       if (s == "md" && !md_restart(prm).empty()) continue;  // continues from a checkpoint
       for (const auto& input : stage_inputs().at(s)) {
         const bool before =

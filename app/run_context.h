@@ -21,6 +21,7 @@
 #include "coupling/lattice_comparison.h"
 #include "io/hdf5_file.h"
 #include "lattice/lattice_solution.h"
+#include "lattice/lem_model.h"
 #include "mesh/lattice_geometry.h"
 
 namespace forcechain::app {
@@ -39,8 +40,9 @@ struct RunContext {
   std::optional<Packing<dim>> packing;
   std::optional<LatticeGeometry<dim>> lattice;
   std::optional<LatticeSolution<dim>> lem;
-  std::map<std::string, ContactNetwork<dim>> contacts;           // by method: "lem", "md", "cd"
-  std::shared_ptr<coupling::FemElasticity<dim>> fem;             // the fem stage's solved model
+  std::optional<lattice::LemModel> lem_model;           // the lem stage's bond model (phase moduli)
+  std::map<std::string, ContactNetwork<dim>> contacts;  // by method: "lem", "md", "cd"
+  std::shared_ptr<coupling::FemElasticity<dim>> fem;    // the fem stage's solved model
   std::optional<coupling::LatticeCalibration<dim>> calibration;  // the lattice's moduli
   // The fem stage's comparison with the LEM at the lattice nodes (output: difference fields).
   std::optional<coupling::LatticeContinuumComparison<dim>> fem_comparison;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "app/verify_composite.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/summary.h"
@@ -76,6 +77,7 @@ int run_verify(bool quick, const std::string& output_dir, bool quiet, MPI_Comm c
   for (auto& c : coupling::lem_verification_cases(quick, comm, progress))
     cases.push_back(std::move(c));
   for (auto& c : coupling::md_verification_cases(quick, progress)) cases.push_back(std::move(c));
+  if (!quick) cases.push_back(composite_verification_case(output_dir, comm, progress));
   if (!root) return 0;
 
   Summary summary;

@@ -66,6 +66,14 @@ double Summary::number(const std::string& key) const {
   return node->get<double>();
 }
 
+double Summary::number_in(const std::string& object_key, const std::string& literal_key,
+                          double fallback) const {
+  const auto* node = impl_->find(object_key);
+  if (!node || !node->is_object() || !node->contains(literal_key)) return fallback;
+  const auto& value = (*node)[literal_key];
+  return value.is_number() ? value.get<double>() : fallback;
+}
+
 std::vector<double> Summary::numbers(const std::string& key) const {
   const auto* node = impl_->find(key);
   if (!node || !node->is_array()) throw std::out_of_range("summary has no array at " + key);

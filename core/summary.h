@@ -31,6 +31,9 @@ class Summary {
   bool contains(const std::string& key) const;
   /// Numeric value at key (throws std::out_of_range if absent or not a number).
   double number(const std::string& key) const;
+  /// Numeric value at object_key.{literal_key} (set_in's keys), or `fallback` if absent.
+  double number_in(const std::string& object_key, const std::string& literal_key,
+                   double fallback) const;
 
   /// Numeric array at key (throws std::out_of_range if absent or not an array of numbers).
   std::vector<double> numbers(const std::string& key) const;

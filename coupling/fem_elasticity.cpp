@@ -20,6 +20,8 @@
 #include <deal.II/fe/mapping_fe.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/grid/manifold_lib.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
@@ -114,6 +116,8 @@ std::map<std::string, dl::types::boundary_id> boundary_ids(const FemMesh& mesh, 
     case FemDomainKind::disk:
       if (mesh.load_arc > 0) return {{"boundary", 0}, {"rim", 0}, {"top", 1}, {"bottom", 2}};
       return {{"boundary", 0}, {"rim", 0}};
+    case FemDomainKind::given:
+      return {{"left", 0}, {"right", 1}, {"bottom", 2}, {"top", 3}, {"surface", 6}};
   }
   return {};
 }
@@ -134,7 +138,12 @@ struct FemElasticity<dim>::Impl {
   void solve();
   void make_mesh();
   dl::types::boundary_id boundary_id(const std::string& name) const;
-  Mat<dim> stress_of(const dl::Tensor<2, dim>& gradient) const;
+  const FemMaterial& material_of(dl::types::material_id id) const {
+    return problem.materials.empty() ? problem.material : problem.materials.at(int(id));
+  }
+  Mat<dim> stress_of(const dl::Tensor<2, dim>& gradient, dl::types::material_id id) const;
+  void make_given_mesh();
+  std::vector<Mat<dim>> stress_in_cells(const std::vector<Vec<dim>>& points) const;
   /// Gauss points of degree + 3 per direction for the error norms (9.4's simplex rules stop
   /// at 4).
   std::unique_ptr<dl::Quadrature<dim>> error_quadrature() const {
@@ -175,11 +184,43 @@ dl::types::boundary_id FemElasticity<dim>::Impl::boundary_id(const std::string& 
 }
 
 template <int dim>
-Mat<dim> FemElasticity<dim>::Impl::stress_of(const dl::Tensor<2, dim>& gradient) const {
+Mat<dim> FemElasticity<dim>::Impl::stress_of(const dl::Tensor<2, dim>& gradient,
+                                             dl::types::material_id id) const {
   Mat<dim> strain;
   for (int a = 0; a < dim; ++a)
     for (int b = 0; b < dim; ++b) strain(a, b) = 0.5 * (gradient[a][b] + gradient[b][a]);
-  return isotropic_stress<dim>(strain, problem.material, problem.plane);
+  return isotropic_stress<dim>(strain, material_of(id), problem.plane);
+}
+
+template <int dim>
+void FemElasticity<dim>::Impl::make_given_mesh() {
+  const FemMesh& m = problem.mesh;
+  std::vector<dl::Point<dim>> vertices(m.vertices.size());
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    for (int d = 0; d < dim; ++d) vertices[v][d] = m.vertices[v][d];
+  std::vector<dl::CellData<dim>> cells;
+  cells.reserve(m.cells_of_mesh.size());
+  for (std::size_t c = 0; c < m.cells_of_mesh.size(); ++c) {
+    dl::CellData<dim> cell(dim + 1);
+    for (int k = 0; k <= dim; ++k)
+      cell.vertices[k] = static_cast<unsigned int>(m.cells_of_mesh[c][k]);
+    cell.material_id = static_cast<dl::types::material_id>(m.cell_material[c]);
+    cells.push_back(cell);
+  }
+  triangulation.create_triangulation(vertices, cells, dl::SubCellData());
+  // Faces on the box get its faces' ids (as the box generator colourises them), the pores'
+  // faces "surface".
+  const double tolerance = 1e-9 * (m.box_max - m.box_min).norm();
+  for (const auto& cell : triangulation.active_cell_iterators())
+    for (const auto& face : cell->face_iterators()) {
+      if (!face->at_boundary()) continue;
+      face->set_boundary_id(6);
+      const dl::Point<dim> c = face->center();
+      for (int d = 0; d < dim; ++d) {
+        if (std::abs(c[d] - m.box_min[d]) < tolerance) face->set_boundary_id(2 * d);
+        if (std::abs(c[d] - m.box_max[d]) < tolerance) face->set_boundary_id(2 * d + 1);
+      }
+    }
 }
 
 template <int dim>
@@ -191,7 +232,9 @@ void FemElasticity<dim>::Impl::make_mesh() {
     p1[d] = m.box_min[d];
     p2[d] = m.box_max[d];
   }
-  if (m.domain == FemDomainKind::box) {
+  if (m.domain == FemDomainKind::given) {
+    make_given_mesh();
+  } else if (m.domain == FemDomainKind::box) {
     std::vector<unsigned int> cells(dim);
     for (int d = 0; d < dim; ++d) cells[d] = static_cast<unsigned int>(m.cells[d]);
     if (simplex) {
@@ -334,9 +377,6 @@ void FemElasticity<dim>::Impl::assemble() {
   for (const FemTraction<dim>& t : problem.traction)
     tractions[boundary_id(t.boundary)] = &t.traction;
 
-  // σ(ε) = λ tr(ε) I + 2 μ ε (λ* in plane stress): ε(φ_i) : σ(ε(φ_j)).
-  const auto [lambda, mu] = lame_constants<dim>(problem.material, problem.plane);
-
   std::vector<dl::SymmetricTensor<2, dim>> strain(n);
   std::vector<double> divergence(n);
   for (const auto& cell : dof_handler.active_cell_iterators()) {
@@ -344,6 +384,8 @@ void FemElasticity<dim>::Impl::assemble() {
     fe_values.reinit(cell);
     cell_matrix = 0;
     cell_rhs = 0;
+    // σ(ε) = λ tr(ε) I + 2 μ ε (λ* in plane stress): ε(φ_i) : σ(ε(φ_j)).
+    const auto [lambda, mu] = lame_constants<dim>(material_of(cell->material_id()), problem.plane);
     for (const unsigned int q : fe_values.quadrature_point_indices()) {
       const double JxW = fe_values.JxW(q);
       for (unsigned int i = 0; i < n; ++i) {
@@ -453,7 +495,7 @@ void FemElasticity<dim>::Impl::solve() {
     fe_values.reinit(cell);
     fe_values[u].get_function_gradients(ghosted, gradients);
     for (const unsigned int q : fe_values.quadrature_point_indices()) {
-      const Mat<dim> sigma = stress_of(gradients[q]);
+      const Mat<dim> sigma = stress_of(gradients[q], cell->material_id());
       for (int a = 0; a < dim; ++a)
         for (int b = 0; b < dim; ++b)
           energy += 0.5 * sigma(a, b) * 0.5 * (gradients[q][a][b] + gradients[q][b][a]) *
@@ -479,8 +521,24 @@ FemElasticity<dim>::FemElasticity(const FemProblem<dim>& problem, MPI_Comm comm)
     if (!(m.box_max[d] > m.box_min[d]))
       throw InputError("fem: the box is empty along axis " + std::to_string(d));
   }
-  if (m.domain != FemDomainKind::box && dim != 2)
+  if (m.domain != FemDomainKind::box && m.domain != FemDomainKind::given && dim != 2)
     throw InputError("fem: the plate with a hole and the disk are 2D domains");
+  if (m.domain == FemDomainKind::given) {
+    if (m.shape != FemCellShape::simplex)
+      throw InputError("fem: a given mesh has simplex cells (Cell shape = simplex)");
+    if (m.cells_of_mesh.empty() || m.cell_material.size() != m.cells_of_mesh.size())
+      throw InputError("fem: the given mesh has no cells or not one material id per cell");
+    for (std::size_t c = 0; c < m.cells_of_mesh.size(); ++c) {
+      for (int k = 0; k <= dim; ++k)
+        if (m.cells_of_mesh[c][k] < 0 || std::size_t(m.cells_of_mesh[c][k]) >= m.vertices.size())
+          throw InputError("fem: cell " + std::to_string(c) + " of the given mesh names vertex " +
+                           std::to_string(m.cells_of_mesh[c][k]) + " of " +
+                           std::to_string(m.vertices.size()));
+      if (!problem.materials.empty() && !problem.materials.count(m.cell_material[c]))
+        throw InputError("fem: cell " + std::to_string(c) + " has material id " +
+                         std::to_string(m.cell_material[c]) + ", which has no material");
+    }
+  }
   if (m.domain == FemDomainKind::plate_with_hole) {
     const double half = 0.5 * std::min(m.box_max[0] - m.box_min[0], m.box_max[1] - m.box_min[1]);
     if (!(m.hole_radius > 0 && m.hole_radius < half))
@@ -489,13 +547,16 @@ FemElasticity<dim>::FemElasticity(const FemProblem<dim>& problem, MPI_Comm comm)
   }
   if (m.domain == FemDomainKind::disk && !(m.radius > 0))
     throw InputError("fem: disk radius " + std::to_string(m.radius) + " m: expected > 0");
-  const FemMaterial& mat = problem.material;
-  if (!(mat.youngs_modulus > 0) || !std::isfinite(mat.youngs_modulus))
-    throw InputError("fem: Young's modulus " + std::to_string(mat.youngs_modulus) +
-                     " Pa: expected > 0");
-  if (!(mat.poisson_ratio > -1 && mat.poisson_ratio < 0.5))
-    throw InputError("fem: Poisson ratio " + std::to_string(mat.poisson_ratio) +
-                     ": expected in (-1, 0.5)");
+  std::vector<FemMaterial> all{problem.material};
+  for (const auto& [id, mat] : problem.materials) all.push_back(mat);
+  for (const FemMaterial& mat : all) {
+    if (!(mat.youngs_modulus > 0) || !std::isfinite(mat.youngs_modulus))
+      throw InputError("fem: Young's modulus " + std::to_string(mat.youngs_modulus) +
+                       " Pa: expected > 0");
+    if (!(mat.poisson_ratio > -1 && mat.poisson_ratio < 0.5))
+      throw InputError("fem: Poisson ratio " + std::to_string(mat.poisson_ratio) +
+                       ": expected in (-1, 0.5)");
+  }
   if (problem.solver.solver != "cg" && problem.solver.solver != "direct")
     throw InputError("fem: Solver = " + problem.solver.solver + ": expected cg or direct");
   if (!(problem.solver.tolerance > 0 && problem.solver.tolerance < 1))
@@ -559,6 +620,7 @@ std::vector<Vec<dim>> FemElasticity<dim>::displacement_at(
 
 template <int dim>
 std::vector<Mat<dim>> FemElasticity<dim>::stress_at(const std::vector<Vec<dim>>& points) const {
+  if (!impl_->problem.materials.empty()) return impl_->stress_in_cells(points);
   std::vector<dl::Point<dim>> p;
   p.reserve(points.size());
   for (const auto& x : points) p.push_back(to_point<dim>(x));
@@ -571,8 +633,48 @@ std::vector<Mat<dim>> FemElasticity<dim>::stress_at(const std::vector<Vec<dim>>&
     dl::Tensor<2, dim> g;
     for (int a = 0; a < dim; ++a)
       for (int b = 0; b < dim; ++b) g[a][b] = gradients[i][a][b];
-    out[i] = impl_->stress_of(g);
+    out[i] = impl_->stress_of(g, 0);
   }
+  return out;
+}
+
+// The stress where the material jumps: one cell holding the point (the same on every rank:
+// each holds the whole mesh), evaluated by the rank that owns it, summed over the ranks.
+template <int dim>
+std::vector<Mat<dim>> FemElasticity<dim>::Impl::stress_in_cells(
+    const std::vector<Vec<dim>>& points) const {
+  const dl::GridTools::Cache<dim> cache(triangulation, *mapping);
+  const dl::FEValuesExtractors::Vector u(0);
+  std::vector<double> values(points.size() * dim * dim, 0.0);
+  int missing = 0;
+  auto hint = triangulation.begin_active();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto [cell, reference] =
+        dl::GridTools::find_active_cell_around_point(cache, to_point<dim>(points[i]), hint);
+    if (cell == triangulation.end()) {
+      ++missing;
+      continue;
+    }
+    hint = cell;
+    if (!cell->is_locally_owned()) continue;
+    const typename dl::DoFHandler<dim>::active_cell_iterator dof_cell(&triangulation, cell->level(),
+                                                                      cell->index(), &dof_handler);
+    dl::FEValues<dim> fe_values(*mapping, *fe, dl::Quadrature<dim>(reference),
+                                dl::update_gradients);
+    fe_values.reinit(dof_cell);
+    std::vector<dl::Tensor<2, dim>> gradient(1);
+    fe_values[u].get_function_gradients(ghosted, gradient);
+    const Mat<dim> sigma = stress_of(gradient[0], cell->material_id());
+    for (int k = 0; k < dim * dim; ++k) values[i * dim * dim + k] = sigma(k % dim, k / dim);
+  }
+  if (missing > 0)
+    throw InputError("fem: " + std::to_string(missing) +
+                     " of the points asked for lie outside the mesh");
+  std::vector<double> total(values.size());
+  dl::Utilities::MPI::sum(values, comm, total);
+  std::vector<Mat<dim>> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int k = 0; k < dim * dim; ++k) out[i](k % dim, k / dim) = total[i * dim * dim + k];
   return out;
 }
 
@@ -600,7 +702,7 @@ Mat<dim> FemElasticity<dim>::mean_stress() const {
     fe_values.reinit(cell);
     fe_values[u].get_function_gradients(m.ghosted, gradients);
     for (const unsigned int q : fe_values.quadrature_point_indices()) {
-      const Mat<dim> sigma = m.stress_of(gradients[q]);
+      const Mat<dim> sigma = m.stress_of(gradients[q], cell->material_id());
       for (int k = 0; k < dim * dim; ++k) sums[k] += sigma(k % dim, k / dim) * fe_values.JxW(q);
       sums[dim * dim] += fe_values.JxW(q);
     }
@@ -608,7 +710,9 @@ Mat<dim> FemElasticity<dim>::mean_stress() const {
   std::vector<double> total(sums.size());
   dl::Utilities::MPI::sum(sums, m.comm, total);
   Mat<dim> out;
-  for (int k = 0; k < dim * dim; ++k) out(k % dim, k / dim) = total[k] / total[dim * dim];
+  const double volume =
+      m.problem.mean_stress_volume > 0 ? m.problem.mean_stress_volume : total[dim * dim];
+  for (int k = 0; k < dim * dim; ++k) out(k % dim, k / dim) = total[k] / volume;
   return out;
 }
 
@@ -628,8 +732,8 @@ double FemElasticity<dim>::stress_l2_error(
     fe_values.reinit(cell);
     fe_values[u].get_function_gradients(m.ghosted, gradients);
     for (const unsigned int k : fe_values.quadrature_point_indices()) {
-      const Mat<dim> difference =
-          m.stress_of(gradients[k]) - exact(to_vec<dim>(fe_values.quadrature_point(k)));
+      const Mat<dim> difference = m.stress_of(gradients[k], cell->material_id()) -
+                                  exact(to_vec<dim>(fe_values.quadrature_point(k)));
       sum += difference.squaredNorm() * fe_values.JxW(k);
     }
   }
@@ -655,7 +759,7 @@ void FemElasticity<dim>::output_results(const std::string& path) const {
     Mat<dim> mean = Mat<dim>::Zero();
     double volume = 0;
     for (const unsigned int q : fe_values.quadrature_point_indices()) {
-      mean += m.stress_of(gradients[q]) * fe_values.JxW(q);
+      mean += m.stress_of(gradients[q], cell->material_id()) * fe_values.JxW(q);
       volume += fe_values.JxW(q);
     }
     mean /= volume;
@@ -668,7 +772,7 @@ void FemElasticity<dim>::output_results(const std::string& path) const {
     Mat<3> full = Mat<3>::Zero();
     full.topLeftCorner<dim, dim>() = mean;
     if (dim == 2 && m.problem.plane == PlaneModel::strain)
-      full(2, 2) = m.problem.material.poisson_ratio * mean.trace();
+      full(2, 2) = m.material_of(cell->material_id()).poisson_ratio * mean.trace();
     const Mat<3> deviator = full - full.trace() / 3.0 * Mat<3>::Identity();
     von_mises[c] = std::sqrt(1.5 * deviator.squaredNorm());
     material[c] = cell->material_id();

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,7 +25,7 @@ template <int dim>
 using VectorField = std::function<Vec<dim>(const Vec<dim>&)>;
 
 enum class FemCellShape { hypercube, simplex };
-enum class FemDomainKind { box, plate_with_hole, disk };
+enum class FemDomainKind { box, plate_with_hole, disk, given };
 enum class PlaneModel { strain, stress };
 
 /// The domain and its mesh. Boundary sets by name:
@@ -32,7 +33,9 @@ enum class PlaneModel { strain, stress };
 /// - plate_with_hole (2D, hole centred in the box): the box's four faces and "hole";
 /// - disk (2D): "boundary" (also "rim"); with a load arc, "top" and "bottom" are the rim's
 ///   faces whose centres lie within load_arc of the vertical axis (|x − x_c| ≤ R sin load_arc),
-///   and "boundary" is the rest.
+///   and "boundary" is the rest;
+/// - given (simplex cells only: a composite mesh of particles and matrix): "left", "right",
+///   "bottom", "top" (faces on the box of box_min, box_max) and "surface" (the rest: pores).
 struct FemMesh {
   FemDomainKind domain = FemDomainKind::box;
   FemCellShape shape = FemCellShape::hypercube;
@@ -45,6 +48,11 @@ struct FemMesh {
   Vec<3> center = Vec<3>::Zero();                             // disk [m]
   double radius = 1;                                          // disk [m]
   double load_arc = 0;  // disk: half-angle of the "top" and "bottom" faces [rad]; 0: none
+  // given: the vertices (first dim coordinates used), the cells' dim + 1 vertex indices
+  // (counter-clockwise in 2D) and each cell's material id (a key of FemProblem::materials).
+  std::vector<Vec<3>> vertices;
+  std::vector<std::array<int, 4>> cells_of_mesh;
+  std::vector<int> cell_material;
 };
 
 struct FemMaterial {
@@ -86,6 +94,10 @@ template <int dim>
 struct FemProblem {
   FemMesh mesh;
   FemMaterial material;
+  // Per material id (FemMesh::cell_material): a heterogeneous body; empty: `material` everywhere.
+  std::map<int, FemMaterial> materials;
+  // The volume mean_stress() divides by (the box of a porous sample); 0: the mesh's.
+  double mean_stress_volume = 0;
   PlaneModel plane = PlaneModel::strain;  // 2D only
   double thickness = 1;                   // 2D [m]: reactions and energy per this thickness
   std::vector<FemDirichlet<dim>> dirichlet;
@@ -126,7 +138,8 @@ class FemElasticity {
   const FemReport& report() const;
 
   /// Displacement and stress at points of the domain (collective; every rank gets all).
-  /// Stress: gradients averaged over the cells sharing the point. Points outside: InputError.
+  /// Stress: gradients averaged over the cells sharing the point; with per-cell materials,
+  /// the stress of one cell holding the point. Points outside: InputError.
   std::vector<Vec<dim>> displacement_at(const std::vector<Vec<dim>>& points) const;
   std::vector<Mat<dim>> stress_at(const std::vector<Vec<dim>>& points) const;
 

@@ -71,9 +71,13 @@ def figure_plan(h5, summary):
              ("Node-stress PDFs per phase", "node_stress_pdf.png", rf.node_stress_pdf, ()),
              ("Particle-pressure phases", "pressure_phases.png", rf.pressure_phase_map, ()),
              ("Particle-pressure PDF", "pressure_pdf.png", rf.pressure_pdf, ())]
+    plan.append(("LEM and FEM node stresses", "fem_node_stress_pdf.png",
+                 rf.fem_node_stress_pdf, ()))
     for name, a, b in rf.comparisons(h5):
         plan.append((f"Comparison {a}–{b}", f"compare_{name}.png", rf.compare_networks,
                      (name, a, b)))
+        plan.append((f"Force networks {a} and {b}", f"networks_{name}.png",
+                     rf.networks_side_by_side, (a, b)))
     return plan
 
 

@@ -149,7 +149,8 @@ def force_pdf(h5, summary, path, method, quantity):
 
 # --- force network ---------------------------------------------------------------------------
 
-def force_network(h5, summary, path, method):
+def _draw_network(ax, h5, method):
+    """Draws one method's force network on ax; returns (where, contacts, f_max)."""
     centre, radius = need(h5, "/packing/center", "/packing/radius")
     pairs, fn = need(h5, f"/contacts/{method}/pairs", f"/contacts/{method}/normal_force")
     centre, radius, pairs, fn = centre[()], radius[()], pairs[()].astype(int), fn[()]
@@ -175,11 +176,10 @@ def force_network(h5, summary, path, method):
         where = f"a slice {fmt(width)} m (3 mean diameters) thick around the mid-plane z = {fmt(mid)} m"
     scale, unit = length_scale(float(np.max(box_max[:2] - box_min[:2])))
     xy = centre[:, :2] * scale
-    fig, ax = plt.subplots(figsize=(7.5, 7.5))
     ax.add_collection(PatchCollection([Circle(xy[i], section[i] * scale) for i in shown_particles],
                                       facecolor="#f4f4f4", edgecolor="#b0b0b0", lw=0.4))
     fmax = np.abs(fn).max() if fn.size else 1.0
-    for sign, colour, name in ((1, COMPRESSIVE, "compressive"), (-1, TENSILE, "tensile")):
+    for sign, colour in ((1, COMPRESSIVE), (-1, TENSILE)):
         sel = sign * fn > 0
         if sel.any():
             segs = np.stack([xy[pairs[sel, 0]], xy[pairs[sel, 1]]], axis=1)
@@ -191,10 +191,61 @@ def force_network(h5, summary, path, method):
               title=f"line width ∝ |f_n| (max {fmt(fmax)} N)", fontsize=8, title_fontsize=8,
               loc="upper right", framealpha=0.9)
     ax.set_title(f"{method} force network ({len(fn)} contacts)")
+    return where, len(fn), fmax
+
+
+def force_network(h5, summary, path, method):
+    fig, ax = plt.subplots(figsize=(7.5, 7.5))
+    where, _, _ = _draw_network(ax, h5, method)
     fig.tight_layout()
     save_figure(fig, path)
     return (f"Force network of the {method} contacts ({where}): segments between particle "
             f"centres, width ∝ |f_n|, compressive red, tensile blue")
+
+
+def networks_side_by_side(h5, summary, path, a, b):
+    """Two methods' force networks on one packing, side by side, each scaled by its own
+    largest force (the methods' force levels differ)."""
+    fig, axes = plt.subplots(1, 2, figsize=(14, 7))
+    where, na, fa = _draw_network(axes[0], h5, a)
+    _, nb, fb = _draw_network(axes[1], h5, b)
+    fig.tight_layout()
+    save_figure(fig, path)
+    return (f"The {a} (left, {na} contacts, largest |f_n| {fmt(fa)} N) and {b} (right, {nb} "
+            f"contacts, {fmt(fb)} N) force networks on one packing ({where}); each line width "
+            f"∝ |f_n| over its own network's largest")
+
+
+def fem_node_stress_pdf(h5, summary, path):
+    """σ_yy at the lattice nodes from the LEM and from the continuum (the fem stage's
+    comparison), per phase, weighted by the nodes' Voronoi volumes."""
+    lem, fem, phase, volume = need(h5, "/lem/node_stress", "/fem/node_stress",
+                                   "/lattice/node_phase", "/lattice/node_volume")
+    lem, fem, phase, volume = lem[()][:, 1, 1], fem[()][:, 1, 1], phase[()], volume[()]
+    stats = summary.get("fem", {}).get("stress_yy_distribution", {})
+    found = [(name, code) for name, code in (("particle", 1), ("matrix", 2))
+             if (phase == code).sum() >= 10]
+    if not found:
+        raise Skip("fewer than 10 lattice nodes per phase")
+    fig, axes = plt.subplots(1, len(found), figsize=(6 * len(found), 4.6), squeeze=False)
+    reference = np.average(fem, weights=volume)
+    for ax, (name, code) in zip(axes[0], found):
+        sel = phase == code
+        lo, hi = np.percentile(np.concatenate([lem[sel], fem[sel]]) / reference, [0.5, 99.5])
+        bins = np.linspace(lo, hi, 41)
+        for values, colour, label in ((lem[sel], COMPRESSIVE, "LEM"), (fem[sel], TENSILE, "FEM")):
+            d, e = np.histogram(values / reference, bins=bins, weights=volume[sel], density=True)
+            ax.plot(centres(e, False), d, "o-", ms=3, color=colour, label=label)
+        ks = stats.get(name, {}).get("ks_distance")
+        ax.set_xlabel("σ_yy/⟨σ_yy⟩_FEM (1)")
+        ax.set_ylabel("P  (probability density, 1)")
+        ax.set_title(f"{name} nodes ({sel.sum()})" + (f": KS distance {fmt(ks)}" if ks is not None else ""))
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)
+    return ("σ_yy at the lattice nodes from the LEM and from the continuum evaluated there, per "
+            "phase, volume-weighted, over the continuum's mean (⟨σ_yy⟩_FEM = "
+            f"{fmt(reference)} Pa)")
 
 
 # --- node stresses ---------------------------------------------------------------------------

@@ -59,6 +59,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"fem-bad-degree.prm", "Degree"},
                       BadInput{"fem-rotation-condition.prm", "Boundary conditions"},
                       BadInput{"fem-calibration-missing.prm", "calibration stage"},
+                      BadInput{"fem-composite-quadrilaterals.prm", "Cell shape"},
+                      BadInput{"fem-composite-on-box.prm", "needs the packing"},
+                      BadInput{"fem-phases-without-lem.prm", "lem stage"},
                       BadInput{"lattice-disk-too-large.prm", "Radius"},
                       BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
 

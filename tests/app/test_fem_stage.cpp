@@ -11,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "command_runner.h"
 #include "core/summary.h"
@@ -200,4 +202,88 @@ TEST(LemAgainstMd, OnePackingTheirContactsMatchAndCorrelate) {
   ASSERT_EQ(report.exit_code, 0) << report.err;
   EXPECT_TRUE(fs::exists(out / "compare_lem_md.png"));
   fs::remove_all(out);
+}
+
+namespace {
+
+// The shipped composite scene with its text edited: each pair (from, to) replaced once.
+fs::path composite_variant(const fs::path& dir,
+                           const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text =
+      forcechain::test::read_text(fs::path(SHIPPED_SCENES) / "verify/lem-vs-fem-composite.prm");
+  for (const auto& [from, to] : edits) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  fs::create_directories(dir);
+  const fs::path scene = dir / "scene.prm";
+  std::ofstream(scene) << text;
+  return scene;
+}
+
+}  // namespace
+
+// The heterogeneous composite (scenes/verify/lem-vs-fem-composite.prm): the continuum of the
+// packing's particles and the lattice's bridges on a CGAL triangle mesh. At k^p/k^m = 1 the
+// two methods model one porous elastic body (facet springs with α = 1 are elastically uniform):
+// they agree (measured: mean stress 4.2 %, u 4.8 %, the σ_yy distributions' KS distance 0.053).
+// At k^p/k^m = 10 the lattice is softer — its interface bonds put half of each bond in a
+// particle at the matrix's modulus, a skin that thins with the bond length — and the gap
+// closes as the lattice is refined (measured: mean-stress difference 0.352 at 8 nodes per
+// d_min, 0.265 at 12, 0.216 at 16: order 0.7).
+TEST(FemComposite, HomogeneousPorousBodyAgrees) {
+  const fs::path out = fresh_dir("composite-contrast-1");
+  const auto scene = composite_variant(out / "scene", {{"set Particle Young's modulus = 1e10",
+                                                        "set Particle Young's modulus = 1e9"}});
+  const auto r = run("run " + scene.string() + " --output " + (out / "run").string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = summary(out / "run");
+  EXPECT_LT(s.number("fem.mean_stress_vs_lattice"), 0.06);
+  EXPECT_LT(s.number("fem.l2_error_vs_lattice.displacement"), 0.07);
+  EXPECT_LT(s.number("fem.stress_yy_distribution.all.ks_distance"), 0.08);
+  EXPECT_LT(s.number("fem.stress_yy_distribution.particle.ks_distance"), 0.08);
+  EXPECT_NEAR(s.number("fem.stress_yy_distribution.all.spread_lem"),
+              s.number("fem.stress_yy_distribution.all.spread_fem"), 0.05);
+  fs::remove_all(out);
+}
+
+TEST(FemComposite, ContrastGapClosesAsTheLatticeRefines) {
+  const fs::path out = fresh_dir("composite");
+  const auto r = run("run " + std::string(SHIPPED_SCENES) +
+                     "/verify/lem-vs-fem-composite.prm --output " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = summary(out);
+  // The mesh: the disks' area in equal-area polygons, the bridges' matrix within 5 % of the
+  // lattice's Voronoi measure of it, every lattice node compared.
+  EXPECT_LT(std::abs(s.number("fem.composite.particle_volume_error")), 1e-4);
+  EXPECT_NEAR(
+      s.number("fem.composite.matrix_volume_fraction") / s.number("lattice.matrix_volume_fraction"),
+      1, 0.05);
+  EXPECT_EQ(s.number("fem.stress_yy_distribution.all.nodes"), s.number("lattice.nodes"));
+  EXPECT_LT(s.number("fem.relative_residual"), 1e-9);
+  const double coarse = s.number("fem.mean_stress_vs_lattice");
+  EXPECT_LT(s.number("fem.stress_yy_distribution.all.mean_lem") /
+                s.number("fem.stress_yy_distribution.all.mean_fem"),
+            1);  // the lattice is the softer
+  // ParaView: the continuum's material ids beside the lattice's cells.
+  EXPECT_NE(forcechain::test::read_text(out / "fem.vtu").find("Name=\"material_id\""),
+            std::string::npos);
+  const auto report = run("report " + out.string());
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_TRUE(fs::exists(out / "fem_node_stress_pdf.png"));
+
+  const fs::path finer = fresh_dir("composite-12");
+  const auto scene = composite_variant(
+      finer / "scene", {{"Nodes per minimum diameter = 8", "Nodes per minimum diameter = 12"},
+                        {"set Domain          = composite",
+                         "set Domain          = composite\n  set Cell size       = 1.2e-4"}});
+  const auto r12 =
+      run("run " + scene.string() + " --output " + (finer / "run").string() + " --quiet");
+  ASSERT_EQ(r12.exit_code, 0) << r12.err;
+  const double fine = summary(finer / "run").number("fem.mean_stress_vs_lattice");
+  EXPECT_LT(fine, 0.85 * coarse) << "8 nodes per d_min: " << coarse << ", 12: " << fine;
+  EXPECT_GT(fine, 0.5 * coarse) << "an order above 1.7 on a 1.5 refinement (0.7 measured)";
+  fs::remove_all(out);
+  fs::remove_all(finer);
 }

@@ -7,3 +7,6 @@ forcechain_test(NAME test_fem_mpi SOURCES test_fem_mpi.cpp test_fem_main.cpp
 forcechain_test(NAME test_lattice_calibration SOURCES test_lattice_calibration.cpp
                 ../lattice/test_solver_main.cpp LIBS forcechain_coupling LABEL verification
                 NO_GTEST_MAIN)
+# The continuum on a given mesh with per-cell materials (the composite): layered closed forms.
+forcechain_test(NAME test_fem_composite SOURCES test_fem_composite.cpp test_fem_main.cpp
+                LIBS forcechain_coupling LABEL verification NO_GTEST_MAIN)
