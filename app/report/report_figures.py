@@ -209,6 +209,8 @@ def networks_side_by_side(h5, summary, path, a, b):
     fig, axes = plt.subplots(1, 2, figsize=(14, 7))
     where, na, fa = _draw_network(axes[0], h5, a)
     _, nb, fb = _draw_network(axes[1], h5, b)
+    (x0, x1), (y0, y1) = axes[0].get_xlim(), axes[0].get_ylim()
+    fig.set_size_inches(14, max(3.0, 7 * abs(y1 - y0) / max(abs(x1 - x0), 1e-300) + 1.2))
     fig.tight_layout()
     save_figure(fig, path)
     return (f"The {a} (left, {na} contacts, largest |f_n| {fmt(fa)} N) and {b} (right, {nb} "

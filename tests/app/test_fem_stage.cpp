@@ -201,6 +201,7 @@ TEST(LemAgainstMd, OnePackingTheirContactsMatchAndCorrelate) {
   const auto report = run("report " + out.string());
   ASSERT_EQ(report.exit_code, 0) << report.err;
   EXPECT_TRUE(fs::exists(out / "compare_lem_md.png"));
+  EXPECT_TRUE(fs::exists(out / "networks_lem_md.png"));  // the two maps side by side
   fs::remove_all(out);
 }
 

@@ -62,4 +62,33 @@ TEST(Mpi, TwoRanksGiveTheSerialSolution) {
   fs::remove_all(base);
 }
 
+// The continuum on the composite mesh (a shared triangulation, each rank assembling its
+// cells; the stress at a lattice node from the rank owning the cell that holds it).
+TEST(Mpi, TwoRanksGiveTheSerialCompositeContinuum) {
+  const fs::path base =
+      fs::temp_directory_path() / ("forcechain-mpi-composite-" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const std::string scene = std::string(TEST_SCENES) + "/small-composite.prm";
+  const std::string bin = FORCECHAIN_BIN;
+  ASSERT_EQ(run(bin + " run " + scene + " --quiet --output " + (base / "serial").string()), 0);
+  ASSERT_EQ(run(std::string(MPIEXEC) + " -np 2 --oversubscribe " + bin + " run " + scene +
+                " --quiet --output " + (base / "np2").string()),
+            0);
+  const auto serial = summary(base / "serial"), parallel = summary(base / "np2");
+  EXPECT_EQ(parallel.number("fem.dofs"), serial.number("fem.dofs"));
+  // Energy and mean stress are set by the residual (1e-10 here); the node-by-node differences
+  // with the lattice also carry the error of both solutions in their soft modes, which a
+  // relative residual bounds only through the condition number (measured 2e-5 relative).
+  for (const char* key : {"fem.elastic_energy", "fem.mean_stress.yy", "fem.mean_stress_vs_lattice"})
+    EXPECT_NEAR(parallel.number(key), serial.number(key), 1e-7 * std::abs(serial.number(key)))
+        << key;
+  for (const char* key :
+       {"fem.l2_error_vs_lattice.displacement", "fem.l2_error_vs_lattice.stress_yy",
+        "fem.stress_yy_distribution.all.mean_fem"})
+    EXPECT_NEAR(parallel.number(key), serial.number(key), 2e-4 * std::abs(serial.number(key)))
+        << key;
+  EXPECT_TRUE(fs::exists(base / "np2" / "fem.vtu"));
+  fs::remove_all(base);
+}
+
 }  // namespace
