@@ -27,16 +27,23 @@ forcechain::Summary summary(const fs::path& dir) {
   return forcechain::Summary::from_json(s.str());
 }
 
-TEST(Mpi, TwoRanksGiveTheSerialSolution) {
-  const fs::path base =
-      fs::temp_directory_path() / ("forcechain-mpi-" + std::to_string(::getpid()));
+// Runs a test scene serially and on two ranks under a fresh directory (base/serial, base/np2).
+fs::path run_serial_and_on_two_ranks(const std::string& scene_name) {
+  const fs::path base = fs::temp_directory_path() /
+                        ("forcechain-mpi-" + scene_name + "-" + std::to_string(::getpid()));
   fs::remove_all(base);
-  const std::string scene = std::string(TEST_SCENES) + "/small-lem.prm";
+  const std::string scene = std::string(TEST_SCENES) + "/" + scene_name + ".prm";
   const std::string bin = FORCECHAIN_BIN;
-  ASSERT_EQ(run(bin + " run " + scene + " --quiet --output " + (base / "serial").string()), 0);
-  ASSERT_EQ(run(std::string(MPIEXEC) + " -np 2 --oversubscribe " + bin + " run " + scene +
+  EXPECT_EQ(run(bin + " run " + scene + " --quiet --output " + (base / "serial").string()), 0);
+  EXPECT_EQ(run(std::string(MPIEXEC) + " -np 2 --oversubscribe " + bin + " run " + scene +
                 " --quiet --output " + (base / "np2").string()),
             0);
+  return base;
+}
+
+TEST(Mpi, TwoRanksGiveTheSerialSolution) {
+  const fs::path base = run_serial_and_on_two_ranks("small-lem");
+  if (HasFailure()) return;
   const auto serial = summary(base / "serial"), parallel = summary(base / "np2");
   EXPECT_EQ(parallel.number("mpi_ranks"), 2);
   EXPECT_EQ(parallel.number("lattice.nodes"), serial.number("lattice.nodes"));
@@ -65,15 +72,8 @@ TEST(Mpi, TwoRanksGiveTheSerialSolution) {
 // The continuum on the composite mesh (a shared triangulation, each rank assembling its
 // cells; the stress at a lattice node from the rank owning the cell that holds it).
 TEST(Mpi, TwoRanksGiveTheSerialCompositeContinuum) {
-  const fs::path base =
-      fs::temp_directory_path() / ("forcechain-mpi-composite-" + std::to_string(::getpid()));
-  fs::remove_all(base);
-  const std::string scene = std::string(TEST_SCENES) + "/small-composite.prm";
-  const std::string bin = FORCECHAIN_BIN;
-  ASSERT_EQ(run(bin + " run " + scene + " --quiet --output " + (base / "serial").string()), 0);
-  ASSERT_EQ(run(std::string(MPIEXEC) + " -np 2 --oversubscribe " + bin + " run " + scene +
-                " --quiet --output " + (base / "np2").string()),
-            0);
+  const fs::path base = run_serial_and_on_two_ranks("small-composite");
+  if (HasFailure()) return;
   const auto serial = summary(base / "serial"), parallel = summary(base / "np2");
   EXPECT_EQ(parallel.number("fem.dofs"), serial.number("fem.dofs"));
   // Energy and mean stress are set by the residual (1e-10 here); the node-by-node differences
