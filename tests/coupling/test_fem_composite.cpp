@@ -1,14 +1,17 @@
 // The continuum on a given simplex mesh with per-cell materials (the composite of particles
 // and matrix, coupling/fem_elasticity.h): two layers in series and in parallel under vertical
 // compression, whose piecewise-linear solutions P1 reproduces exactly (ν = 0: no lateral
-// mismatch at the interface).
+// mismatch at the interface); the KS distance of two weighted samples.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "core/errors.h"
 #include "core/timings.h"
 #include "coupling/fem_elasticity.h"
+#include "coupling/lattice_comparison.h"
 
 using namespace forcechain;
 using namespace forcechain::coupling;
@@ -101,4 +104,18 @@ TEST(FemComposite, BadGivenMeshIsNamed) {
   p = two_layers(2, 1);
   p.mesh.shape = FemCellShape::hypercube;
   EXPECT_THROW(FemElasticity<2>{p}, InputError);
+}
+
+// The Kolmogorov–Smirnov distance of the σ_yy distributions (coupling/lattice_comparison.h)
+// against hand counts.
+TEST(WeightedKsDistance, EqualDisjointAndWeightedSamples) {
+  const std::vector<std::pair<double, double>> a{{1, 1}, {2, 1}, {3, 1}, {4, 1}};
+  EXPECT_DOUBLE_EQ(weighted_ks_distance(a, a), 0);
+  auto shifted = a;
+  for (auto& x : shifted) x.first += 10;
+  EXPECT_DOUBLE_EQ(weighted_ks_distance(a, shifted), 1);
+  // F_a(0) = 1/2, F_b(0) = 3/4: the weights count, not the number of samples.
+  EXPECT_DOUBLE_EQ(weighted_ks_distance({{0, 1}, {1, 1}}, {{0, 3}, {1, 1}}), 0.25);
+  // Interleaved: {1, 3} against {2, 4}: after 1 and after 3 the functions differ by 1/2.
+  EXPECT_DOUBLE_EQ(weighted_ks_distance({{3, 1}, {1, 1}}, {{2, 1}, {4, 1}}), 0.5);
 }
