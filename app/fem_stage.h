@@ -1,7 +1,8 @@
 #pragma once
 // The `fem` stage: the continuum model (coupling/fem_elasticity.h, deal.II) on the lattice's
-// domain (or a box) under the LEM's loading, and, when the LEM ran, the comparison of the two
-// at the lattice nodes (issue 5: the homogeneous-limit cross-check).
+// domain (or a box, or the composite mesh of the packing's particles and bridges,
+// mesh/composite_mesh.h) under the LEM's loading, and, when the LEM ran, the comparison of the
+// two at the lattice nodes (issue 5: the homogeneous-limit and heterogeneous cross-checks).
 #include <array>
 #include <map>
 #include <optional>
