@@ -645,6 +645,18 @@ std::vector<Mat<dim>> FemElasticity<dim>::Impl::stress_in_cells(
     const std::vector<Vec<dim>>& points) const {
   const dl::GridTools::Cache<dim> cache(triangulation, *mapping);
   const dl::FEValuesExtractors::Vector u(0);
+  // On straight simplices with P1/P2 the gradient is linear in a cell: one FEValues at the
+  // reference vertices, interpolated with the point's barycentric coordinates (exact), instead
+  // of constructing an FEValues per point.
+  const bool linear_gradient = problem.mesh.shape == FemCellShape::simplex;
+  std::unique_ptr<dl::FEValues<dim>> at_vertices;
+  if (linear_gradient) {
+    std::vector<dl::Point<dim>> vertices(dim + 1);
+    for (int d = 0; d < dim; ++d) vertices[std::size_t(d) + 1][d] = 1;
+    at_vertices = std::make_unique<dl::FEValues<dim>>(*mapping, *fe, dl::Quadrature<dim>(vertices),
+                                                      dl::update_gradients);
+  }
+  std::vector<dl::Tensor<2, dim>> vertex_gradient(dim + 1);
   std::vector<double> values(points.size() * dim * dim, 0.0);
   int missing = 0;
   auto hint = triangulation.begin_active();
@@ -659,12 +671,25 @@ std::vector<Mat<dim>> FemElasticity<dim>::Impl::stress_in_cells(
     if (!cell->is_locally_owned()) continue;
     const typename dl::DoFHandler<dim>::active_cell_iterator dof_cell(&triangulation, cell->level(),
                                                                       cell->index(), &dof_handler);
-    dl::FEValues<dim> fe_values(*mapping, *fe, dl::Quadrature<dim>(reference),
-                                dl::update_gradients);
-    fe_values.reinit(dof_cell);
-    std::vector<dl::Tensor<2, dim>> gradient(1);
-    fe_values[u].get_function_gradients(ghosted, gradient);
-    const Mat<dim> sigma = stress_of(gradient[0], cell->material_id());
+    dl::Tensor<2, dim> gradient;
+    if (linear_gradient) {
+      at_vertices->reinit(dof_cell);
+      (*at_vertices)[u].get_function_gradients(ghosted, vertex_gradient);
+      double first = 1;  // barycentric weight of the reference origin
+      for (int d = 0; d < dim; ++d) {
+        gradient += reference[d] * vertex_gradient[std::size_t(d) + 1];
+        first -= reference[d];
+      }
+      gradient += first * vertex_gradient[0];
+    } else {
+      dl::FEValues<dim> fe_values(*mapping, *fe, dl::Quadrature<dim>(reference),
+                                  dl::update_gradients);
+      fe_values.reinit(dof_cell);
+      std::vector<dl::Tensor<2, dim>> one(1);
+      fe_values[u].get_function_gradients(ghosted, one);
+      gradient = one[0];
+    }
+    const Mat<dim> sigma = stress_of(gradient, cell->material_id());
     for (int k = 0; k < dim * dim; ++k) values[i * dim * dim + k] = sigma(k % dim, k / dim);
   }
   if (missing > 0)
