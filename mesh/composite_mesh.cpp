@@ -51,11 +51,10 @@ double cross(const Vec<2>& a, const Vec<2>& b) { return a[0] * b[1] - a[1] * b[0
 /// Items (by bounding box) in square bins over the box: the candidates near a point.
 class BinGrid {
  public:
-  BinGrid(const Box<2>& box, double bin, std::size_t items_hint) : origin_(box.min), bin_(bin) {
+  BinGrid(const Box<2>& box, double bin) : origin_(box.min), bin_(bin) {
     for (int d = 0; d < 2; ++d)
       n_[d] = std::clamp<long>(long(std::ceil(box.extent()[d] / bin)), 1, 4096);
     bins_.resize(std::size_t(n_[0] * n_[1]));
-    (void)items_hint;
   }
   void insert(int item, const Vec<2>& lo, const Vec<2>& hi) {
     for (long j = index(lo[1], 1); j <= index(hi[1], 1); ++j)
@@ -228,12 +227,12 @@ SimplexMesh<2> build_composite_mesh(const Packing<2>& packing, const Box<2>& box
   }
 
   // Label the triangles by their centroids.
-  BinGrid particle_bins(box, std::max(2 * r_max, 1e-6 * box.extent().maxCoeff()), outline.size());
+  BinGrid particle_bins(box, std::max(2 * r_max, 1e-6 * box.extent().maxCoeff()));
   for (std::size_t i = 0; i < outline.size(); ++i)
     if (outline[i].segments > 0)
       particle_bins.insert(int(i), outline[i].center - Vec<2>::Constant(outline[i].vertex_radius),
                            outline[i].center + Vec<2>::Constant(outline[i].vertex_radius));
-  BinGrid bridge_bins(box, std::max(2 * r_max, 1e-6 * box.extent().maxCoeff()), bridges.size());
+  BinGrid bridge_bins(box, std::max(2 * r_max, 1e-6 * box.extent().maxCoeff()));
   for (std::size_t k = 0; k < bridges.size(); ++k) {
     const Bridge& b = bridges[k];
     const Vec<2> end = b.start + b.length * b.axis;
@@ -387,7 +386,7 @@ std::vector<Vec<2>> points_in_mesh(const SimplexMesh<2>& mesh, const std::vector
   for (std::size_t c = 0; c < mesh.cells(); ++c) mean_area += mesh.cell_volume(c);
   mean_area /= std::max<std::size_t>(1, mesh.cells());
   const double bin = 2 * std::sqrt(2 * mean_area);
-  BinGrid bins(mesh.box, bin, mesh.cells());
+  BinGrid bins(mesh.box, bin);
   for (std::size_t c = 0; c < mesh.cells(); ++c) {
     Vec<2> lo = mesh.vertex[std::size_t(mesh.cell[c][0])], hi = lo;
     for (int k = 1; k < 3; ++k) {
