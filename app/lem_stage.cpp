@@ -70,13 +70,20 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
       "Optional Teuchos XML file with sublists MueLu and Belos that override the defaults.");
   prm.declare_entry("Allow unconverged", "false", Bool(),
                     "Report an unconverged solve instead of stopping with exit 3.");
+  prm.declare_entry("Initial guess", "affine", Selection("affine|zero"),
+                    "CG's start: affine = the affine displacement field fitted to the prescribed "
+                    "displacements (or those alone, whichever is nearer the solution in energy), "
+                    "which leaves the heterogeneity's share of the residual (1-3 % of |b| on the "
+                    "cemented samples); zero = from u = 0.");
   prm.declare_entry(
       "Stress balance tolerance", "1e-4", Double(0, 1),
       "After the solve, |mean node σ_yy − top reaction/area|/|reaction/area| must be below "
       "this, else the solve is repeated with a tolerance tightened by the ratio (twice at "
       "most, down to 1e-13), then exit 3. At high stiffness contrast the residual of the "
       "stiff particles hides unbalanced forces in the matrix: at 10^6 a 1e-8 residual left "
-      "1.7e-3 here (1e-7 to 1e-6 at contrast 100). 0: no check. Not with custom loading or a disk "
+      "1.7e-3 from zero, 3e-5 from the affine start (1e-7 to 1e-6 at contrast 100). The "
+      "repeated solve starts from the first solution. 0: no check. Not with custom loading or a "
+      "disk "
       "(it "
       "needs the top reaction).");
   prm.leave_subsection();
@@ -144,6 +151,7 @@ LemStage<dim>::LemStage(dealii::ParameterHandler& prm, const std::string& scene_
   solver_.xml_file = resolve_input_path(prm.get("Parameter file"), scene_dir);
   prm.set("Parameter file", solver_.xml_file);
   solver_.allow_unconverged = prm.get_bool("Allow unconverged");
+  solver_.initial_guess = prm.get("Initial guess");
   stress_balance_tolerance_ = prm.get_double("Stress balance tolerance");
   prm.leave_subsection();
   prm.leave_subsection();
@@ -278,8 +286,11 @@ void LemStage<dim>::run(RunContext<dim>& ctx) const {
                                     figure(stress_balance_tolerance_, 3) + ": solving again to " +
                                     figure(tighter, 3));
     solver.tolerance = tighter;
+    // From the looser solution: only the tighter part of the convergence is left to do.
+    const LatticeSolution<dim> looser = std::move(*ctx.lem);
     ctx.lem = lattice::solve_lem(*ctx.lattice, model, conditions, solver, ctx.comm, ctx.timings,
-                                 ctx.reporter);
+                                 ctx.reporter, &looser);
+    ctx.lem->iterations += looser.iterations;  // lem.iterations: every CG iteration run
     ++resolves;
   }
   ctx.summary.set("lem.stress_balance_resolves", resolves);

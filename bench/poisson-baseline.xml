@@ -10,6 +10,8 @@
     <ParameterList name="smoother: params">
       <Parameter name="chebyshev: degree" type="int" value="2"/>
     </ParameterList>
+    <ParameterList name="level 1"><Parameter name="sa: damping factor" type="double" value="1.33333333"/></ParameterList>
+    <ParameterList name="level 2"><Parameter name="sa: damping factor" type="double" value="1.33333333"/></ParameterList>
     <ParameterList name="level 3"><Parameter name="sa: damping factor" type="double" value="1.33333333"/></ParameterList>
     <ParameterList name="level 4"><Parameter name="sa: damping factor" type="double" value="1.33333333"/></ParameterList>
     <ParameterList name="level 5"><Parameter name="sa: damping factor" type="double" value="1.33333333"/></ParameterList>

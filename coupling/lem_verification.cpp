@@ -242,9 +242,12 @@ std::vector<VerificationCase> lem_verification_cases(
                                   : std::vector<double>{1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
       Timings timings;
       const auto start = std::chrono::steady_clock::now();
-      const auto s =
-          lattice::solve_lem(lattice, facet_springs(1.0), conditions, solver_parameters(tolerance),
-                             comm, timings, Reporter(true));
+      // From zero: the affine start is this patch's exact solution, and the case measures
+      // how the error follows the solver's tolerance.
+      auto parameters = solver_parameters(tolerance);
+      parameters.initial_guess = "zero";
+      const auto s = lattice::solve_lem(lattice, facet_springs(1.0), conditions, parameters, comm,
+                                        timings, Reporter(true));
       VerificationRow row;
       row.seconds = seconds_since(start);
       row.parameter = tolerance;

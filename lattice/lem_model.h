@@ -57,6 +57,9 @@ struct SolverParameters {
   int max_iterations = 2000;
   std::string xml_file;            // optional Teuchos XML with MueLu (and Belos) parameters
   bool allow_unconverged = false;  // report instead of exit 3
+  /// CG's start: "affine" (the nearer in energy of the prescribed displacements' affine field
+  /// and those displacements alone, see solve_lem) or "zero".
+  std::string initial_guess = "affine";
 };
 
 }  // namespace forcechain::lattice

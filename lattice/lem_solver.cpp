@@ -3,8 +3,10 @@
 // Plain C++ and MPI: the Trilinos part is lattice/trilinos_solve.cpp.
 #include "lattice/lem_solver.h"
 
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -65,12 +67,88 @@ std::string format(double v) {
 
 }  // namespace
 
+namespace detail {
+
+template <int dim>
+std::vector<double> affine_initial_guess(const std::vector<Vec<dim>>& node_position,
+                                         const std::vector<char>& fixed,
+                                         const std::vector<double>& prescribed,
+                                         long long first_node, long long node_count) {
+  constexpr int dpn = dofs_per_node<dim>;
+  const long long nodes = static_cast<long long>(node_position.size());
+  if (static_cast<long long>(fixed.size()) != nodes * dpn || fixed.size() != prescribed.size() ||
+      first_node < 0 || first_node + node_count > nodes)
+    throw std::logic_error("affine_initial_guess: fixed, prescribed and the node range disagree");
+  // u_c(x) = a_c + G_c·(x − x̄_c) per component c, x̄_c the mean position of its fixed DOFs
+  // (centred, so that the fit is well conditioned and the minimum-norm fit of points on one
+  // line is the mean value along it).
+  std::array<double, dim> offset{};
+  std::array<Vec<dim>, dim> gradient{}, centre{};
+  for (int c = 0; c < dim; ++c) {
+    gradient[c].setZero();
+    centre[c].setZero();
+    long long count = 0;
+    for (long long n = 0; n < nodes; ++n)
+      if (fixed[n * dpn + c]) {
+        centre[c] += node_position[n];
+        ++count;
+      }
+    if (count == 0) continue;
+    centre[c] /= static_cast<double>(count);
+    Eigen::MatrixXd design(count, dim + 1);
+    Eigen::VectorXd values(count);
+    long long row = 0;
+    for (long long n = 0; n < nodes; ++n)
+      if (fixed[n * dpn + c]) {
+        design(row, 0) = 1;
+        design.block<1, dim>(row, 1) = (node_position[n] - centre[c]).transpose();
+        values[row++] = prescribed[n * dpn + c];
+      }
+    // The normal equations are (dim+1)²; a complete orthogonal decomposition gives the
+    // minimum-norm fit when the points lie on a line (or are one point).
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> fit(design.transpose() * design);
+    fit.setThreshold(1e-12);
+    const Eigen::VectorXd coefficients = fit.solve(design.transpose() * values);
+    offset[c] = coefficients[0];
+    gradient[c] = coefficients.template tail<dim>();
+  }
+  std::vector<double> guess(static_cast<std::size_t>(node_count * dpn), 0.0);
+  for (long long i = 0; i < node_count; ++i) {
+    const long long n = first_node + i;
+    for (int c = 0; c < dim; ++c)
+      guess[i * dpn + c] = offset[c] + gradient[c].dot(node_position[n] - centre[c]);
+    // The rotation of the affine field, ½ curl u: ∂u_c/∂x_d = gradient[c][d].
+    if constexpr (dim == 2) {
+      guess[i * dpn + 2] = 0.5 * (gradient[1][0] - gradient[0][1]);
+    } else {
+      guess[i * dpn + 3] = 0.5 * (gradient[2][1] - gradient[1][2]);
+      guess[i * dpn + 4] = 0.5 * (gradient[0][2] - gradient[2][0]);
+      guess[i * dpn + 5] = 0.5 * (gradient[1][0] - gradient[0][1]);
+    }
+    for (int k = 0; k < dpn; ++k)
+      if (fixed[n * dpn + k]) guess[i * dpn + k] = prescribed[n * dpn + k];
+  }
+  return guess;
+}
+
+template std::vector<double> affine_initial_guess<2>(const std::vector<Vec<2>>&,
+                                                     const std::vector<char>&,
+                                                     const std::vector<double>&, long long,
+                                                     long long);
+template std::vector<double> affine_initial_guess<3>(const std::vector<Vec<3>>&,
+                                                     const std::vector<char>&,
+                                                     const std::vector<double>&, long long,
+                                                     long long);
+
+}  // namespace detail
+
 template <int dim>
 LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice,
                                              const BondStiffnessFunction<dim>& stiffness,
                                              const std::vector<BoundaryCondition>& conditions,
                                              const SolverParameters& parameters, MPI_Comm comm,
-                                             Timings& timings, const Reporter& reporter) {
+                                             Timings& timings, const Reporter& reporter,
+                                             const LatticeSolution<dim>* given_start) {
   constexpr int dpn = dofs_per_node<dim>;
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
@@ -220,6 +298,44 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
       system.row_start.push_back(system.column.size());
     }
 
+    // Candidate starts for CG (the one nearer the solution in the energy norm is taken): the
+    // affine field of the prescribed displacements, for a uniform strain most of the
+    // displacement where the phases are of similar stiffness (at k^p/k^m = 100, 39 against 43
+    // iterations on the reference sample of 5000 particles), and the prescribed displacements
+    // alone, nearer where stiff particles move almost rigidly and the affine field would strain
+    // them (k^p/k^m = 10^6).
+    require_input(parameters.initial_guess == "affine" || parameters.initial_guess == "zero",
+                  "lem: initial guess \"" + parameters.initial_guess +
+                      "\" is not known (expected affine or zero)");
+    if (parameters.initial_guess == "affine") {
+      system.initial_guesses.push_back(detail::affine_initial_guess(
+          lattice.node_position, fixed, prescribed, block.first, block.count));
+      system.initial_guess_names.push_back("the affine field of the prescribed displacements");
+      system.initial_guesses.emplace_back(rows, 0.0);
+      for (std::size_t r = 0; r < rows; ++r) {
+        const long long grow = system.first_row + static_cast<long long>(r);
+        if (fixed[grow]) system.initial_guesses.back()[r] = prescribed[grow];
+      }
+      system.initial_guess_names.push_back("the prescribed displacements");
+    }
+    if (given_start) {
+      require_input(given_start->displacement.size() == std::size_t(nodes) &&
+                        given_start->rotation.size() == std::size_t(nodes),
+                    "lem: the starting solution has " +
+                        std::to_string(given_start->displacement.size()) + " nodes, the lattice " +
+                        std::to_string(nodes));
+      auto& guess = system.initial_guesses.emplace_back(rows, 0.0);
+      for (std::size_t r = 0; r < rows; ++r) {
+        const long long grow = system.first_row + static_cast<long long>(r);
+        const long long node = grow / dpn;
+        const int k = static_cast<int>(grow % dpn);
+        guess[r] = fixed[grow] ? prescribed[grow]
+                   : k < dim   ? given_start->displacement[node][k]
+                               : given_start->rotation[node][k - dim];
+      }
+      system.initial_guess_names.push_back("the given solution");
+    }
+
     // Rigid-body modes about the lattice centroid (near-nullspace for MueLu's aggregation):
     // dim translations, then the rotations (1 in 2D, 3 in 3D) with their rotational DOF.
     Vec<dim> centroid = Vec<dim>::Zero();
@@ -303,23 +419,23 @@ template LatticeSolution<2> solve_lem_displacements<2>(const LatticeGeometry<2>&
                                                        const BondStiffnessFunction<2>&,
                                                        const std::vector<BoundaryCondition>&,
                                                        const SolverParameters&, MPI_Comm, Timings&,
-                                                       const Reporter&);
+                                                       const Reporter&, const LatticeSolution<2>*);
 template LatticeSolution<3> solve_lem_displacements<3>(const LatticeGeometry<3>&,
                                                        const BondStiffnessFunction<3>&,
                                                        const std::vector<BoundaryCondition>&,
                                                        const SolverParameters&, MPI_Comm, Timings&,
-                                                       const Reporter&);
+                                                       const Reporter&, const LatticeSolution<3>*);
 
 template <int dim>
 LatticeSolution<dim> solve_lem(const LatticeGeometry<dim>& lattice, const LemModel& model,
                                const std::vector<BoundaryCondition>& conditions,
                                const SolverParameters& parameters, MPI_Comm comm, Timings& timings,
-                               const Reporter& reporter) {
+                               const Reporter& reporter, const LatticeSolution<dim>* start) {
   const BondStiffnessFunction<dim> stiffness = [&](std::size_t bond) {
     return bond_stiffness(lattice, bond, model);
   };
-  LatticeSolution<dim> solution =
-      solve_lem_displacements(lattice, stiffness, conditions, parameters, comm, timings, reporter);
+  LatticeSolution<dim> solution = solve_lem_displacements(
+      lattice, stiffness, conditions, parameters, comm, timings, reporter, start);
   ScopedTimer timer(timings, "lem.postprocess");
   postprocess(lattice, model, solution);
   return solution;
@@ -328,10 +444,10 @@ LatticeSolution<dim> solve_lem(const LatticeGeometry<dim>& lattice, const LemMod
 template LatticeSolution<2> solve_lem<2>(const LatticeGeometry<2>&, const LemModel&,
                                          const std::vector<BoundaryCondition>&,
                                          const SolverParameters&, MPI_Comm, Timings&,
-                                         const Reporter&);
+                                         const Reporter&, const LatticeSolution<2>*);
 template LatticeSolution<3> solve_lem<3>(const LatticeGeometry<3>&, const LemModel&,
                                          const std::vector<BoundaryCondition>&,
                                          const SolverParameters&, MPI_Comm, Timings&,
-                                         const Reporter&);
+                                         const Reporter&, const LatticeSolution<3>*);
 
 }  // namespace forcechain::lattice

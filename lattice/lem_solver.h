@@ -46,6 +46,10 @@ class TrilinosScope {
 /// Sets are looked up in lattice.boundary_nodes; "corner", if absent there, is the node of
 /// "bottom" with the smallest x.
 ///
+/// CG starts from whichever is nearest the solution in the energy norm: the affine field of
+/// the prescribed displacements, those displacements alone, or `start` if given (a solution of
+/// the same lattice and conditions, e.g. solved to a looser tolerance).
+///
 /// Throws InputError (unknown set, component out of range, bad solver parameters, unreadable
 /// XML file) and NumericalError (NaN/Inf, singular row, no convergence unless
 /// parameters.allow_unconverged), on every rank alike.
@@ -53,7 +57,8 @@ template <int dim>
 LatticeSolution<dim> solve_lem(const LatticeGeometry<dim>& lattice, const LemModel& model,
                                const std::vector<BoundaryCondition>& conditions,
                                const SolverParameters& parameters, MPI_Comm comm, Timings& timings,
-                               const Reporter& reporter);
+                               const Reporter& reporter,
+                               const LatticeSolution<dim>* start = nullptr);
 
 /// The stiffness of one bond (global frame, DOF order of lattice/bond_stiffness.h).
 template <int dim>
@@ -66,9 +71,23 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
                                              const BondStiffnessFunction<dim>& stiffness,
                                              const std::vector<BoundaryCondition>& conditions,
                                              const SolverParameters& parameters, MPI_Comm comm,
-                                             Timings& timings, const Reporter& reporter);
+                                             Timings& timings, const Reporter& reporter,
+                                             const LatticeSolution<dim>* start = nullptr);
 
 namespace detail {
+
+/// The initial displacement field for CG (DOF order of lattice/bond_stiffness.h, rows of nodes
+/// [first_node, first_node + node_count)): per translational component, the affine function
+/// of position fitted to that component's prescribed values in the least-squares sense (the
+/// minimum-norm fit where they do not determine it, zero where there are none), the rotations
+/// of that field (the skew part of its gradient), and the prescribed values themselves on the
+/// constrained DOFs. Exact for a prescribed uniform strain. `fixed` and `prescribed` hold
+/// every DOF of the lattice.
+template <int dim>
+std::vector<double> affine_initial_guess(const std::vector<Vec<dim>>& node_position,
+                                         const std::vector<char>& fixed,
+                                         const std::vector<double>& prescribed,
+                                         long long first_node, long long node_count);
 
 /// A symmetric positive definite system distributed by contiguous rows: this rank's rows
 /// [first_row, first_row + rhs.size()) in CSR form with global column indices.
@@ -79,7 +98,11 @@ struct DistributedSystem {
   std::vector<std::size_t> row_start;  // size local rows + 1
   std::vector<long long> column;       // global column of each entry
   std::vector<double> value;
-  std::vector<double> rhs;                          // this rank's rows
+  std::vector<double> rhs;  // this rank's rows
+  /// Optional candidates for CG's initial guess (this rank's rows each) and their names: the
+  /// solve starts from the one of least energy ½xᵀKx − bᵀx, or from zero if none is below 0.
+  std::vector<std::vector<double>> initial_guesses;
+  std::vector<std::string> initial_guess_names;
   std::vector<std::vector<double>> near_nullspace;  // this rank's rows of each mode (unscaled)
   /// Optional: each axis's coordinate of this rank's nodes (rows / dofs_per_node of them), for
   /// moving the coarse levels to one rank in parallel runs (see muelu_parameters).

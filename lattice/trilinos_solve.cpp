@@ -67,18 +67,67 @@ std::string format(double v) {
   return s.str();
 }
 
+/// The Tpetra matrix of this rank's CSR rows, built from local indices with the column Map
+/// made here (this rank's rows, then the other ranks' columns ascending, Tpetra's order), so
+/// that no global index is hashed or sorted in Tpetra: inserting the rows by global index and
+/// fillComplete took 3.5 s at 2.5M DOF, 18 % of the setup.
 Teuchos::RCP<Matrix> build_matrix(const DistributedSystem& system, const RCP<const Map>& map) {
   const std::size_t rows = system.rhs.size();
-  std::vector<std::size_t> counts(rows);
-  for (std::size_t r = 0; r < rows; ++r) counts[r] = system.row_start[r + 1] - system.row_start[r];
-  auto A = rcp(new Matrix(map, Teuchos::ArrayView<const std::size_t>(counts.data(), rows)));
+  const long long first = system.first_row, last = first + static_cast<long long>(rows);
+  std::vector<GO> ghosts;
+  for (long long c : system.column)
+    if (c < first || c >= last) ghosts.push_back(static_cast<GO>(c));
+  std::sort(ghosts.begin(), ghosts.end());
+  ghosts.erase(std::unique(ghosts.begin(), ghosts.end()), ghosts.end());
+  std::vector<GO> columns(rows + ghosts.size());
+  for (std::size_t r = 0; r < rows; ++r) columns[r] = static_cast<GO>(first + r);
+  std::copy(ghosts.begin(), ghosts.end(), columns.begin() + rows);
+  const auto invalid = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
+  RCP<const Map> column_map = map;
+  if (!ghosts.empty())
+    column_map =
+        rcp(new Map(invalid, Teuchos::ArrayView<const GO>(columns), GO(0), map->getComm()));
+
+  // Kokkos views the matrix takes over without copying, allocated without zero-filling: on
+  // this machine the first touch of a page is much of the cost of a pass over fresh memory.
+  const std::size_t entries = system.row_start[rows];
+  using Graph = Matrix::local_graph_device_type;
+  const auto uninitialised = [](const std::string& label) {
+    return Kokkos::view_alloc(Kokkos::WithoutInitializing, label);
+  };
+  Graph::row_map_type::non_const_type row_start(uninitialised("row start"), rows + 1);
+  Graph::entries_type::non_const_type local_column(uninitialised("column"), entries);
+  Matrix::local_matrix_device_type::values_type value(uninitialised("value"), entries);
+  std::vector<std::pair<LO, Scalar>> row;
+  for (std::size_t r = 0; r <= rows; ++r) row_start(r) = system.row_start[r];
   for (std::size_t r = 0; r < rows; ++r) {
-    const std::size_t s = system.row_start[r];
-    A->insertGlobalValues(static_cast<GO>(system.first_row + r), static_cast<LO>(counts[r]),
-                          system.value.data() + s,
-                          reinterpret_cast<const GO*>(system.column.data() + s));
+    // The rows come ascending by global column; a ghost column's local index lies after the
+    // owned ones, so rows that have ghosts are sorted again by local index.
+    bool has_ghost = false;
+    for (std::size_t e = system.row_start[r]; e < system.row_start[r + 1]; ++e) {
+      const long long c = system.column[e];
+      if (c >= first && c < last) {
+        local_column(e) = static_cast<LO>(c - first);
+      } else {
+        has_ghost = true;
+        local_column(e) = static_cast<LO>(
+            rows + (std::lower_bound(ghosts.begin(), ghosts.end(), c) - ghosts.begin()));
+      }
+      value(e) = system.value[e];
+    }
+    if (!has_ghost) continue;
+    row.clear();
+    for (std::size_t e = system.row_start[r]; e < system.row_start[r + 1]; ++e)
+      row.emplace_back(local_column(e), value(e));
+    std::sort(row.begin(), row.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      local_column(system.row_start[r] + k) = row[k].first;
+      value(system.row_start[r] + k) = row[k].second;
+    }
   }
-  A->fillComplete();
+  auto A = rcp(new Matrix(map, column_map, row_start, local_column, value));
+  A->expertStaticFillComplete(map, map);
   return A;
 }
 
@@ -197,6 +246,16 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // ("level N" configures the aggregation of level N-1 into level N; "max levels" is 10.)
     for (int level = 3; level < 10; ++level)
       p.sublist("level " + std::to_string(level)).set("sa: damping factor", 0.0);
+    // The smoothed levels' damping ω/λ_max: MueLu divides ω by the λ_max the Chebyshev
+    // smoother cached, which is its estimate times the boost factor 1.2, so MueLu's ω = 4/3 is
+    // 1.11 of the estimate. 1.8 (1.5 of it) measured best among 4/3, 1.6, 1.8, 2.0 and 2.2 on
+    // the reference samples at contrast 100 (with the affine start of lattice/lem_solver.cpp,
+    // 2000 particles 36/35/31/31/32 iterations; 5000 particles, seeds 1-3, 39/39/40 against
+    // 43/46/45 from zero with 4/3) and on the quickstart at contrast 10^2/10^4/10^6 (29/19/19
+    // against 37/15/19 from zero with 4/3, the 10^6 case solved twice there for its stress
+    // balance).
+    for (int level = 1; level < 3; ++level)
+      p.sublist("level " + std::to_string(level)).set("sa: damping factor", 1.8);
     // Stronger smoothing where the levels are small. The unsmoothed particle-level aggregates
     // of levels 3+ make a weaker coarse space, and the V-cycle lost accuracy with each level
     // the growing sample added: 38/46/39/63 iterations at 500/1000/2000/5000 particles
@@ -367,7 +426,9 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
   RCP<const Map> map = rcp(new Map(static_cast<Tpetra::global_size_t>(system.global_rows),
                                    static_cast<std::size_t>(system.rhs.size()), GO(0), comm));
   // One matrix: unscaled for the direct solve on rank 0, scaled in place for CG (below).
+  ScopedTimer matrix_timer(timings, system.label + ".setup.matrix");
   RCP<Matrix> A = build_matrix(system, map);
+  matrix_timer.stop();
   RCP<MV> b = to_vector(system.rhs, map);
   std::vector<double> b_norm(1);
   b->norm2(Teuchos::ArrayView<double>(b_norm));
@@ -457,6 +518,40 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
     auto unscale = [&]() {  // x = D^{-1/2} ỹ
       x->elementWiseMultiply(1.0, *scale, *y, 0.0);
     };
+    // The caller's candidate initial guesses (lem: the affine field of the prescribed
+    // displacements, and those displacements alone): CG starts from the one of least energy
+    // J(x) = ½xᵀKx − bᵀx, zero included, i.e. the one nearest the solution in the energy norm
+    // that CG minimises (‖x* − x‖²_K = ‖x*‖²_K + 2 J(x)). The tolerance stays relative to ‖b‖.
+    std::string start = "from zero";
+    if (parameters.solver != "direct" && !system.initial_guesses.empty()) {
+      double least_energy = 0;
+      std::size_t chosen = system.initial_guesses.size();
+      MV candidate(map, 1), product(map, 1);
+      for (std::size_t g = 0; g < system.initial_guesses.size(); ++g) {
+        const auto& guess = system.initial_guesses[g];
+        if (guess.size() != system.rhs.size())
+          throw std::logic_error("solve_distributed: an initial guess of the wrong size");
+        auto data = candidate.getDataNonConst(0);
+        for (std::size_t i = 0; i < guess.size(); ++i) data[i] = guess[i] / s[i];  // ỹ = D^{1/2} x
+        As->apply(candidate, product);
+        std::vector<double> curvature(1), work(1);
+        candidate.dot(product, Teuchos::ArrayView<double>(curvature));
+        candidate.dot(*bs, Teuchos::ArrayView<double>(work));
+        const double energy = 0.5 * curvature[0] - work[0];
+        if (energy < least_energy) {
+          least_energy = energy;
+          chosen = g;
+        }
+      }
+      if (chosen < system.initial_guesses.size()) {
+        auto data = y->getDataNonConst(0);
+        const auto& guess = system.initial_guesses[chosen];
+        for (std::size_t i = 0; i < guess.size(); ++i) data[i] = guess[i] / s[i];
+        unscale();
+        start = "from " + system.initial_guess_names.at(chosen) + " (true relative residual " +
+                format(true_residual()) + ")";
+      }
+    }
 
     if (parameters.solver == "direct") {
       RCP<Amesos2::Solver<Matrix, MV>> direct;
@@ -507,6 +602,7 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
           muelu.sublist("user data").set("Coordinates", coordinates);
         }
         preconditioner_text = describe_muelu(muelu);
+        ScopedTimer hierarchy_timer(timings, system.label + ".setup.multigrid");
         try {
           preconditioner =
               MueLu::CreateTpetraPreconditioner<Scalar, LO, GO, Tpetra::Map<>::node_type>(
@@ -532,8 +628,8 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
 
       std::ostringstream text;
       text << "Belos pseudo-block CG (tolerance " << parameters.tolerance
-           << " on the true residual, at most " << max_iterations << " iterations), preconditioner "
-           << preconditioner_text;
+           << " on the true residual, at most " << max_iterations << " iterations, " << start
+           << "), preconditioner " << preconditioner_text;
       result.description = text.str();
       reporter.message("lem", "solver: " + result.description);
       setup_timer.stop();

@@ -4,7 +4,8 @@
 // lattice, and a size span of 0.96 (with a floating piece removed). Each must converge with its
 // iterations reported and its node stresses balancing the top reaction to 1e-4, the LEM's default
 // Stress balance tolerance (the check solves again to a tighter tolerance where the residual hid
-// unbalanced forces: at 10^6, 1.7e-3 after a 1e-8 residual).
+// unbalanced forces: at 10^6, 1.7e-3 after a 1e-8 residual from zero, 3e-5 from the affine
+// start).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -36,7 +37,6 @@ TEST_P(ExtremeCase, ConvergesAndBalancesTheTopReaction) {
       scene.c_str(), s.number("lem.iterations"), s.number("lem.relative_residual"),
       s.number("lem.final_tolerance"), s.number("lem.stress_balance_resolves"),
       s.number("lem.mean_vs_boundary_stress_error"));
-  if (scene == "stiff-contrast-1e6") EXPECT_GE(s.number("lem.stress_balance_resolves"), 1);
   // The wide size span cuts one bridge-less piece of 14 nodes loose at the crop: removed.
   if (scene == "size-span-0.96") EXPECT_GE(s.number("lattice.floating_clusters"), 1);
   fs::remove_all(out);
@@ -54,6 +54,22 @@ INSTANTIATE_TEST_SUITE_P(Suite, ExtremeCase,
                              if (c == '-' || c == '.') c = '_';
                            return name;
                          });
+
+TEST(ExtremeCaseResolve, TightStressBalanceIsReachedFromTheFirstSolution) {
+  // Contrast 10^6 with a Stress balance tolerance of 1e-6: the 1e-8 solve leaves 3e-5, so the
+  // stage solves again to a tighter tolerance, starting from that solution, and meets it;
+  // lem.iterations counts both solves.
+  const fs::path out = forcechain::test::fresh_test_dir("tight-balance");
+  const auto r = forcechain::test::run_forcechain(
+      "run " + std::string(TEST_SCENES) + "/tight-stress-balance.prm --output " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = forcechain::Summary::from_json(forcechain::test::read_text(out / "summary.json"));
+  EXPECT_GE(s.number("lem.stress_balance_resolves"), 1);
+  EXPECT_LT(s.number("lem.mean_vs_boundary_stress_error"), 1e-6);
+  EXPECT_LT(s.number("lem.final_tolerance"), 1e-8);
+  EXPECT_NE(r.err.find("from the given solution"), std::string::npos) << r.err;
+  fs::remove_all(out);
+}
 
 TEST(ExtremeCaseFailure, UnreachableStressBalanceExitsWithCodeThreeAndItsFigures) {
   const fs::path out = forcechain::test::fresh_test_dir("unreachable-balance");

@@ -50,6 +50,12 @@ TEST(LemSolver, UnknownSolverOrPreconditionerIsInputError) {
   p = {};
   p.preconditioner = "ilu";
   EXPECT_THROW(solve(g, compression(-1e-3), p), InputError);
+  p = {};
+  p.initial_guess = "previous";
+  EXPECT_THROW(solve(g, compression(-1e-3), p), InputError);
+  p.initial_guess = "zero";
+  EXPECT_NE(solve(g, compression(-1e-3), p).solver_description.find("from zero"),
+            std::string::npos);
 }
 
 TEST(LemSolver, ZeroLoadGivesZeroWithoutDividingByZero) {
@@ -83,6 +89,126 @@ TEST(LemSolver, DisplacementConditionsHoldExactly) {
   for (int n : g.boundary_nodes.at("bottom")) EXPECT_NEAR(s.displacement[n][1], 0.0, 1e-15);
   EXPECT_NEAR(s.displacement[0][0], 0.0, 1e-15);
   EXPECT_NEAR(s.rotation[0][0], 0.0, 1e-15);
+}
+
+TEST(LemSolver, AffineInitialGuessFitsThePrescribedDisplacements) {
+  // u = a + G x prescribed on the bottom and top rows is fitted exactly at every node, with
+  // the field's rotation θ = ½(∂u_y/∂x − ∂u_x/∂y); on the bottom row alone the fit is the
+  // minimum-norm one (no y-dependence: the field along that row); with nothing prescribed it is
+  // zero; a prescribed value stays exactly as given. Tolerance: 1e-12 of |G|·size.
+  const auto g = triangular_lattice(7, 6, 0.5);
+  const long long nodes = static_cast<long long>(g.nodes());
+  Mat<2> G;
+  G << 1e-3, 4e-4, -2e-4, -5e-4;
+  const Vec<2> a(3e-4, -1e-4);
+  const double scale = G.norm() * g.box.extent().norm();
+  auto prescribe = [&](const std::vector<std::string>& sets, std::vector<char>& fixed,
+                       std::vector<double>& value) {
+    fixed.assign(3 * nodes, 0);
+    value.assign(3 * nodes, 0.0);
+    for (const auto& set : sets)
+      for (int n : g.boundary_nodes.at(set))
+        for (int c = 0; c < 2; ++c) {
+          fixed[3 * n + c] = 1;
+          value[3 * n + c] = (a + G * g.node_position[n])[c];
+        }
+  };
+  std::vector<char> fixed;
+  std::vector<double> value;
+  prescribe({"bottom", "top"}, fixed, value);
+  const auto guess = detail::affine_initial_guess<2>(g.node_position, fixed, value, 0, nodes);
+  ASSERT_EQ(guess.size(), std::size_t(3 * nodes));
+  for (long long n = 0; n < nodes; ++n) {
+    const Vec<2> u = a + G * g.node_position[n];
+    EXPECT_NEAR(guess[3 * n], u[0], 1e-12 * scale) << n;
+    EXPECT_NEAR(guess[3 * n + 1], u[1], 1e-12 * scale) << n;
+    EXPECT_NEAR(guess[3 * n + 2], 0.5 * (G(1, 0) - G(0, 1)), 1e-12 * G.norm()) << n;
+  }
+  // One rank's block of nodes gets the same rows.
+  const auto block = detail::affine_initial_guess<2>(g.node_position, fixed, value, 10, 12);
+  ASSERT_EQ(block.size(), 36u);
+  for (std::size_t i = 0; i < block.size(); ++i) EXPECT_EQ(block[i], guess[30 + i]) << i;
+
+  prescribe({"bottom"}, fixed, value);
+  const auto row = detail::affine_initial_guess<2>(g.node_position, fixed, value, 0, nodes);
+  for (long long n = 0; n < nodes; ++n) {
+    const Vec<2> u = a + G.col(0) * g.node_position[n][0];  // the bottom row lies at y = 0
+    EXPECT_NEAR(row[3 * n], u[0], 1e-12 * scale) << n;
+    EXPECT_NEAR(row[3 * n + 1], u[1], 1e-12 * scale) << n;
+  }
+
+  fixed.assign(3 * nodes, 0);
+  fixed[3 * 5 + 1] = 1;
+  value.assign(3 * nodes, 0.0);
+  value[3 * 5 + 1] = 0.25;
+  fixed[3 * 9 + 2] = 1;
+  value[3 * 9 + 2] = -0.5;  // a rotation: prescribed, not fitted
+  const auto few = detail::affine_initial_guess<2>(g.node_position, fixed, value, 0, nodes);
+  EXPECT_EQ(few[3 * 5 + 1], 0.25);
+  EXPECT_EQ(few[3 * 9 + 2], -0.5);
+  EXPECT_NEAR(few[3 * 20 + 1], 0.25, 1e-15);  // one point: the constant through it
+  EXPECT_EQ(few[3 * 20], 0.0);                // nothing prescribed in x
+
+  fixed.assign(3 * nodes, 0);
+  for (double v : detail::affine_initial_guess<2>(g.node_position, fixed, value, 0, nodes))
+    EXPECT_EQ(v, 0.0);
+}
+
+TEST(LemSolver, UniformStrainOfFacetSpringsIsSolvedByTheAffineStart) {
+  // With α = 1 a uniform strain is an exact equilibrium of the facet springs (physics.md §2),
+  // so with the contour displaced by u = a + G x (and turned by the field's rotation ω, the
+  // clipped facets of the box's rows being off-centre) the affine start is the solution: no CG
+  // iteration, and the solver says where it started.
+  const auto g = triangular_lattice(12, 10, 0.5);
+  LemModel model;
+  model.element = BondElement::facet_spring;
+  model.shear_ratio = 1;
+  model.matrix.youngs_modulus = model.interface.youngs_modulus = model.particle.youngs_modulus =
+      1e9;
+  Mat<2> G;
+  G << 1e-3, 4e-4, -2e-4, -5e-4;
+  const Vec<2> a(3e-4, -1e-4);
+  std::vector<BoundaryCondition> bcs;
+  const double omega = 0.5 * (G(1, 0) - G(0, 1));
+  for (const char* set : {"bottom", "top", "left", "right"}) {
+    for (int c = 0; c < 2; ++c)
+      bcs.push_back({set, c, LoadKind::displacement, a[c], {G(c, 0), G(c, 1)}});
+    bcs.push_back({set, 2, LoadKind::displacement, omega});  // as the patch test of postprocess
+  }
+  Timings timings;
+  const auto s = solve_lem(g, model, bcs, {}, MPI_COMM_SELF, timings, Reporter(true));
+  EXPECT_EQ(s.iterations, 0);
+  EXPECT_LE(s.relative_residual, 1e-12);
+  EXPECT_NE(s.solver_description.find("from the affine field"), std::string::npos)
+      << s.solver_description;
+  for (std::size_t n = 0; n < g.nodes(); ++n) {
+    EXPECT_NEAR((s.displacement[n] - a - G * g.node_position[n]).norm(), 0, 1e-12 * G.norm());
+    EXPECT_NEAR(s.rotation[n][0], omega, 1e-12 * G.norm());
+  }
+}
+
+TEST(LemSolver, StartsFromAGivenLooserSolution) {
+  // Solving to 1e-10 from a 1e-4 solution takes fewer iterations than from the usual start and
+  // gives the same field (to 1e-8, both residuals being ≤ 1e-10 of ‖b‖ on a well-conditioned
+  // system); a start of another lattice's size is an input error.
+  const auto g = triangular_lattice(16, 14);
+  SolverParameters loose, tight;
+  loose.tolerance = 1e-4;
+  tight.tolerance = 1e-10;
+  const auto first = solve(g, compression(-1e-3, 1e5), loose);
+  Timings timings;
+  const auto cold = solve(g, compression(-1e-3, 1e5), tight);
+  const auto warm = solve_lem(g, beam_model(), compression(-1e-3, 1e5), tight, MPI_COMM_SELF,
+                              timings, Reporter(true), &first);
+  EXPECT_NE(warm.solver_description.find("from the given solution"), std::string::npos)
+      << warm.solver_description;
+  EXPECT_LT(warm.iterations, cold.iterations);
+  EXPECT_LE(warm.relative_residual, 1e-10);
+  EXPECT_LT(test::relative_difference(test::dofs_of(warm), test::dofs_of(cold)), 1e-8);
+  const auto other = solve(triangular_lattice(8, 8), compression(-1e-3), loose);
+  EXPECT_THROW(solve_lem(g, beam_model(), compression(-1e-3), tight, MPI_COMM_SELF, timings,
+                         Reporter(true), &other),
+               InputError);
 }
 
 TEST(LemSolver, CornerIsDerivedWhenTheLatticeHasNone) {
