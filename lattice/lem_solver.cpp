@@ -300,10 +300,10 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
 
     // Candidate starts for CG (the one nearer the solution in the energy norm is taken): the
     // affine field of the prescribed displacements, for a uniform strain most of the
-    // displacement where the phases are of similar stiffness (at k^p/k^m = 100, 39 against 43
-    // iterations on the reference sample of 5000 particles), and the prescribed displacements
-    // alone, nearer where stiff particles move almost rigidly and the affine field would strain
-    // them (k^p/k^m = 10^6).
+    // displacement (at k^p/k^m = 100, 39 against 43 iterations on the reference sample of 5000
+    // particles), and the prescribed displacements alone, a safeguard for conditions whose
+    // affine fit is far from the solution (never nearer on the cemented samples, up to
+    // k^p/k^m = 10^6, where the affine field's error energy was 1 % of the other's).
     require_input(parameters.initial_guess == "affine" || parameters.initial_guess == "zero",
                   "lem: initial guess \"" + parameters.initial_guess +
                       "\" is not known (expected affine or zero)");
