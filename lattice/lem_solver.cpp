@@ -307,15 +307,20 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     require_input(parameters.initial_guess == "affine" || parameters.initial_guess == "zero",
                   "lem: initial guess \"" + parameters.initial_guess +
                       "\" is not known (expected affine or zero)");
+    // This rank's rows: the prescribed value on a constrained DOF, free(node, k) elsewhere.
+    const auto with_prescribed = [&](const auto& free) {
+      std::vector<double> guess(rows);
+      for (std::size_t r = 0; r < rows; ++r) {
+        const long long grow = system.first_row + static_cast<long long>(r);
+        guess[r] = fixed[grow] ? prescribed[grow] : free(grow / dpn, int(grow % dpn));
+      }
+      return guess;
+    };
     if (parameters.initial_guess == "affine") {
       system.initial_guesses.push_back(detail::affine_initial_guess(
           lattice.node_position, fixed, prescribed, block.first, block.count));
       system.initial_guess_names.push_back("the affine field of the prescribed displacements");
-      system.initial_guesses.emplace_back(rows, 0.0);
-      for (std::size_t r = 0; r < rows; ++r) {
-        const long long grow = system.first_row + static_cast<long long>(r);
-        if (fixed[grow]) system.initial_guesses.back()[r] = prescribed[grow];
-      }
+      system.initial_guesses.push_back(with_prescribed([](long long, int) { return 0.0; }));
       system.initial_guess_names.push_back("the prescribed displacements");
     }
     if (given_start) {
@@ -324,15 +329,9 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
                     "lem: the starting solution has " +
                         std::to_string(given_start->displacement.size()) + " nodes, the lattice " +
                         std::to_string(nodes));
-      auto& guess = system.initial_guesses.emplace_back(rows, 0.0);
-      for (std::size_t r = 0; r < rows; ++r) {
-        const long long grow = system.first_row + static_cast<long long>(r);
-        const long long node = grow / dpn;
-        const int k = static_cast<int>(grow % dpn);
-        guess[r] = fixed[grow] ? prescribed[grow]
-                   : k < dim   ? given_start->displacement[node][k]
-                               : given_start->rotation[node][k - dim];
-      }
+      system.initial_guesses.push_back(with_prescribed([&](long long node, int k) {
+        return k < dim ? given_start->displacement[node][k] : given_start->rotation[node][k - dim];
+      }));
       system.initial_guess_names.push_back("the given solution");
     }
 

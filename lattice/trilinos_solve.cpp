@@ -541,12 +541,10 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
         if (energy < least_energy) {
           least_energy = energy;
           chosen = g;
+          y->assign(candidate);
         }
       }
       if (chosen < system.initial_guesses.size()) {
-        auto data = y->getDataNonConst(0);
-        const auto& guess = system.initial_guesses[chosen];
-        for (std::size_t i = 0; i < guess.size(); ++i) data[i] = guess[i] / s[i];
         unscale();
         start = "from " + system.initial_guess_names.at(chosen) + " (true relative residual " +
                 format(true_residual()) + ")";
