@@ -30,6 +30,30 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 option(FORCECHAIN_NATIVE "Compile the MD module with -march=native" ON)
 add_compile_definitions(EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 
+# The executables (forcechain and the Poisson baseline, alike) allocate through jemalloc on
+# transparent huge pages: page faults were a quarter of a large LEM run with glibc's malloc
+# on 4 KiB pages (core/allocator.cpp, bench/README.md).
+option(FORCECHAIN_JEMALLOC "Link the executables with jemalloc on transparent huge pages" ON)
+if(FORCECHAIN_JEMALLOC)
+  find_library(FORCECHAIN_JEMALLOC_LIBRARY NAMES jemalloc)
+  find_path(FORCECHAIN_JEMALLOC_INCLUDE jemalloc/jemalloc.h)
+  if(NOT FORCECHAIN_JEMALLOC_LIBRARY OR NOT FORCECHAIN_JEMALLOC_INCLUDE)
+    message(FATAL_ERROR "jemalloc not found (Debian: libjemalloc-dev; scripts/install-deps "
+                        "installs it), or configure with -DFORCECHAIN_JEMALLOC=OFF")
+  endif()
+endif()
+# Compiles core/allocator.cpp into an executable (jemalloc reads its configuration from the
+# executable's `malloc_conf`, so it cannot live in a library) and links the allocator.
+function(forcechain_use_allocator target)
+  target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/core/allocator.cpp)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  if(FORCECHAIN_JEMALLOC)
+    target_compile_definitions(${target} PRIVATE FORCECHAIN_JEMALLOC)
+    target_include_directories(${target} SYSTEM PRIVATE ${FORCECHAIN_JEMALLOC_INCLUDE})
+    target_link_libraries(${target} PRIVATE ${FORCECHAIN_JEMALLOC_LIBRARY})
+  endif()
+endfunction()
+
 # deal.II (coupling/ and the app's scene parser) found once here, so that its imported target
 # is known in every directory that links a library using it (tests/coupling among them).
 find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)

@@ -11,6 +11,7 @@ target_compile_definitions(forcechain_app_stages PRIVATE FORCECHAIN_VERSION="${P
   FORCECHAIN_VERIFY_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/report/verify_plots.py")
 
 add_executable(forcechain main.cpp)
+forcechain_use_allocator(forcechain)
 target_link_libraries(forcechain PRIVATE forcechain_app_stages OpenMP::OpenMP_CXX)
 target_include_directories(forcechain SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
 target_compile_definitions(forcechain PRIVATE

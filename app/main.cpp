@@ -13,6 +13,7 @@
 
 #include "app/pipeline.h"
 #include "app/verify.h"
+#include "core/allocator.h"
 #include "core/errors.h"
 #include "lattice/lem_solver.h"
 
@@ -58,6 +59,7 @@ int run_command(const std::vector<std::string>& args) {
   const std::string& command = args[0];
   if (command == "run") {
     forcechain::app::RunOptions options;
+    options.allocator = forcechain::allocator_description();
     for (std::size_t k = 1; k < args.size(); ++k) {
       const std::string& a = args[k];
       auto value = [&](const char* flag) {

@@ -211,6 +211,7 @@ void run_dim(const RunOptions& options, MPI_Comm comm) {
     require_input(!error, "--output " + ctx.output_dir + ": cannot create the directory (" +
                               error.message() + ")");
   }
+  if (!options.allocator.empty()) ctx.reporter.message("run", "memory: " + options.allocator);
   MPI_Barrier(comm);
 
   {
@@ -227,6 +228,7 @@ void run_dim(const RunOptions& options, MPI_Comm comm) {
   MPI_Comm_size(comm, &ranks);
   ctx.summary.set("mpi_ranks", ranks);
   ctx.summary.set("threads", options.threads);
+  if (!options.allocator.empty()) ctx.summary.set("allocator", options.allocator);
   for (const auto& [name, seconds] : ctx.timings.seconds())
     ctx.summary.set_in("timings", name, seconds);
   std::ostringstream resolved;

@@ -14,6 +14,7 @@ struct RunOptions {
   std::string output_dir;  // empty: out/<scene name>
   int threads = 1;
   bool quiet = false;
+  std::string allocator;  // what the executable allocates with (core/allocator.h), if known
 };
 
 /// The stages this build knows, in their natural order.

@@ -1,5 +1,6 @@
 # Benchmarks (not tests: they measure, and report ratios against a baseline of the same run).
 add_executable(bench_poisson_baseline poisson_baseline.cpp)
+forcechain_use_allocator(bench_poisson_baseline)  # the same allocator as forcechain's
 target_link_libraries(bench_poisson_baseline PRIVATE forcechain_lattice)
 
 # Neighbour-list build time per particle (dem/neighbour_search), Google Benchmark.

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "core/allocator.h"
 #include "core/progress.h"
 #include "core/timings.h"
 #include "lattice/lem_solver.h"
@@ -65,9 +66,9 @@ int main(int argc, char** argv) {
     if (rank == 0)
       std::printf(
           "{\"unknowns\": %lld, \"iterations\": %d, \"relative_residual\": %.3e, "
-          "\"setup_seconds\": %.4f, \"solve_seconds\": %.4f}\n",
+          "\"setup_seconds\": %.4f, \"solve_seconds\": %.4f, \"allocator\": \"%s\"}\n",
           rows, result.iterations, result.relative_residual, timings.get("poisson.setup"),
-          timings.get("poisson.solve"));
+          timings.get("poisson.solve"), allocator_description().c_str());
     code = result.relative_residual <= tolerance ? 0 : 3;
   }
   MPI_Finalize();
