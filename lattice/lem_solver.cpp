@@ -206,7 +206,10 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     // so a bond between two ranks' nodes is evaluated by both.
     const NodeBlock block = node_block(nodes, rank, size);
     auto owned = [&](long long n) { return n >= block.first && n < block.first + block.count; };
-    std::vector<std::vector<int>> neighbours(block.count);
+    // The owned nodes' neighbours (themselves included), ascending, as one CSR: a vector per
+    // node was 0.8M allocations at 2.5M DOF.
+    std::vector<std::size_t> adjacent_start(block.count + 1, 1);  // 1: the node itself
+    adjacent_start[0] = 0;
     std::vector<std::size_t> touching;  // bonds with at least one owned node
     for (std::size_t b = 0; b < lattice.bonds(); ++b) {
       const auto [na, nb] = lattice.bond_nodes[b];
@@ -214,37 +217,58 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
                     "lem: bond " + std::to_string(b) + " joins nodes " + std::to_string(na) +
                         " and " + std::to_string(nb) + " (lattice of " + std::to_string(nodes) +
                         " nodes)");
-      if (owned(na)) neighbours[na - block.first].push_back(nb);
-      if (owned(nb)) neighbours[nb - block.first].push_back(na);
+      if (owned(na)) ++adjacent_start[na - block.first + 1];
+      if (owned(nb)) ++adjacent_start[nb - block.first + 1];
       if (owned(na) || owned(nb)) touching.push_back(b);
     }
-    for (long long i = 0; i < block.count; ++i) {
-      auto& list = neighbours[i];
-      list.push_back(static_cast<int>(block.first + i));
-      std::sort(list.begin(), list.end());
-      list.erase(std::unique(list.begin(), list.end()), list.end());
+    for (long long i = 0; i < block.count; ++i) adjacent_start[i + 1] += adjacent_start[i];
+    std::vector<int> adjacent(adjacent_start[block.count]);
+    {
+      std::vector<std::size_t> next(adjacent_start.begin(), adjacent_start.end() - 1);
+      for (long long i = 0; i < block.count; ++i)
+        adjacent[next[i]++] = static_cast<int>(block.first + i);
+      for (std::size_t b : touching) {
+        const auto [na, nb] = lattice.bond_nodes[b];
+        if (owned(na)) adjacent[next[na - block.first]++] = nb;
+        if (owned(nb)) adjacent[next[nb - block.first]++] = na;
+      }
+      // Sorted, and a pair bonded twice listed once (compacted in place).
+      std::size_t kept = 0;
+      for (long long i = 0; i < block.count; ++i) {
+        const auto first = adjacent.begin() + std::ptrdiff_t(adjacent_start[i]),
+                   last = adjacent.begin() + std::ptrdiff_t(adjacent_start[i + 1]);
+        std::sort(first, last);
+        const auto end = std::unique(first, last);
+        adjacent_start[i] = kept;
+        kept = std::size_t(std::copy(first, end, adjacent.begin() + std::ptrdiff_t(kept)) -
+                           adjacent.begin());
+      }
+      adjacent_start[block.count] = kept;
+      adjacent.resize(kept);
     }
 
-    // CSR of the owned rows: node row a has the DOFs of every node in neighbours[a], ascending.
+    // The full block rows (node row a holds the DOFs of each of its adjacent nodes), assembled
+    // straight into the system's arrays; the Dirichlet elimination below compacts them in place.
     const std::size_t rows = static_cast<std::size_t>(block.count) * dpn;
     std::vector<std::size_t> start(rows + 1, 0);
     for (long long i = 0; i < block.count; ++i)
-      for (int k = 0; k < dpn; ++k) start[i * dpn + k + 1] = neighbours[i].size() * dpn;
+      for (int k = 0; k < dpn; ++k)
+        start[i * dpn + k + 1] = (adjacent_start[i + 1] - adjacent_start[i]) * dpn;
     for (std::size_t r = 0; r < rows; ++r) start[r + 1] += start[r];
-    std::vector<double> value(start.back(), 0.0);
+    system.value.assign(start.back(), 0.0);
     for (std::size_t b : touching) {
       const BondMatrix<dim> k = stiffness(b);
       const std::array<int, 2> ends = lattice.bond_nodes[b];
       for (int e = 0; e < 2; ++e) {
         if (!owned(ends[e])) continue;
-        const auto& list = neighbours[ends[e] - block.first];
+        const long long node = ends[e] - block.first;
+        const auto first = adjacent.begin() + std::ptrdiff_t(adjacent_start[node]),
+                   last = adjacent.begin() + std::ptrdiff_t(adjacent_start[node + 1]);
         for (int f = 0; f < 2; ++f) {
-          const std::size_t slot =
-              std::lower_bound(list.begin(), list.end(), ends[f]) - list.begin();
+          const std::size_t slot = std::size_t(std::lower_bound(first, last, ends[f]) - first);
           for (int i = 0; i < dpn; ++i) {
-            const std::size_t row = (ends[e] - block.first) * dpn + i;
-            for (int j = 0; j < dpn; ++j)
-              value[start[row] + slot * dpn + j] += k(e * dpn + i, f * dpn + j);
+            double* row = system.value.data() + start[node * dpn + i] + slot * dpn;
+            for (int j = 0; j < dpn; ++j) row[j] += k(e * dpn + i, f * dpn + j);
           }
         }
       }
@@ -253,28 +277,29 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     // Dirichlet by symmetric elimination: K_ij g_j moves to the right-hand side and constrained
     // rows and columns leave the matrix, except the diagonal. That diagonal keeps K_ii (so the
     // unscaled rows stay of one magnitude and the Jacobi-scaled row becomes exactly 1), with
-    // b_i = K_ii g_i.
+    // b_i = K_ii g_i. Entries only leave, so the rows are compacted in place (write ≤ read).
     system.global_rows = dofs;
     system.first_row = block.first * dpn;
     system.dofs_per_node = dpn;
-    system.row_start.assign(1, 0);
-    system.row_start.reserve(rows + 1);
-    // At most every entry stays: one allocation instead of ~25 doublings of 0.4 GB arrays.
-    system.column.reserve(start.back());
-    system.value.reserve(start.back());
+    system.row_start.assign(rows + 1, 0);
+    system.column.resize(start.back());
     system.rhs.assign(rows, 0.0);
+    std::size_t kept = 0;
     for (std::size_t r = 0; r < rows; ++r) {
       const long long grow = system.first_row + static_cast<long long>(r);
       const long long node = grow / dpn;
-      const auto& list = neighbours[node - block.first];
+      const int* list = adjacent.data() + adjacent_start[node - block.first];
+      const auto column_of = [&](std::size_t e) {
+        const std::size_t k = e - start[r];
+        return static_cast<long long>(list[k / dpn]) * dpn + static_cast<long long>(k % dpn);
+      };
       double diagonal = 0, rhs = load[grow];
       for (std::size_t e = start[r]; e < start[r + 1]; ++e) {
-        const long long gcol =
-            static_cast<long long>(list[(e - start[r]) / dpn]) * dpn + (e - start[r]) % dpn;
+        const long long gcol = column_of(e);
         if (gcol == grow)
-          diagonal = value[e];
+          diagonal = system.value[e];
         else if (fixed[gcol])
-          rhs -= value[e] * prescribed[gcol];
+          rhs -= system.value[e] * prescribed[gcol];
       }
       if (!(diagonal > 0) || !std::isfinite(diagonal))
         throw NumericalError(
@@ -282,21 +307,22 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
             ": stiffness diagonal " + format(diagonal) +
             " (a node without bonds or a non-positive bond stiffness): the system is singular");
       if (fixed[grow]) {
-        system.column.push_back(grow);
-        system.value.push_back(diagonal);
+        system.column[kept] = grow;
+        system.value[kept++] = diagonal;
         system.rhs[r] = diagonal * prescribed[grow];
       } else {
         for (std::size_t e = start[r]; e < start[r + 1]; ++e) {
-          const long long gcol =
-              static_cast<long long>(list[(e - start[r]) / dpn]) * dpn + (e - start[r]) % dpn;
-          if (fixed[gcol] || value[e] == 0.0) continue;
-          system.column.push_back(gcol);
-          system.value.push_back(value[e]);
+          const long long gcol = column_of(e);
+          if (fixed[gcol] || system.value[e] == 0.0) continue;
+          system.column[kept] = gcol;
+          system.value[kept++] = system.value[e];
         }
         system.rhs[r] = rhs;
       }
-      system.row_start.push_back(system.column.size());
+      system.row_start[r + 1] = kept;
     }
+    system.column.resize(kept);
+    system.value.resize(kept);
 
     // Candidate starts for CG (the one nearer the solution in the energy norm is taken): the
     // affine field of the prescribed displacements, for a uniform strain most of the
