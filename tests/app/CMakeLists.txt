@@ -6,6 +6,9 @@ target_compile_definitions(test_app_command PRIVATE
   TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
   SHIPPED_SCENES="${PROJECT_SOURCE_DIR}/scenes"
   MPIEXEC="${MPIEXEC_EXECUTABLE}")
+if(FORCECHAIN_JEMALLOC)
+  target_compile_definitions(test_app_command PRIVATE FORCECHAIN_JEMALLOC)
+endif()
 
 # This test starts mpirun itself (serial run, then -np 2), so it is registered by hand.
 add_executable(test_app_mpi test_mpi.cpp)

@@ -108,6 +108,15 @@ TEST(Quickstart, RunsAndItsStressesBalanceTheBoundaryReactions) {
   EXPECT_NEAR(s.number("lattice.matrix_volume_fraction"),
               s.number("lattice.target_matrix_volume_fraction"),
               1e-3 * s.number("lattice.target_matrix_volume_fraction"));
+  // The executable runs on the allocator it was built with (core/allocator.cpp): a link that
+  // dropped jemalloc would fall back to glibc's malloc silently, and the runs would be slower.
+  const std::string summary_text = read(out / "summary.json");
+#ifdef FORCECHAIN_JEMALLOC
+  EXPECT_NE(summary_text.find("\"allocator\": \"jemalloc 5."), std::string::npos) << summary_text;
+#else
+  EXPECT_NE(summary_text.find("\"allocator\": \"glibc malloc\""), std::string::npos)
+      << summary_text;
+#endif
   // The resolved scene runs again to the same figures.
   const fs::path again = fresh_dir("quickstart-again");
   ASSERT_EQ(run("run " + (out / "scene.resolved.prm").string() + " --output " + again.string() +
