@@ -164,6 +164,7 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
   // contrast ~100 up. Measured (quickstart, contrast 10^2/10^4/10^6, CG to 1e-8): drop tol 0
   // 89/225/277 iterations; 0.02 55/115/718 and 0.05 60/289/1670 when the two settings below
   // were left at MueLu's defaults.
+  // (The serial hierarchy below, with tentative prolongators on level 1, drops at 0.15.)
   p.set("aggregation: drop tol", 0.05);
   // A node (or, on coarse levels, a whole particle) left without strong neighbours is flagged
   // "Dirichlet" by MueLu and dropped from the coarse space; keep it as a singleton aggregate.
@@ -246,7 +247,7 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // ("level N" configures the aggregation of level N-1 into level N; "max levels" is 10.)
     for (int level = 3; level < 10; ++level)
       p.sublist("level " + std::to_string(level)).set("sa: damping factor", 0.0);
-    // The smoothed levels' damping ω/λ_max: MueLu divides ω by the λ_max the Chebyshev
+    // The smoothed level's damping ω/λ_max: MueLu divides ω by the λ_max the Chebyshev
     // smoother cached, which is its estimate times the boost factor 1.2, so MueLu's ω = 4/3 is
     // 1.11 of the estimate. 1.8 (1.5 of it) measured best among 4/3, 1.6, 1.8, 2.0 and 2.2 on
     // the reference samples at contrast 100 (with the affine start of lattice/lem_solver.cpp,
@@ -254,8 +255,23 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // 43/46/45 from zero with 4/3) and on the quickstart at contrast 10^2/10^4/10^6 (29/19/19
     // against 37/15/19 from zero with 4/3, the 10^6 case solved twice there for its stress
     // balance).
-    for (int level = 1; level < 3; ++level)
-      p.sublist("level " + std::to_string(level)).set("sa: damping factor", 1.8);
+    p.sublist("level 2").set("sa: damping factor", 1.8);
+    // A tentative (unsmoothed) prolongator on level 1 too, with a drop tolerance of 0.15. On
+    // the 2.56M-DOF reference sample the smoothed level-1 prolongator cost most of the setup
+    // (its smoothing 1.2 s and the level-1 Galerkin product 3.4 s of a 10.8 s hierarchy) and
+    // made level 1 40 nonzeros per row; tentative, it has 19, and the whole hierarchy took
+    // 5.7 s. With drop tol 0.05 that cost iterations (65 against 39); the stronger dropping
+    // keeps the aggregates inside particles so that the tentative prolongator interpolates
+    // their rigid motions: 29 iterations at 0.1, 23 at 0.15 and 0.2 (0.2 slower to set up).
+    // Series 432/875/1715/4965 particles: 22/22/20/23 iterations (31/31/31/39 before) and
+    // (setup + solve) per DOF 3.8-4.1 times the Poisson baseline's (5.4-6.1 before); the
+    // quickstart at contrast 1/10^2/10^4/10^6 21/23/26/34 (19/29/19/19), the wide size span 23
+    // (37), the near-degenerate lattice 31 (42); bench/README.md, session 11. Tried with it:
+    // Chebyshev ratio 10/30/40 on level 0, degree 2/4 on level 1, damping 1.33/2.2 on level 2,
+    // KLU2 on level 3 (coarse max size 45 000): 20-24 iterations, no faster; degree 1 on
+    // level 0: 36.
+    p.set("aggregation: drop tol", 0.15);
+    p.sublist("level 1").set("sa: damping factor", 0.0);
     // Stronger smoothing where the levels are small. The unsmoothed particle-level aggregates
     // of levels 3+ make a weaker coarse space, and the V-cycle lost accuracy with each level
     // the growing sample added: 38/46/39/63 iterations at 500/1000/2000/5000 particles
@@ -311,15 +327,23 @@ std::string describe_muelu(const Teuchos::ParameterList& p) {
     }
     return "-";
   };
+  // The prolongator damping on levels 1-3 (0: tentative, unsmoothed), likewise.
+  auto damping_on = [&](int level) -> std::string {
+    const std::string name = "level " + std::to_string(level);
+    for (const Teuchos::ParameterList* list : {p.isSublist(name) ? &p.sublist(name) : nullptr, &p})
+      if (list && list->isType<double>("sa: damping factor")) {
+        std::ostringstream v;
+        v << list->get<double>("sa: damping factor");
+        return v.str();
+      }
+    return "default";
+  };
   s << "MueLu " << get("multigrid algorithm") << " (" << get("number of equations")
     << " equations per node, rigid-body near-nullspace, smoother " << get("smoother: type")
     << " degree " << degree_on(0) << "/" << degree_on(1) << "/" << degree_on(2) << "/"
     << degree_on(3) << " on levels 0/1/2/3+"
-    << ", drop tol " << get("aggregation: drop tol")
-    << (p.isSublist("level 3") && p.sublist("level 3").isType<double>("sa: damping factor") &&
-                p.sublist("level 3").get<double>("sa: damping factor") == 0
-            ? ", unsmoothed from level 3"
-            : "")
+    << ", drop tol " << get("aggregation: drop tol") << ", prolongator damping " << damping_on(1)
+    << "/" << damping_on(2) << "/" << damping_on(3) << " on levels 1/2/3+ (0: unsmoothed)"
     << (get("repartition: enable") == "1"
             ? ", levels < " + get("repartition: min rows per proc") + " rows on one rank"
             : "")
