@@ -149,6 +149,16 @@ void set_chebyshev(Teuchos::ParameterList& list, int degree, double ratio) {
   c.set("chebyshev: boost factor", 1.2);
 }
 
+/// Rows of the coarsest level, solved by KLU2: about where the particles have become single
+/// aggregates (level 3 of the lattice hierarchy, 1.5-2 % of the rows), before coarsening stalls
+/// on the matrix nodes that have no strong neighbour; 2000 to 60 000 rows. On the 2.56M-DOF
+/// reference sample with MueLu's 2000, levels 4-9 had 27 780 down to 13 557 rows (coarsening
+/// ratios 1.6, 1.6, 1.2, 1.07, 1.02, 1.00), each with its degree-16 smoother: KLU2 on level 3
+/// (44 916 rows) instead made the series 3-9 % faster (bench/README.md, session 11).
+int coarse_max_rows(long long global_rows) {
+  return static_cast<int>(std::clamp<long long>(global_rows / 40, 2000, 60000));
+}
+
 /// The lattice defaults (see the report in solve_distributed), then the XML "MueLu" sublist.
 Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coordinates,
                                         long long global_rows, const Teuchos::ParameterList* xml) {
@@ -202,10 +212,13 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     p.set("repartition: enable", true);
     p.set("repartition: partitioner", "zoltan2");
     p.set("repartition: start level", 1);
-    p.set("repartition: min rows per proc", 30000);
     // Level 0 is never moved: a system small enough to be the coarse level itself would go to
-    // KLU2 on all ranks. Coarsen it at least once.
-    p.set("coarse: max size", static_cast<int>(std::clamp<long long>(global_rows / 4, 1, 2000)));
+    // KLU2 on all ranks. Coarsen it at least once. The coarse level (see the serial branch) is
+    // always below the one-rank threshold, so KLU2 never runs on several ranks.
+    const int coarse_rows =
+        static_cast<int>(std::min<long long>(coarse_max_rows(global_rows), global_rows / 4));
+    p.set("coarse: max size", std::max(1, coarse_rows));
+    p.set("repartition: min rows per proc", std::max(30000, coarse_rows + 1));
   }
   if (ranks > 1 && !coordinates) {
     // design.md pitfalls: Amesos2 (hence MueLu's default direct coarse solve) is wrong with
@@ -225,7 +238,7 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // 52-153), so the parallel coarse levels stay dense for now.
   } else {
     p.set("coarse: type", "KLU2");
-    if (!p.isParameter("coarse: max size")) p.set("coarse: max size", 2000);
+    if (!p.isParameter("coarse: max size")) p.set("coarse: max size", coarse_max_rows(global_rows));
     // Unsmoothed (tentative) prolongators from level 3 down: the coarse levels stay sparse.
     // With the drop tolerance, the soft matrix nodes have no strong neighbour and stay singleton
     // aggregates (about 1000 of them on every level of the 2000-particle reference sample) until
