@@ -15,6 +15,7 @@
 #include <Tpetra_Vector.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -329,21 +330,23 @@ std::string describe_muelu(const Teuchos::ParameterList& p) {
     v << p.getEntry(name).getAny(false);
     return v.str();
   };
-  // The smoother's degree on levels 0-3 (a "level N" sublist, else the top-level list).
-  auto degree_on = [&](int level) -> std::string {
+  // Where MueLu reads a level's entry: its "level N" sublist, else the top-level list.
+  auto lists_of = [&](int level) {
     const std::string name = "level " + std::to_string(level);
-    for (const Teuchos::ParameterList* list :
-         {p.isSublist(name) ? &p.sublist(name) : nullptr, &p}) {
+    return std::array<const Teuchos::ParameterList*, 2>{
+        p.isSublist(name) ? &p.sublist(name) : nullptr, &p};
+  };
+  // The smoother's degree on levels 0-3.
+  auto degree_on = [&](int level) -> std::string {
+    for (const Teuchos::ParameterList* list : lists_of(level))
       if (list && list->isSublist("smoother: params") &&
           list->sublist("smoother: params").isType<int>("chebyshev: degree"))
         return std::to_string(list->sublist("smoother: params").get<int>("chebyshev: degree"));
-    }
     return "-";
   };
-  // The prolongator damping on levels 1-3 (0: tentative, unsmoothed), likewise.
+  // The prolongator damping on levels 1-3 (0: tentative, unsmoothed).
   auto damping_on = [&](int level) -> std::string {
-    const std::string name = "level " + std::to_string(level);
-    for (const Teuchos::ParameterList* list : {p.isSublist(name) ? &p.sublist(name) : nullptr, &p})
+    for (const Teuchos::ParameterList* list : lists_of(level))
       if (list && list->isType<double>("sa: damping factor")) {
         std::ostringstream v;
         v << list->get<double>("sa: damping factor");
