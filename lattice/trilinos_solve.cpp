@@ -175,8 +175,9 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
   // contrast ~100 up. Measured (quickstart, contrast 10^2/10^4/10^6, CG to 1e-8): drop tol 0
   // 89/225/277 iterations; 0.02 55/115/718 and 0.05 60/289/1670 when the two settings below
   // were left at MueLu's defaults.
-  // (The serial hierarchy below, with tentative prolongators on level 1, drops at 0.15.)
-  p.set("aggregation: drop tol", 0.05);
+  // The serial hierarchy below (also used at np > 1 with node coordinates), with tentative
+  // prolongators on level 1, drops at 0.15 (measured there).
+  p.set("aggregation: drop tol", ranks > 1 && !coordinates ? 0.05 : 0.15);
   // A node (or, on coarse levels, a whole particle) left without strong neighbours is flagged
   // "Dirichlet" by MueLu and dropped from the coarse space; keep it as a singleton aggregate.
   p.set("aggregation: preserve Dirichlet points", true);
@@ -284,7 +285,6 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // near-degenerate lattice 31 (42); bench/README.md, session 11. Tried with it: Chebyshev
     // ratio 10/30/40 on level 0, degree 2/4 on level 1, degree 2/3 and damping 1.33/2.2 on
     // level 2: 20-27 iterations, no faster; degree 1 on level 0: 36.
-    p.set("aggregation: drop tol", 0.15);
     p.sublist("level 1").set("sa: damping factor", 0.0);
     // Stronger smoothing where the levels are small. The unsmoothed particle-level aggregates
     // of levels 3+ make a weaker coarse space, and the V-cycle lost accuracy with each level
