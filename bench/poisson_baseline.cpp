@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
+#include <utility>
 
 #include "core/allocator.h"
 #include "core/progress.h"
@@ -31,6 +33,10 @@ int main(int argc, char** argv) {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     const long long rows = n * n;
+    if (rows > std::numeric_limits<int>::max()) {
+      std::fprintf(stderr, "bench_poisson_baseline: %lld unknowns exceed 2^31 - 1\n", rows);
+      MPI_Abort(MPI_COMM_WORLD, 2);
+    }
     const long long first = rows * rank / size, last = rows * (rank + 1) / size;
 
     lattice::detail::DistributedSystem system;
@@ -38,21 +44,28 @@ int main(int argc, char** argv) {
     system.first_row = first;
     system.dofs_per_node = 1;
     system.label = "poisson";
-    system.row_start.push_back(0);
+    const std::size_t local_rows = std::size_t(last - first);
+    system.row_start.assign(local_rows + 1, 0);
+    system.column = lattice::detail::SolverArray<int>(5 * local_rows);  // ≤ 5 per row
+    system.value = lattice::detail::SolverArray<double>(5 * local_rows);
+    std::size_t entries = 0;
     for (long long r = first; r < last; ++r) {
       const long long i = r % n, j = r / n;
       auto add = [&](long long c, double v) {
-        system.column.push_back(c);
-        system.value.push_back(v);
+        system.column[entries] = static_cast<int>(c);
+        system.value[entries++] = v;
       };
-      add(r, 4.0);  // missing neighbours are homogeneous Dirichlet values
-      if (i > 0) add(r - 1, -1.0);
-      if (i + 1 < n) add(r + 1, -1.0);
+      // Ascending columns; missing neighbours are homogeneous Dirichlet values.
       if (j > 0) add(r - n, -1.0);
+      if (i > 0) add(r - 1, -1.0);
+      add(r, 4.0);
+      if (i + 1 < n) add(r + 1, -1.0);
       if (j + 1 < n) add(r + n, -1.0);
-      system.row_start.push_back(system.column.size());
+      system.row_start[std::size_t(r - first) + 1] = entries;
       system.rhs.push_back(1.0 / double(rows));
     }
+    system.column.shrink(entries);
+    system.value.shrink(entries);
     system.near_nullspace.assign(1, std::vector<double>(last - first, 1.0));
 
     lattice::SolverParameters parameters;
@@ -61,8 +74,8 @@ int main(int argc, char** argv) {
     parameters.xml_file = xml_file;
     Timings timings;
     Reporter quiet(true, rank == 0);
-    const auto result =
-        lattice::detail::solve_distributed(system, parameters, MPI_COMM_WORLD, timings, quiet);
+    const auto result = lattice::detail::solve_distributed(std::move(system), parameters,
+                                                           MPI_COMM_WORLD, timings, quiet);
     if (rank == 0)
       std::printf(
           "{\"unknowns\": %lld, \"iterations\": %d, \"relative_residual\": %.3e, "

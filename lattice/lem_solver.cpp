@@ -156,6 +156,9 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
   const long long nodes = static_cast<long long>(lattice.nodes());
   const long long dofs = nodes * dpn;
   require_input(nodes > 0, "lem: the lattice has no nodes");
+  require_input(dofs <= std::numeric_limits<int>::max(),
+                "lem: the lattice has " + std::to_string(dofs) +
+                    " DOFs, more than the solver's 32-bit indices allow (2^31 - 1)");
 
   detail::DistributedSystem system;
   {
@@ -282,7 +285,7 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     system.first_row = block.first * dpn;
     system.dofs_per_node = dpn;
     system.row_start.assign(rows + 1, 0);
-    system.column.resize(start.back());
+    system.column = detail::SolverArray<int>(start.back());
     system.rhs.assign(rows, 0.0);
     std::size_t kept = 0;
     for (std::size_t r = 0; r < rows; ++r) {
@@ -307,22 +310,22 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
             ": stiffness diagonal " + format(diagonal) +
             " (a node without bonds or a non-positive bond stiffness): the system is singular");
       if (fixed[grow]) {
-        system.column[kept] = grow;
+        system.column[kept] = static_cast<int>(grow);
         system.value[kept++] = diagonal;
         system.rhs[r] = diagonal * prescribed[grow];
       } else {
         for (std::size_t e = start[r]; e < start[r + 1]; ++e) {
           const long long gcol = column_of(e);
           if (fixed[gcol] || system.value[e] == 0.0) continue;
-          system.column[kept] = gcol;
+          system.column[kept] = static_cast<int>(gcol);
           system.value[kept++] = system.value[e];
         }
         system.rhs[r] = rhs;
       }
       system.row_start[r + 1] = kept;
     }
-    system.column.resize(kept);
-    system.value.resize(kept);
+    system.column.shrink(kept);
+    system.value.shrink(kept);
 
     // Candidate starts for CG (the one nearer the solution in the energy norm is taken): the
     // affine field of the prescribed displacements, for a uniform strain most of the
@@ -391,7 +394,7 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
   }
 
   detail::LinearSolveResult result =
-      detail::solve_distributed(system, parameters, comm, timings, reporter);
+      detail::solve_distributed(std::move(system), parameters, comm, timings, reporter);
 
   LatticeSolution<dim> solution;
   {

@@ -4,9 +4,11 @@
 // here (design.md): the Trilinos code lives in lattice/trilinos_solve.cpp.
 #include <mpi.h>
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/progress.h"
@@ -89,15 +91,62 @@ std::vector<double> affine_initial_guess(const std::vector<Vec<dim>>& node_posit
                                          const std::vector<double>& prescribed,
                                          long long first_node, long long node_count);
 
+/// An array that the Tpetra matrix takes over as its storage without a copy: allocated by the
+/// Trilinos side (a Kokkos view behind a type-erased owner; Tpetra refuses views of memory it
+/// does not own), uninitialised. Move-only, so that no two systems share one. For T = size_t
+/// (row starts), int (columns) and double (values).
+template <class T>
+class SolverArray {
+ public:
+  SolverArray() = default;
+  explicit SolverArray(std::size_t size);  // uninitialised
+  SolverArray(SolverArray&& other) noexcept { *this = std::move(other); }
+  SolverArray& operator=(SolverArray&& other) noexcept {
+    owner_ = std::move(other.owner_);
+    data_ = std::exchange(other.data_, nullptr);
+    size_ = std::exchange(other.size_, 0);
+    return *this;
+  }
+  SolverArray(const SolverArray&) = delete;
+  SolverArray& operator=(const SolverArray&) = delete;
+
+  void assign(std::size_t size, T value) {
+    *this = SolverArray(size);
+    std::fill(data_, data_ + size_, value);
+  }
+  /// Keeps the first `size` entries (the storage stays allocated).
+  void shrink(std::size_t size) { size_ = std::min(size, size_); }
+
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  T* data() { return data_; }
+  const T* data() const { return data_; }
+  T& operator[](std::size_t i) { return data_[i]; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  T* begin() { return data_; }
+  T* end() { return data_ + size_; }
+  const T* begin() const { return data_; }
+  const T* end() const { return data_ + size_; }
+  /// The Kokkos view that owns the storage (trilinos_solve.cpp only).
+  const std::shared_ptr<void>& owner() const { return owner_; }
+
+ private:
+  std::shared_ptr<void> owner_;
+  T* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 /// A symmetric positive definite system distributed by contiguous rows: this rank's rows
-/// [first_row, first_row + rhs.size()) in CSR form with global column indices.
+/// [first_row, first_row + rhs.size()) in CSR form with global column indices, each row
+/// ascending. The indices are 32-bit (global_rows < 2^31: 7·10^8 nodes, far beyond this
+/// machine's memory), so that the solver can use the arrays in place as Tpetra's local ones.
 struct DistributedSystem {
   long long global_rows = 0;
   long long first_row = 0;
   int dofs_per_node = 1;               // MueLu "number of equations"
-  std::vector<std::size_t> row_start;  // size local rows + 1
-  std::vector<long long> column;       // global column of each entry
-  std::vector<double> value;
+  SolverArray<std::size_t> row_start;  // size local rows + 1
+  SolverArray<int> column;             // global column of each entry, ascending in a row
+  SolverArray<double> value;
   std::vector<double> rhs;  // this rank's rows
   /// Optional candidates for CG's initial guess (this rank's rows each) and their names: the
   /// solve starts from the one of least energy ½xᵀKx − bᵀx, or from zero if none is below 0.
@@ -120,10 +169,11 @@ struct LinearSolveResult {
 
 /// Symmetric Jacobi scaling, then Belos CG (MueLu / none) or Amesos2 KLU2 (with several
 /// ranks the system is gathered to rank 0: the platform's Amesos2 is wrong in parallel).
-/// Collective over comm; does not throw on non-convergence (the caller decides).
-LinearSolveResult solve_distributed(const DistributedSystem& system,
-                                    const SolverParameters& parameters, MPI_Comm comm,
-                                    Timings& timings, const Reporter& reporter);
+/// Collective over comm; does not throw on non-convergence (the caller decides). The system is
+/// taken by value and its matrix arrays become the Tpetra matrix's storage, uncopied (pass it
+/// with std::move: a copy of the matrix was 0.65 GB of fresh memory at 2.5M DOF).
+LinearSolveResult solve_distributed(DistributedSystem system, const SolverParameters& parameters,
+                                    MPI_Comm comm, Timings& timings, const Reporter& reporter);
 
 }  // namespace detail
 }  // namespace forcechain::lattice

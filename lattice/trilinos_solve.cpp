@@ -19,6 +19,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 #include "core/errors.h"
 #include "lattice/lem_solver.h"
@@ -49,6 +50,7 @@ TrilinosScope::TrilinosScope(int* argc, char*** argv, MPI_Comm comm)
 TrilinosScope::~TrilinosScope() = default;
 
 namespace detail {
+
 namespace {
 
 using Scalar = double;
@@ -62,72 +64,103 @@ using OP = Tpetra::Operator<Scalar, LO, GO>;
 using Teuchos::RCP;
 using Teuchos::rcp;
 
+// The Kokkos view types of the local matrix's arrays, by element type (SolverArray's owners).
+template <class T>
+struct ViewOf;
+template <>
+struct ViewOf<std::size_t> {
+  using type = Matrix::local_graph_device_type::row_map_type::non_const_type;
+};
+template <>
+struct ViewOf<int> {
+  using type = Matrix::local_graph_device_type::entries_type::non_const_type;
+};
+template <>
+struct ViewOf<double> {
+  using type = Matrix::local_matrix_device_type::values_type;
+};
+
+// The owning view of an array, cut to its size.
+template <class T>
+typename ViewOf<T>::type view_of(const SolverArray<T>& array) {
+  using View = typename ViewOf<T>::type;
+  if (!array.owner()) return View("empty", 0);
+  const View& whole = *std::static_pointer_cast<View>(array.owner());
+  return Kokkos::subview(whole, Kokkos::pair<std::size_t, std::size_t>(0, array.size()));
+}
+
 std::string format(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
 
-/// The Tpetra matrix of this rank's CSR rows, built from local indices with the column Map
-/// made here (this rank's rows, then the other ranks' columns ascending, Tpetra's order), so
-/// that no global index is hashed or sorted in Tpetra: inserting the rows by global index and
-/// fillComplete took 3.5 s at 2.5M DOF, 18 % of the setup.
-Teuchos::RCP<Matrix> build_matrix(const DistributedSystem& system, const RCP<const Map>& map) {
+/// The Tpetra matrix of this rank's CSR rows, on the system's own arrays (the Kokkos views
+/// that own them, shared, so the matrix's values are the system's), with the column Map
+/// made here: this rank's rows, then the other ranks' columns ascending, Tpetra's order. So
+/// no global index is hashed or sorted in Tpetra (inserting the rows by global index and
+/// fillComplete took 3.5 s at 2.5M DOF, 18 % of the setup), and nothing is copied (a copy was
+/// 0.65 GB of fresh memory at 2.5M DOF, 0.1–1.0 s by the VM's page-fault cost). The global
+/// columns become local in place; serially they already are.
+Teuchos::RCP<Matrix> build_matrix(DistributedSystem& system, const RCP<const Map>& map) {
   const std::size_t rows = system.rhs.size();
   const long long first = system.first_row, last = first + static_cast<long long>(rows);
+  if (system.row_start.size() != rows + 1 || system.row_start[rows] != system.column.size() ||
+      system.column.size() != system.value.size())
+    throw std::logic_error("build_matrix: the CSR arrays do not match the row count");
   std::vector<GO> ghosts;
-  for (long long c : system.column)
+  for (int c : system.column)
     if (c < first || c >= last) ghosts.push_back(static_cast<GO>(c));
   std::sort(ghosts.begin(), ghosts.end());
   ghosts.erase(std::unique(ghosts.begin(), ghosts.end()), ghosts.end());
-  std::vector<GO> columns(rows + ghosts.size());
-  for (std::size_t r = 0; r < rows; ++r) columns[r] = static_cast<GO>(first + r);
-  std::copy(ghosts.begin(), ghosts.end(), columns.begin() + rows);
-  const auto invalid = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
   RCP<const Map> column_map = map;
-  if (!ghosts.empty())
+  if (!ghosts.empty()) {
+    std::vector<GO> columns(rows + ghosts.size());
+    for (std::size_t r = 0; r < rows; ++r) columns[r] = static_cast<GO>(first + r);
+    std::copy(ghosts.begin(), ghosts.end(), columns.begin() + std::ptrdiff_t(rows));
+    const auto invalid = Teuchos::OrdinalTraits<Tpetra::global_size_t>::invalid();
     column_map =
         rcp(new Map(invalid, Teuchos::ArrayView<const GO>(columns), GO(0), map->getComm()));
-
-  // Kokkos views the matrix takes over without copying, allocated without zero-filling: on
-  // this machine the first touch of a page is much of the cost of a pass over fresh memory.
-  const std::size_t entries = system.row_start[rows];
-  using Graph = Matrix::local_graph_device_type;
-  const auto uninitialised = [](const std::string& label) {
-    return Kokkos::view_alloc(Kokkos::WithoutInitializing, label);
-  };
-  Graph::row_map_type::non_const_type row_start(uninitialised("row start"), rows + 1);
-  Graph::entries_type::non_const_type local_column(uninitialised("column"), entries);
-  Matrix::local_matrix_device_type::values_type value(uninitialised("value"), entries);
-  std::vector<std::pair<LO, Scalar>> row;
-  for (std::size_t r = 0; r <= rows; ++r) row_start(r) = system.row_start[r];
-  for (std::size_t r = 0; r < rows; ++r) {
-    // The rows come ascending by global column; a ghost column's local index lies after the
-    // owned ones, so rows that have ghosts are sorted again by local index.
-    bool has_ghost = false;
-    for (std::size_t e = system.row_start[r]; e < system.row_start[r + 1]; ++e) {
-      const long long c = system.column[e];
-      if (c >= first && c < last) {
-        local_column(e) = static_cast<LO>(c - first);
-      } else {
-        has_ghost = true;
-        local_column(e) = static_cast<LO>(
-            rows + (std::lower_bound(ghosts.begin(), ghosts.end(), c) - ghosts.begin()));
+    // An ascending row is [ghosts below first][owned][ghosts above]; in local indices the
+    // owned come first, so the row is rotated: [owned][ghosts below][ghosts above].
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t begin = system.row_start[r], end = system.row_start[r + 1];
+      std::size_t below = begin;
+      int previous = -1;
+      for (std::size_t e = begin; e < end; ++e) {
+        const int c = system.column[e];
+        if (c <= previous)
+          throw std::logic_error("build_matrix: row " + std::to_string(first + long(r)) +
+                                 " is not ascending by column");
+        previous = c;
+        if (c < first) ++below;
+        system.column[e] =
+            c >= first && c < last
+                ? static_cast<int>(c - first)
+                : static_cast<int>(
+                      rows + std::size_t(std::lower_bound(ghosts.begin(), ghosts.end(), GO(c)) -
+                                         ghosts.begin()));
       }
-      value(e) = system.value[e];
-    }
-    if (!has_ghost) continue;
-    row.clear();
-    for (std::size_t e = system.row_start[r]; e < system.row_start[r + 1]; ++e)
-      row.emplace_back(local_column(e), value(e));
-    std::sort(row.begin(), row.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (std::size_t k = 0; k < row.size(); ++k) {
-      local_column(system.row_start[r] + k) = row[k].first;
-      value(system.row_start[r] + k) = row[k].second;
+      std::size_t owned_end = below;
+      while (owned_end < end && system.column[owned_end] < static_cast<int>(rows)) ++owned_end;
+      std::rotate(system.column.begin() + std::ptrdiff_t(begin),
+                  system.column.begin() + std::ptrdiff_t(below),
+                  system.column.begin() + std::ptrdiff_t(owned_end));
+      std::rotate(system.value.begin() + std::ptrdiff_t(begin),
+                  system.value.begin() + std::ptrdiff_t(below),
+                  system.value.begin() + std::ptrdiff_t(owned_end));
     }
   }
-  auto A = rcp(new Matrix(map, column_map, row_start, local_column, value));
+#ifndef NDEBUG
+  for (std::size_t r = 0; ghosts.empty() && r < rows; ++r)
+    for (std::size_t e = system.row_start[r] + 1; e < system.row_start[r + 1]; ++e)
+      if (system.column[e] <= system.column[e - 1])
+        throw std::logic_error("build_matrix: row " + std::to_string(r) +
+                               " is not ascending by column");
+#endif
+  static_assert(std::is_same_v<LO, int>, "the system's 32-bit columns are Tpetra's local ones");
+  auto A = rcp(new Matrix(map, column_map, view_of(system.row_start), view_of(system.column),
+                          view_of(system.value)));
   A->expertStaticFillComplete(map, map);
   return A;
 }
@@ -394,29 +427,41 @@ DistributedSystem gather_to_root(const DistributedSystem& system, MPI_Comm comm)
   if (rank == 0) {
     all_lengths.resize(system.global_rows);
     root.rhs.resize(system.global_rows);
-    root.column.resize(entry_offsets[size - 1] + entry_counts[size - 1]);
-    root.value.resize(root.column.size());
+    root.column = SolverArray<int>(std::size_t(entry_offsets[size - 1] + entry_counts[size - 1]));
+    root.value = SolverArray<double>(root.column.size());
   }
   MPI_Gatherv(lengths.data(), rows, MPI_LONG_LONG, all_lengths.data(), row_counts.data(),
               row_offsets.data(), MPI_LONG_LONG, 0, comm);
   MPI_Gatherv(system.rhs.data(), rows, MPI_DOUBLE, root.rhs.data(), row_counts.data(),
               row_offsets.data(), MPI_DOUBLE, 0, comm);
-  MPI_Gatherv(system.column.data(), entries, MPI_LONG_LONG, root.column.data(), entry_counts.data(),
-              entry_offsets.data(), MPI_LONG_LONG, 0, comm);
+  MPI_Gatherv(system.column.data(), entries, MPI_INT, root.column.data(), entry_counts.data(),
+              entry_offsets.data(), MPI_INT, 0, comm);
   MPI_Gatherv(system.value.data(), entries, MPI_DOUBLE, root.value.data(), entry_counts.data(),
               entry_offsets.data(), MPI_DOUBLE, 0, comm);
   if (rank == 0) {
-    root.row_start.assign(1, 0);
-    for (long long length : all_lengths) root.row_start.push_back(root.row_start.back() + length);
+    root.row_start.assign(all_lengths.size() + 1, 0);
+    for (std::size_t r = 0; r < all_lengths.size(); ++r)
+      root.row_start[r + 1] = root.row_start[r] + std::size_t(all_lengths[r]);
   }
   return root;
 }
 
 }  // namespace
 
-LinearSolveResult solve_distributed(const DistributedSystem& system,
-                                    const SolverParameters& parameters, MPI_Comm mpi_comm,
-                                    Timings& timings, const Reporter& reporter) {
+// Uninitialised: a pass over fresh memory costs its first touch on this machine.
+template <class T>
+SolverArray<T>::SolverArray(std::size_t size) : size_(size) {
+  auto view = std::make_shared<typename ViewOf<T>::type>(
+      Kokkos::view_alloc(Kokkos::WithoutInitializing, "solver array"), size);
+  data_ = view->data();
+  owner_ = std::move(view);
+}
+template class SolverArray<std::size_t>;
+template class SolverArray<int>;
+template class SolverArray<double>;
+
+LinearSolveResult solve_distributed(DistributedSystem system, const SolverParameters& parameters,
+                                    MPI_Comm mpi_comm, Timings& timings, const Reporter& reporter) {
   require_input(
       parameters.solver == "cg" || parameters.solver == "direct",
       "lem: \"Solver\" = \"" + parameters.solver + "\" is not known (expected cg or direct)");
@@ -459,6 +504,13 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
     }
     if (xml->isSublist("Belos")) xml_belos = xml->sublist("Belos");
   }
+
+  // design.md pitfalls: Amesos2 KLU2 gives wrong solutions with several ranks here, so for a
+  // direct solve the system goes to rank 0 and is factorised there alone; gathered here, while
+  // its columns are still global (build_matrix makes them local).
+  const bool direct_on_root = parameters.solver == "direct" && size > 1;
+  DistributedSystem root;
+  if (direct_on_root) root = gather_to_root(system, mpi_comm);
 
   LinearSolveResult result;
   ScopedTimer setup_timer(timings, system.label + ".setup");
@@ -504,16 +556,13 @@ LinearSolveResult solve_distributed(const DistributedSystem& system,
     return result;
   }
 
-  if (parameters.solver == "direct" && size > 1) {
-    // design.md pitfalls: Amesos2 KLU2 gives wrong solutions with several ranks here, so the
-    // system goes to rank 0 and is factorised there alone.
+  if (direct_on_root) {
     setup_timer.stop();
-    DistributedSystem root = gather_to_root(system, mpi_comm);
     std::vector<double> x_root;
     std::string description;
     if (rank == 0) {
-      LinearSolveResult r =
-          solve_distributed(root, parameters, MPI_COMM_SELF, timings, Reporter(true, false));
+      LinearSolveResult r = solve_distributed(std::move(root), parameters, MPI_COMM_SELF, timings,
+                                              Reporter(true, false));
       x_root = std::move(r.x);
       description = r.description + ", gathered to rank 0 of " + std::to_string(size);
     }
