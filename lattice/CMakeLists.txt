@@ -2,7 +2,7 @@
 # Trilinos stays private and inside trilinos_solve.cpp (design.md: no heavy headers in public ones).
 find_package(Trilinos 13.2 REQUIRED COMPONENTS Tpetra Belos MueLu Amesos2 Teuchos)
 
-add_library(forcechain_lattice lem_solver.cpp trilinos_solve.cpp)
+add_library(forcechain_lattice lem_solver.cpp trilinos_solve.cpp muelu_preconditioner.cpp)
 # Element and post-processing sources (a colleague's), added once they exist.
 foreach(source bond_stiffness.cpp frame_beam.cpp facet_spring.cpp postprocess.cpp contact_forces.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})

@@ -60,6 +60,9 @@ struct SolverParameters {
   /// CG's start: "affine" (the nearer in energy of the prescribed displacements' affine field
   /// and those displacements alone, see solve_lem) or "zero".
   std::string initial_guess = "affine";
+  /// MueLu's own amalgamation and strength graph instead of forcechain's (the same graph,
+  /// slower: lattice/muelu_preconditioner.h); for checking the two against each other.
+  bool muelu_reference_graph = false;
 };
 
 }  // namespace forcechain::lattice

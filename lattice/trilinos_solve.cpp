@@ -5,7 +5,6 @@
 #include <BelosLinearProblem.hpp>
 #include <BelosPseudoBlockCGSolMgr.hpp>
 #include <BelosTpetraAdapter.hpp>
-#include <MueLu_CreateTpetraPreconditioner.hpp>
 #include <Teuchos_DefaultMpiComm.hpp>
 #include <Teuchos_XMLParameterListHelpers.hpp>
 #include <Tpetra_Core.hpp>
@@ -23,6 +22,7 @@
 
 #include "core/errors.h"
 #include "lattice/lem_solver.h"
+#include "lattice/muelu_preconditioner.h"
 
 namespace forcechain::lattice {
 
@@ -691,9 +691,11 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
         preconditioner_text = describe_muelu(muelu);
         ScopedTimer hierarchy_timer(timings, system.label + ".setup.multigrid");
         try {
+          int levels = 0;
           preconditioner =
-              MueLu::CreateTpetraPreconditioner<Scalar, LO, GO, Tpetra::Map<>::node_type>(
-                  Teuchos::rcp_static_cast<OP>(As), muelu);
+              create_muelu_preconditioner(As, muelu, parameters.muelu_reference_graph, levels);
+          if (levels > 0)
+            preconditioner_text += ", strength graphs built by forcechain (MueLu's classical rule)";
         } catch (const Teuchos::Exceptions::InvalidParameter& e) {
           throw InputError(
               std::string("lem: MueLu parameters (defaults and XML \"MueLu\" sublist): ") +
