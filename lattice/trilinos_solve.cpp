@@ -313,8 +313,9 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // their rigid motions: 29 iterations at 0.1, 23 at 0.15 and 0.2 (0.2 slower to set up).
     // Series 432/875/1715/4965 particles (with the coarse level of coarse_max_rows):
     // 22/22/20/23 iterations (31/31/31/39 before) and (setup + solve) per DOF 2.3-4.2 times the
-    // Poisson baseline's, 4.0-4.1 at 2.56M DOF (5.4-6.1 before); the quickstart at contrast
-    // 1/10^2/10^4/10^6 21/23/26/34 (19/29/19/19), the wide size span 23 (37), the
+    // Poisson baseline's, 4.0-4.1 at 2.56M DOF (5.4-6.1 before; 3.2-3.9 in session 12 with
+    // the uncopied matrix and the strength graph of muelu_preconditioner.cpp); the quickstart at
+    // contrast 1/10^2/10^4/10^6 21/23/26/34 (19/29/19/19), the wide size span 23 (37), the
     // near-degenerate lattice 31 (42); bench/README.md, session 11. Tried with it: Chebyshev
     // ratio 10/30/40 on level 0, degree 2/4 on level 1, degree 2/3 and damping 1.33/2.2 on
     // level 2: 20-27 iterations, no faster; degree 1 on level 0: 36.
