@@ -224,20 +224,13 @@ TEST(LemSolver, CornerIsDerivedWhenTheLatticeHasNone) {
 // aggregates, another preconditioner and iterates that differ at the CG tolerance (1e-10
 // here), so the two solves must agree to round-off, in the same number of iterations. Half
 // particle, half matrix at contrast 100, so that the drop tolerance cuts the interface; 67k
-// DOFs, so that level 1 is aggregated too (on MueLu's coarse matrix, with its strided maps).
+// DOFs, over 30 times the 2000-row coarse limit, so that the coarse levels (MueLu's matrices,
+// with their strided maps) are aggregated by our graph too.
 TEST(LemSolver, StrengthGraphEqualsMueLus) {
-  const auto g = triangular_lattice(150, 150, 1.0, 75.0);
-  SolverParameters ours, muelus;
-  ours.tolerance = muelus.tolerance = 1e-10;
-  muelus.muelu_reference_graph = true;
-  Timings timings;
-  const auto a = solve_lem(g, beam_model(100), compression(-1e-3, 1e5), ours, MPI_COMM_SELF,
-                           timings, Reporter(true));
-  const auto b = solve_lem(g, beam_model(100), compression(-1e-3, 1e5), muelus, MPI_COMM_SELF,
-                           timings, Reporter(true));
-  EXPECT_EQ(a.iterations, b.iterations);
-  EXPECT_GT(a.iterations, 5);  // a real multigrid solve, not the affine start
-  EXPECT_LT(test::relative_difference(test::dofs_of(a), test::dofs_of(b)), 1e-13);
+  const auto [ours, muelus] = test::solve_with_both_graphs(150, MPI_COMM_SELF);
+  EXPECT_EQ(ours.iterations, muelus.iterations);
+  EXPECT_GT(ours.iterations, 5);  // a real multigrid solve, not the affine start
+  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-13);
 }
 
 TEST(LemSolver, TimesEachStep) {

@@ -4,6 +4,7 @@
 // rows where the cells are clipped by the box; and an independent reference solve (Eigen).
 #include <Eigen/Sparse>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "lattice/bond_stiffness.h"
@@ -169,6 +170,20 @@ inline double relative_difference(const Eigen::VectorXd& a, const Eigen::VectorX
     if (scale > 0) worst = std::max(worst, diff / scale);
   }
   return worst;
+}
+
+/// Half particle, half matrix (split at mid-width), contrast 100, compressed and sheared,
+/// solved to 1e-10 with forcechain's strength graph (first) and with MueLu's (second).
+inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_with_both_graphs(int n,
+                                                                                MPI_Comm comm) {
+  const auto g = triangular_lattice(n, n, 1.0, 0.5 * n);
+  SolverParameters ours, muelus;
+  ours.tolerance = muelus.tolerance = 1e-10;
+  muelus.muelu_reference_graph = true;
+  Timings timings;
+  const auto bcs = compression(-1e-3, 1e5);
+  return {solve_lem(g, beam_model(100), bcs, ours, comm, timings, Reporter(true)),
+          solve_lem(g, beam_model(100), bcs, muelus, comm, timings, Reporter(true))};
 }
 
 }  // namespace forcechain::lattice::test

@@ -62,18 +62,10 @@ TEST(LemSolverMpi, DistributedEqualsSerialDirect) {
 // columns, and the rotated local rows of build_matrix.
 TEST(LemSolverMpi, StrengthGraphEqualsMueLus) {
   ASSERT_GE(ranks(), 2) << "run under mpirun -np 2";
-  const auto g = triangular_lattice(100, 100, 1.0, 50.0);
-  SolverParameters ours, muelus;
-  ours.tolerance = muelus.tolerance = 1e-10;
-  muelus.muelu_reference_graph = true;
-  Timings timings;
-  const auto a = solve_lem(g, beam_model(100), compression(-1e-3, 1e5), ours, MPI_COMM_WORLD,
-                           timings, Reporter(true));
-  const auto b = solve_lem(g, beam_model(100), compression(-1e-3, 1e5), muelus, MPI_COMM_WORLD,
-                           timings, Reporter(true));
-  EXPECT_EQ(a.iterations, b.iterations);
-  EXPECT_GT(a.iterations, 5);
-  EXPECT_LT(test::relative_difference(test::dofs_of(a), test::dofs_of(b)), 1e-13);
+  const auto [ours, muelus] = test::solve_with_both_graphs(100, MPI_COMM_WORLD);
+  EXPECT_EQ(ours.iterations, muelus.iterations);
+  EXPECT_GT(ours.iterations, 5);
+  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-13);
 }
 
 TEST(LemSolverMpi, EveryRankGetsTheWholeSolution) {
