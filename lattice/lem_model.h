@@ -61,7 +61,7 @@ struct SolverParameters {
   /// and those displacements alone, see solve_lem) or "zero".
   std::string initial_guess = "affine";
   /// MueLu's own amalgamation and strength graph instead of forcechain's (the same graph,
-  /// slower: lattice/muelu_preconditioner.h); for checking the two against each other.
+  /// slower: lattice/detail/muelu_preconditioner.h); for checking the two against each other.
   bool muelu_reference_graph = false;
 };
 

@@ -1,4 +1,4 @@
-#include "lattice/muelu_preconditioner.h"
+#include "lattice/detail/muelu_preconditioner.h"
 
 #include <MueLu_AmalgamationInfo.hpp>
 #include <MueLu_CoalesceDropFactory.hpp>

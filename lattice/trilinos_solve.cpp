@@ -21,8 +21,8 @@
 #include <type_traits>
 
 #include "core/errors.h"
+#include "lattice/detail/muelu_preconditioner.h"
 #include "lattice/lem_solver.h"
-#include "lattice/muelu_preconditioner.h"
 
 namespace forcechain::lattice {
 

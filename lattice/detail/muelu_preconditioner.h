@@ -1,6 +1,6 @@
 #pragma once
 // The MueLu preconditioner of the LEM solve (private to lattice/: included by
-// trilinos_solve.cpp and the tests only, never by a public header).
+// lattice/trilinos_solve.cpp and lattice/muelu_preconditioner.cpp only).
 #include <Teuchos_ParameterList.hpp>
 #include <Teuchos_RCP.hpp>
 #include <Tpetra_CrsMatrix.hpp>
