@@ -50,7 +50,6 @@ TrilinosScope::TrilinosScope(int* argc, char*** argv, MPI_Comm comm)
 TrilinosScope::~TrilinosScope() = default;
 
 namespace detail {
-
 namespace {
 
 using Scalar = double;
