@@ -118,7 +118,6 @@ class SolverArray {
   void shrink(std::size_t size) { size_ = std::min(size, size_); }
 
   std::size_t size() const { return size_; }
-  bool empty() const { return size_ == 0; }
   T* data() { return data_; }
   const T* data() const { return data_; }
   T& operator[](std::size_t i) { return data_[i]; }
