@@ -22,6 +22,12 @@ find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Position-independent code (for the io module's shared library) makes GCC assume that any
+# global function may be interposed at load time, so it inlines none of them, not even a
+# one-line accessor called from the same file. Nothing here relies on interposition.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 # The MD pair loop (dem/) is compiled for the building machine's CPU: FMA and the wider
 # registers cut its instructions per contact by a quarter (bench/README.md). Off for a
