@@ -143,6 +143,10 @@ struct FemElasticity<dim>::Impl {
   }
   Mat<dim> stress_of(const dl::Tensor<2, dim>& gradient, dl::types::material_id id) const;
   void make_given_mesh();
+  template <typename Evaluate>
+  std::vector<double> values_in_cells(const std::vector<Vec<dim>>& points, int components,
+                                      Evaluate&& evaluate) const;
+  std::vector<Vec<dim>> displacement_in_cells(const std::vector<Vec<dim>>& points) const;
   std::vector<Mat<dim>> stress_in_cells(const std::vector<Vec<dim>>& points) const;
   /// Gauss points of degree + 3 per direction for the error norms (9.4's simplex rules stop
   /// at 4).
@@ -602,16 +606,34 @@ const FemReport& FemElasticity<dim>::report() const {
   return impl_->report;
 }
 
+namespace {
+
+// Names the first point that no rank's cells hold (to the evaluation's tolerance).
+template <int dim>
+[[noreturn]] void throw_point_not_found(const dl::Utilities::MPI::RemotePointEvaluation<dim>& cache,
+                                        const std::vector<dl::Point<dim>>& points) {
+  std::ostringstream s;
+  s << "fem: a point asked for lies outside the domain";
+  for (unsigned int i = 0; i < points.size(); ++i)
+    if (!cache.point_found(i)) {
+      s << ": point " << i << " of " << points.size() << " at (" << points[i] << ")";
+      break;
+    }
+  throw InputError(s.str());
+}
+
+}  // namespace
+
 template <int dim>
 std::vector<Vec<dim>> FemElasticity<dim>::displacement_at(
     const std::vector<Vec<dim>>& points) const {
+  if (!impl_->problem.materials.empty()) return impl_->displacement_in_cells(points);
   std::vector<dl::Point<dim>> p;
   p.reserve(points.size());
   for (const auto& x : points) p.push_back(to_point<dim>(x));
   const auto values = dl::VectorTools::point_values<dim>(*impl_->mapping, impl_->dof_handler,
                                                          impl_->ghosted, p, impl_->points_cache);
-  if (!impl_->points_cache.all_points_found())
-    throw InputError("fem: a point asked for lies outside the domain");
+  if (!impl_->points_cache.all_points_found()) throw_point_not_found(impl_->points_cache, p);
   std::vector<Vec<dim>> out(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
     for (int d = 0; d < dim; ++d) out[i][d] = values[i][d];
@@ -626,8 +648,7 @@ std::vector<Mat<dim>> FemElasticity<dim>::stress_at(const std::vector<Vec<dim>>&
   for (const auto& x : points) p.push_back(to_point<dim>(x));
   const auto gradients = dl::VectorTools::point_gradients<dim>(
       *impl_->mapping, impl_->dof_handler, impl_->ghosted, p, impl_->points_cache);
-  if (!impl_->points_cache.all_points_found())
-    throw InputError("fem: a point asked for lies outside the domain");
+  if (!impl_->points_cache.all_points_found()) throw_point_not_found(impl_->points_cache, p);
   std::vector<Mat<dim>> out(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     dl::Tensor<2, dim> g;
@@ -638,12 +659,66 @@ std::vector<Mat<dim>> FemElasticity<dim>::stress_at(const std::vector<Vec<dim>>&
   return out;
 }
 
-// The stress where the material jumps: one cell holding the point (the same on every rank:
-// each holds the whole mesh), evaluated by the rank that owns it, summed over the ranks.
+// Values where the material jumps (the composite domain): one cell holding the point (the same
+// on every rank: each holds the whole mesh), evaluated by the rank that owns it, summed over
+// the ranks. deal.II 9.4's RemotePointEvaluation lost a lattice node on a bridge's edge at
+// np = 2 (serially found) on this mesh; this search finds it on every rank alike.
+template <int dim>
+template <typename Evaluate>
+std::vector<double> FemElasticity<dim>::Impl::values_in_cells(const std::vector<Vec<dim>>& points,
+                                                              int components,
+                                                              Evaluate&& evaluate) const {
+  const dl::GridTools::Cache<dim> cache(triangulation, *mapping);
+  std::vector<double> values(points.size() * std::size_t(components), 0.0);
+  std::size_t missing = 0, first_missing = 0;
+  auto hint = triangulation.begin_active();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto [cell, reference] =
+        dl::GridTools::find_active_cell_around_point(cache, to_point<dim>(points[i]), hint);
+    if (cell == triangulation.end()) {
+      if (missing++ == 0) first_missing = i;
+      continue;
+    }
+    hint = cell;
+    if (!cell->is_locally_owned()) continue;
+    const typename dl::DoFHandler<dim>::active_cell_iterator dof_cell(&triangulation, cell->level(),
+                                                                      cell->index(), &dof_handler);
+    evaluate(dof_cell, reference, values.data() + i * std::size_t(components));
+  }
+  if (missing > 0) {
+    std::ostringstream s;
+    s << "fem: " << missing << " of the " << points.size()
+      << " points asked for lie outside the mesh, the first at ("
+      << to_point<dim>(points[first_missing]) << ")";
+    throw InputError(s.str());
+  }
+  std::vector<double> total(values.size());
+  dl::Utilities::MPI::sum(values, comm, total);
+  return total;
+}
+
+template <int dim>
+std::vector<Vec<dim>> FemElasticity<dim>::Impl::displacement_in_cells(
+    const std::vector<Vec<dim>>& points) const {
+  const dl::FEValuesExtractors::Vector u(0);
+  const auto values = values_in_cells(
+      points, dim, [&](const auto& dof_cell, const dl::Point<dim>& reference, double* out) {
+        dl::FEValues<dim> fe_values(*mapping, *fe, dl::Quadrature<dim>(reference),
+                                    dl::update_values);
+        fe_values.reinit(dof_cell);
+        std::vector<dl::Tensor<1, dim>> one(1);
+        fe_values[u].get_function_values(ghosted, one);
+        for (int d = 0; d < dim; ++d) out[d] = one[0][d];
+      });
+  std::vector<Vec<dim>> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int d = 0; d < dim; ++d) out[i][d] = values[i * dim + std::size_t(d)];
+  return out;
+}
+
 template <int dim>
 std::vector<Mat<dim>> FemElasticity<dim>::Impl::stress_in_cells(
     const std::vector<Vec<dim>>& points) const {
-  const dl::GridTools::Cache<dim> cache(triangulation, *mapping);
   const dl::FEValuesExtractors::Vector u(0);
   // On straight simplices with P1/P2 the gradient is linear in a cell: one FEValues at the
   // reference vertices, interpolated with the point's barycentric coordinates (exact), instead
@@ -657,49 +732,32 @@ std::vector<Mat<dim>> FemElasticity<dim>::Impl::stress_in_cells(
                                                       dl::update_gradients);
   }
   std::vector<dl::Tensor<2, dim>> vertex_gradient(dim + 1);
-  std::vector<double> values(points.size() * dim * dim, 0.0);
-  int missing = 0;
-  auto hint = triangulation.begin_active();
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto [cell, reference] =
-        dl::GridTools::find_active_cell_around_point(cache, to_point<dim>(points[i]), hint);
-    if (cell == triangulation.end()) {
-      ++missing;
-      continue;
-    }
-    hint = cell;
-    if (!cell->is_locally_owned()) continue;
-    const typename dl::DoFHandler<dim>::active_cell_iterator dof_cell(&triangulation, cell->level(),
-                                                                      cell->index(), &dof_handler);
-    dl::Tensor<2, dim> gradient;
-    if (linear_gradient) {
-      at_vertices->reinit(dof_cell);
-      (*at_vertices)[u].get_function_gradients(ghosted, vertex_gradient);
-      double first = 1;  // barycentric weight of the reference origin
-      for (int d = 0; d < dim; ++d) {
-        gradient += reference[d] * vertex_gradient[std::size_t(d) + 1];
-        first -= reference[d];
-      }
-      gradient += first * vertex_gradient[0];
-    } else {
-      dl::FEValues<dim> fe_values(*mapping, *fe, dl::Quadrature<dim>(reference),
-                                  dl::update_gradients);
-      fe_values.reinit(dof_cell);
-      std::vector<dl::Tensor<2, dim>> one(1);
-      fe_values[u].get_function_gradients(ghosted, one);
-      gradient = one[0];
-    }
-    const Mat<dim> sigma = stress_of(gradient, cell->material_id());
-    for (int k = 0; k < dim * dim; ++k) values[i * dim * dim + k] = sigma(k % dim, k / dim);
-  }
-  if (missing > 0)
-    throw InputError("fem: " + std::to_string(missing) +
-                     " of the points asked for lie outside the mesh");
-  std::vector<double> total(values.size());
-  dl::Utilities::MPI::sum(values, comm, total);
+  const auto values = values_in_cells(
+      points, dim * dim, [&](const auto& dof_cell, const dl::Point<dim>& reference, double* out) {
+        dl::Tensor<2, dim> gradient;
+        if (linear_gradient) {
+          at_vertices->reinit(dof_cell);
+          (*at_vertices)[u].get_function_gradients(ghosted, vertex_gradient);
+          double first = 1;  // barycentric weight of the reference origin
+          for (int d = 0; d < dim; ++d) {
+            gradient += reference[d] * vertex_gradient[std::size_t(d) + 1];
+            first -= reference[d];
+          }
+          gradient += first * vertex_gradient[0];
+        } else {
+          dl::FEValues<dim> fe_values(*mapping, *fe, dl::Quadrature<dim>(reference),
+                                      dl::update_gradients);
+          fe_values.reinit(dof_cell);
+          std::vector<dl::Tensor<2, dim>> one(1);
+          fe_values[u].get_function_gradients(ghosted, one);
+          gradient = one[0];
+        }
+        const Mat<dim> sigma = stress_of(gradient, dof_cell->material_id());
+        for (int k = 0; k < dim * dim; ++k) out[k] = sigma(k % dim, k / dim);
+      });
   std::vector<Mat<dim>> out(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
-    for (int k = 0; k < dim * dim; ++k) out[i](k % dim, k / dim) = total[i * dim * dim + k];
+    for (int k = 0; k < dim * dim; ++k) out[i](k % dim, k / dim) = values[i * dim * dim + k];
   return out;
 }
 
