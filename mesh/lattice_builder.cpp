@@ -330,8 +330,20 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
   // One pass in node (Hilbert) order: the cell of node a from the circumcentres of its faces
   // (counter-clockwise), and its bonds to higher-numbered real neighbours b, whose facet is
   // the dual Voronoi edge. Bonds come out sorted by (a, b) without a global sort.
-  std::vector<BondRecord> bonds, around;
-  bonds.reserve(3 * n_nodes);
+  // Written straight into the lattice's per-bond arrays: an intermediate array of records
+  // was 150 MB of fresh memory at 1M nodes, and fresh memory costs 1.6 s/GB to touch on the
+  // project's VM.
+  const double t = lattice.thickness;
+  lattice.bond_nodes.clear();
+  lattice.bond_length.clear();
+  lattice.bond_area.clear();
+  lattice.bond_facet_center.clear();
+  lattice.bond_facet_inertia.clear();
+  for (auto* v : {&lattice.bond_length, &lattice.bond_area, &lattice.bond_facet_inertia})
+    v->reserve(3 * n_nodes);
+  lattice.bond_nodes.reserve(3 * n_nodes);
+  lattice.bond_facet_center.reserve(3 * n_nodes);
+  std::vector<BondRecord> around;
   touches_circle.assign(n_nodes, 0);
   double total = 0;
   for (std::size_t a = 0; a < n_nodes; ++a) {
@@ -371,7 +383,13 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
     lattice.node_cell[a] = std::move(cell);
     std::sort(around.begin(), around.end(),
               [](const BondRecord& x, const BondRecord& y) { return x.b < y.b; });
-    bonds.insert(bonds.end(), around.begin(), around.end());
+    for (const BondRecord& r : around) {
+      lattice.bond_nodes.push_back({r.a, r.b});
+      lattice.bond_length.push_back(r.length);
+      lattice.bond_area.push_back(r.facet * t);
+      lattice.bond_facet_center.push_back(r.facet_center);
+      lattice.bond_facet_inertia.push_back(t * r.facet * r.facet * r.facet / 12);
+    }
   }
   const double R = circle.radius;
   const double domain = !circle.active ? box.volume()
@@ -384,21 +402,7 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
   // means cells the band left unbounded.
   if (std::abs(lattice.domain_volume_error) > (circle.active ? 1e-2 : 1e-9)) return false;
 
-  const double t = lattice.thickness;
-  const std::size_t n_bonds = bonds.size();
-  lattice.bond_nodes.resize(n_bonds);
-  lattice.bond_length.resize(n_bonds);
-  lattice.bond_area.resize(n_bonds);
-  lattice.bond_facet_center.resize(n_bonds);
-  lattice.bond_facet_inertia.resize(n_bonds);
-  for (std::size_t k = 0; k < n_bonds; ++k) {
-    const auto& r = bonds[k];
-    lattice.bond_nodes[k] = {r.a, r.b};
-    lattice.bond_length[k] = r.length;
-    lattice.bond_area[k] = r.facet * t;
-    lattice.bond_facet_center[k] = r.facet_center;
-    lattice.bond_facet_inertia[k] = t * r.facet * r.facet * r.facet / 12;
-  }
+  const std::size_t n_bonds = lattice.bond_nodes.size();
   lattice.bond_kind.assign(n_bonds, BondKind::matrix);
   lattice.bond_is_contact.assign(n_bonds, false);
   return true;
