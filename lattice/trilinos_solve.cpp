@@ -329,9 +329,14 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // (not so with the dense coarse levels of the parallel branch above). Measured at 5000:
     // degree 8 on levels 3+ 52-56 iterations, 16 with ratio 20 46, 32 41, 24 with ratio 200 43;
     // degree 4 on level 1 and 6 on level 2 no better (53).
-    // And degree 2 on the fine level, where a sweep costs most: 43 iterations against 41 at
-    // 5000 particles, 39 against 36 at 2000, for a 10 % faster solve (two alternating runs).
-    set_chebyshev(p.sublist("level 0"), 2, 20);
+    // Degree 3 on the fine level too. Degree 2 there, where a sweep costs most, had been 10 %
+    // faster with the smoothed level-1 prolongator (43 iterations against 41 at 5000
+    // particles). With the tentative one, degree 2 made the iterations depend on the lattice's
+    // realization: 23-27 at 2.56M DOF over six lattices of the reference sample (same packing,
+    // different seeds), and 23/20/25/27 over the size series. Degree 3 gave 19-21 on the same
+    // six and 20/17/19/20 over the series, for the same setup + solve time on average
+    // (14.5 s both, alternating; bench/README.md, session 13).
+    set_chebyshev(p.sublist("level 0"), 3, 20);
     set_chebyshev(p.sublist("level 2"), 4, 20);
     for (int level = 3; level < 10; ++level)
       set_chebyshev(p.sublist("level " + std::to_string(level)), 16, 60);
