@@ -18,11 +18,11 @@ namespace forcechain::mesh {
 ///
 /// Why the grid is one 32-bit word per cell: RSA over a large box is bound by random reads of
 /// the grid (each candidate reads the 5 × 5 cells around it), and on the project's VM the
-/// cost per read grows with the grid's size (0.13 µs per candidate at 4 MB of grid, 0.50 µs
-/// at 80 MB). A word holds either the cell's point, as 16-bit offsets in the cell, or a state
-/// (empty and live, empty and dead, a forced point). So candidates are drawn on a grid of
-/// 65534 × 65534 positions per cell (uniform on it, exactly), and the points kept are those
-/// positions: at 8 nodes per d_min that is a resolution of 1e-5 of the spacing.
+/// cost per candidate grew with the grid's size (0.09-0.13 µs at 69k points, 5 MB of grid and
+/// lists; 0.34-0.50 µs at 1.04M points, 80 MB). A word holds either the cell's point, as 16-bit
+/// offsets in the cell, or a state (empty and live, empty and dead, a forced point). So candidates
+/// are drawn on a grid of 65534 × 65534 positions per cell (uniform on it, exactly), and the points
+/// kept are those positions: a step of 1.1e-5 of the spacing.
 ///
 /// A cell is dead once a single point covers it entirely (all four corners closer than s):
 /// every candidate there is a certain rejection. While at least a quarter of the cells are
