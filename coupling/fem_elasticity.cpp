@@ -173,6 +173,12 @@ struct FemElasticity<dim>::Impl {
   std::map<std::string, dl::types::boundary_id> ids;
   FemReport report;
   mutable dl::Utilities::MPI::RemotePointEvaluation<dim> points_cache;
+  // The cells holding the points of the last composite evaluation, and the points: the
+  // lattice comparison asks for displacements and stresses at the same points, located once.
+  mutable std::vector<Vec<dim>> located_points;
+  mutable std::vector<
+      std::pair<typename dl::Triangulation<dim>::active_cell_iterator, dl::Point<dim>>>
+      located;
 };
 
 template <int dim>
@@ -301,6 +307,8 @@ void FemElasticity<dim>::Impl::make_mesh() {
 
 template <int dim>
 void FemElasticity<dim>::Impl::setup() {
+  located_points.clear();  // a new mesh: no cell located yet
+  located.clear();
   const FemMesh& m = problem.mesh;
   ids = boundary_ids(m, dim);
   make_mesh();
@@ -668,29 +676,37 @@ template <typename Evaluate>
 std::vector<double> FemElasticity<dim>::Impl::values_in_cells(const std::vector<Vec<dim>>& points,
                                                               int components,
                                                               Evaluate&& evaluate) const {
-  const dl::GridTools::Cache<dim> cache(triangulation, *mapping);
-  std::vector<double> values(points.size() * std::size_t(components), 0.0);
-  std::size_t missing = 0, first_missing = 0;
-  auto hint = triangulation.begin_active();
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto [cell, reference] =
-        dl::GridTools::find_active_cell_around_point(cache, to_point<dim>(points[i]), hint);
-    if (cell == triangulation.end()) {
-      if (missing++ == 0) first_missing = i;
-      continue;
+  if (points != located_points) {
+    const dl::GridTools::Cache<dim> cache(triangulation, *mapping);
+    located.clear();
+    located_points.clear();
+    std::size_t missing = 0, first_missing = 0;
+    auto hint = triangulation.begin_active();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      located.push_back(
+          dl::GridTools::find_active_cell_around_point(cache, to_point<dim>(points[i]), hint));
+      if (located.back().first == triangulation.end()) {
+        if (missing++ == 0) first_missing = i;
+        continue;
+      }
+      hint = located.back().first;
     }
-    hint = cell;
+    if (missing > 0) {
+      std::ostringstream s;
+      s << "fem: " << missing << " of the " << points.size()
+        << " points asked for lie outside the mesh, the first at ("
+        << to_point<dim>(points[first_missing]) << ")";
+      throw InputError(s.str());
+    }
+    located_points = points;
+  }
+  std::vector<double> values(points.size() * std::size_t(components), 0.0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& [cell, reference] = located[i];
     if (!cell->is_locally_owned()) continue;
     const typename dl::DoFHandler<dim>::active_cell_iterator dof_cell(&triangulation, cell->level(),
                                                                       cell->index(), &dof_handler);
     evaluate(dof_cell, reference, values.data() + i * std::size_t(components));
-  }
-  if (missing > 0) {
-    std::ostringstream s;
-    s << "fem: " << missing << " of the " << points.size()
-      << " points asked for lie outside the mesh, the first at ("
-      << to_point<dim>(points[first_missing]) << ")";
-    throw InputError(s.str());
   }
   std::vector<double> total(values.size());
   dl::Utilities::MPI::sum(values, comm, total);
