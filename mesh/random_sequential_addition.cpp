@@ -141,6 +141,20 @@ void RandomSequentialAddition::fill(std::size_t max_consecutive_failures, Random
     fill_from_live_cells(max_consecutive_failures, failures, random);
 }
 
+// The candidate's draws in dead cells, then the candidate itself (one in a dead cell is a
+// certain rejection); false once the rejections in a row reach `max_consecutive_failures`.
+bool RandomSequentialAddition::add_or_reject(const Candidate& c, std::size_t& failures,
+                                             std::size_t max_consecutive_failures) {
+  failures += std::size_t(c.dead_draws);
+  if (failures >= max_consecutive_failures) return false;
+  if (live(c.cell) && is_free(c)) {
+    insert(c.ix, c.iy, c.word, c.x);
+    failures = 0;
+    return true;
+  }
+  return ++failures < max_consecutive_failures;
+}
+
 // Plain RSA: every candidate uniform in the box. Drawing a batch ahead changes nothing (the
 // draws do not depend on the points), and lets its grid reads overlap.
 void RandomSequentialAddition::fill_from_box(std::size_t max_consecutive_failures,
@@ -166,14 +180,8 @@ void RandomSequentialAddition::fill_from_box(std::size_t max_consecutive_failure
         c.x = position(c.ix, c.iy, c.word);
         prefetch_neighbourhood(c.ix, c.iy);
       }
-    for (const Candidate& c : batch) {
-      if (live(c.cell) && is_free(c)) {
-        insert(c.ix, c.iy, c.word, c.x);
-        failures = 0;
-      } else if (++failures >= max_consecutive_failures) {
-        return;
-      }
-    }
+    for (const Candidate& c : batch)
+      if (!add_or_reject(c, failures, max_consecutive_failures)) return;
   }
 }
 
@@ -225,16 +233,8 @@ void RandomSequentialAddition::fill_from_live_cells(std::size_t max_consecutive_
       prefetch_neighbourhood(c.ix, c.iy);
     }
     // A cell killed since the batch was drawn is a certain rejection, as in plain RSA.
-    for (const Candidate& c : batch) {
-      failures += std::size_t(c.dead_draws);
-      if (failures >= max_consecutive_failures) return;
-      if (live(c.cell) && is_free(c)) {
-        insert(c.ix, c.iy, c.word, c.x);
-        failures = 0;
-      } else if (++failures >= max_consecutive_failures) {
-        return;
-      }
-    }
+    for (const Candidate& c : batch)
+      if (!add_or_reject(c, failures, max_consecutive_failures)) return;
   }
 }
 

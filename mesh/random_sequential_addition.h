@@ -57,6 +57,8 @@ class RandomSequentialAddition {
   void prefetch_neighbourhood(long ix, long iy) const;
   bool is_free(const Candidate& candidate) const;
   void insert(long ix, long iy, std::uint32_t word, const Vec<2>& x);
+  bool add_or_reject(const Candidate& candidate, std::size_t& failures,
+                     std::size_t max_consecutive_failures);
   void fill_from_box(std::size_t max_consecutive_failures, std::size_t& failures,
                      RandomStream& random);
   void fill_from_live_cells(std::size_t max_consecutive_failures, std::size_t& failures,
