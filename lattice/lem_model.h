@@ -63,6 +63,10 @@ struct SolverParameters {
   /// MueLu's own amalgamation and strength graph instead of forcechain's (the same graph,
   /// slower: lattice/detail/muelu_preconditioner.h); for checking the two against each other.
   bool muelu_reference_graph = false;
+  /// MueLu's own finest level (Tpetra's scalar products, Ifpack2's Chebyshev) instead of
+  /// forcechain's on 3 × 3 node blocks (the same preconditioner, slower:
+  /// lattice/detail/fine_level.h); for checking the two against each other.
+  bool muelu_fine_level = false;
 };
 
 }  // namespace forcechain::lattice

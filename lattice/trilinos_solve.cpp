@@ -21,6 +21,7 @@
 #include <type_traits>
 
 #include "core/errors.h"
+#include "lattice/detail/fine_level.h"
 #include "lattice/detail/muelu_preconditioner.h"
 #include "lattice/lem_solver.h"
 
@@ -665,6 +666,9 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
     } else {
       RCP<OP> preconditioner;
       std::string preconditioner_text;
+      // CG's products on 3 × 3 node blocks (lattice/detail/fine_level.h): 0.65 of Tpetra's
+      // time at 2.56M DOF. The true residual above stays Tpetra's, an independent check.
+      RCP<OP> fine_blocks;
       if (parameters.preconditioner == "muelu") {
         Teuchos::ParameterList muelu =
             muelu_parameters(system.dofs_per_node, size, !system.node_coordinates.empty(),
@@ -701,6 +705,22 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
               create_muelu_preconditioner(As, muelu, parameters.muelu_reference_graph, levels);
           if (levels > 0)
             preconditioner_text += ", strength graphs built by forcechain (MueLu's classical rule)";
+          // After MueLu's setup, whose freed scratch the blocks can reuse (design.md pitfalls:
+          // fresh memory is slow to touch on this VM).
+          hierarchy_timer.stop();
+          ScopedTimer blocks_timer(timings, system.label + ".setup.node_blocks");
+          if (system.dofs_per_node == 3 && !parameters.muelu_fine_level)
+            fine_blocks = make_node_block_operator(As);
+          if (!fine_blocks.is_null()) {
+            std::string why_not;
+            RCP<OP> vcycle = make_node_block_vcycle(preconditioner, fine_blocks, muelu, why_not);
+            if (!vcycle.is_null()) {
+              preconditioner = vcycle;
+              preconditioner_text += ", finest level on 3x3 node blocks";
+            } else {
+              preconditioner_text += ", finest level MueLu's (" + why_not + ")";
+            }
+          }
         } catch (const Teuchos::Exceptions::InvalidParameter& e) {
           throw InputError(
               std::string("lem: MueLu parameters (defaults and XML \"MueLu\" sublist): ") +
@@ -729,14 +749,24 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
       setup_timer.stop();
 
       ScopedTimer solve_timer(timings, system.label + ".solve");
-      auto problem = rcp(new Belos::LinearProblem<Scalar, MV, OP>(As, y, bs));
-      if (preconditioner) problem->setLeftPrec(preconditioner);
+      auto problem = rcp(new Belos::LinearProblem<Scalar, MV, OP>(
+          fine_blocks.is_null() ? RCP<OP>(As) : fine_blocks, y, bs));
+      // Belos 13.2's setProblem also applies a left preconditioner to the initial residual, a
+      // V-cycle that pseudo-block CG never reads (it preconditions R itself): 1 of 22 V-cycles
+      // at 2.56M DOF. The preconditioner is set after it, unless the residual scaling uses it.
+      const bool scaling_reads_preconditioned_residual =
+          belos.get<std::string>("Implicit Residual Scaling").find("Prec") != std::string::npos ||
+          (belos.isParameter("Explicit Residual Scaling") &&
+           belos.get<std::string>("Explicit Residual Scaling").find("Prec") != std::string::npos);
       // CG's own test runs on the scaled system; the target is the true residual of the
       // unscaled one. If they disagree, continue from the current iterate with a tighter
       // internal tolerance (a few passes at most).
       double belos_tolerance = belos_tolerance_requested;
       for (int pass = 0; pass < 4; ++pass) {
+        problem->setLeftPrec(scaling_reads_preconditioned_residual ? preconditioner
+                                                                   : Teuchos::null);
         problem->setProblem();
+        if (preconditioner) problem->setLeftPrec(preconditioner);
         auto pass_parameters = rcp(new Teuchos::ParameterList(belos));
         pass_parameters->set("Convergence Tolerance", belos_tolerance);
         pass_parameters->set("Maximum Iterations", max_iterations - result.iterations);

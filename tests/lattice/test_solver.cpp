@@ -233,6 +233,21 @@ TEST(LemSolver, StrengthGraphEqualsMueLus) {
   EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-13);
 }
 
+// The finest multigrid level on 3 × 3 node blocks (lattice/detail/fine_level.h) is MueLu's
+// V-cycle to round-off: Ifpack2's Chebyshev recurrence with MueLu's λ_max, ratio and degree,
+// and CG's products on the same blocks. Any other polynomial, eigenvalue bound or a residual
+// of the wrong sign would change the preconditioner, the iterates at the 1e-10 tolerance and
+// the iteration count.
+TEST(LemSolver, NodeBlockFineLevelEqualsMueLus) {
+  const auto [ours, muelus] = test::solve_with_both_fine_levels(150, MPI_COMM_SELF);
+  EXPECT_NE(ours.solver_description.find("finest level on 3x3 node blocks"), std::string::npos)
+      << ours.solver_description;
+  EXPECT_EQ(muelus.solver_description.find("node blocks"), std::string::npos);
+  EXPECT_EQ(ours.iterations, muelus.iterations);
+  EXPECT_GT(ours.iterations, 5);
+  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-12);
+}
+
 TEST(LemSolver, TimesEachStep) {
   const auto g = triangular_lattice(8, 8);
   Timings timings;

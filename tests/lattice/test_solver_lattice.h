@@ -186,4 +186,18 @@ inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_with_both_graphs(
           solve_lem(g, beam_model(100), bcs, muelus, comm, timings, Reporter(true))};
 }
 
+/// The same solve as solve_with_both_graphs, with forcechain's finest level on node blocks
+/// (first) and with MueLu's own (second).
+inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_with_both_fine_levels(
+    int n, MPI_Comm comm) {
+  const auto g = triangular_lattice(n, n, 1.0, 0.5 * n);
+  SolverParameters ours, muelus;
+  ours.tolerance = muelus.tolerance = 1e-10;
+  muelus.muelu_fine_level = true;
+  Timings timings;
+  const auto bcs = compression(-1e-3, 1e5);
+  return {solve_lem(g, beam_model(100), bcs, ours, comm, timings, Reporter(true)),
+          solve_lem(g, beam_model(100), bcs, muelus, comm, timings, Reporter(true))};
+}
+
 }  // namespace forcechain::lattice::test

@@ -68,6 +68,18 @@ TEST(LemSolverMpi, StrengthGraphEqualsMueLus) {
   EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-13);
 }
 
+// As LemSolver.NodeBlockFineLevelEqualsMueLus, on two ranks: the ghost entries of the node
+// blocks, imported before every product.
+TEST(LemSolverMpi, NodeBlockFineLevelEqualsMueLus) {
+  ASSERT_GE(ranks(), 2) << "run under mpirun -np 2";
+  const auto [ours, muelus] = test::solve_with_both_fine_levels(100, MPI_COMM_WORLD);
+  EXPECT_NE(ours.solver_description.find("finest level on 3x3 node blocks"), std::string::npos)
+      << ours.solver_description;
+  EXPECT_EQ(ours.iterations, muelus.iterations);
+  EXPECT_GT(ours.iterations, 5);
+  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-12);
+}
+
 TEST(LemSolverMpi, EveryRankGetsTheWholeSolution) {
   const auto g = triangular_lattice(20, 20);
   Timings timings;

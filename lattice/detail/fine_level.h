@@ -1,0 +1,36 @@
+#pragma once
+// The finest level of the LEM solve on node blocks (private to lattice/: included by
+// lattice/trilinos_solve.cpp, lattice/fine_level.cpp and their tests only).
+#include <Teuchos_ParameterList.hpp>
+#include <Teuchos_RCP.hpp>
+#include <Tpetra_CrsMatrix.hpp>
+#include <Tpetra_Operator.hpp>
+
+#include <string>
+
+namespace forcechain::lattice::detail {
+
+using FineMatrix = Tpetra::CrsMatrix<double>;
+using FineOperator = Tpetra::Operator<double>;
+
+/// y = A x with A stored by 3 × 3 node blocks (lattice/node_block_matrix.h): the same product
+/// as A->apply, to rounding. Null if A's rows are not whole nodes of 3 DOFs on every rank.
+/// The operator keeps its own copy of the values: A may be scaled or freed afterwards only
+/// if the product is not wanted to follow it.
+Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const FineMatrix>& A);
+
+/// The V-cycle of `muelu` (a MueLu::TpetraOperator from create_muelu_preconditioner) with its
+/// finest level — the Chebyshev pre- and post-smoothing and the residual, which were two
+/// thirds of a CG iteration at 2.56M DOF — done on the node blocks of `blocks` (from
+/// make_node_block_operator on the same matrix). The coarser levels stay MueLu's. The same
+/// preconditioner as `muelu` to rounding: the smoother's degree, eigenvalue ratio, boost and
+/// λ_max are read from MueLu's level-0 Ifpack2 Chebyshev. `muelu_parameters` is the list the
+/// hierarchy was built from. Returns null, with the reason in `why_not`, where MueLu's level
+/// 0 is not one this reproduces (another smoother, a W-cycle, a rebalanced or explicit
+/// restriction, one level only); the caller then uses `muelu` itself.
+Teuchos::RCP<FineOperator> make_node_block_vcycle(const Teuchos::RCP<FineOperator>& muelu,
+                                                  const Teuchos::RCP<FineOperator>& blocks,
+                                                  const Teuchos::ParameterList& muelu_parameters,
+                                                  std::string& why_not);
+
+}  // namespace forcechain::lattice::detail

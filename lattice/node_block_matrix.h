@@ -1,0 +1,61 @@
+#pragma once
+// The fine-level LEM stiffness stored by node blocks, for the kernels that dominate the solve:
+// the matrix-vector product of CG and the Chebyshev sweeps of the finest multigrid level.
+// Plain C++ (no Trilinos): lattice/fine_level.cpp wraps it as Tpetra operators.
+#include <cstddef>
+#include <vector>
+
+namespace forcechain::lattice {
+
+/// A sparse matrix whose rows come in nodes of three DOFs (u_x, u_y, θ in 2D), node-major
+/// (DOF 3a + c). Two coupled nodes are one dense 3 × 3 block under one column index: 76 bytes
+/// where the scalar CSR of Tpetra takes 108 (9 values and 9 indices), and the 3 × 3 product
+/// reuses each loaded x three times. On the 2.56M-DOF reference lattice a product took 0.65
+/// of Tpetra's time (bench/README.md, session 14).
+///
+/// Built from the local CSR rows of one rank: rows 0…rows−1 are owned; a column below `rows`
+/// is an owned DOF, one at or above it a ghost (another rank's DOF, in the order of the
+/// caller's column vector), kept as a scalar entry. Every x passed in has rows + ghosts
+/// entries (owned first); every y, b, w has `rows`.
+class NodeBlockMatrix {
+ public:
+  static constexpr int kBlock = 3;
+
+  /// `row_start` has rows + 1 entries; columns within a row may come in any order. Throws
+  /// std::invalid_argument if `rows` is not a multiple of 3.
+  NodeBlockMatrix(std::size_t rows, const std::size_t* row_start, const int* column,
+                  const double* value);
+
+  std::size_t rows() const { return rows_; }
+  std::size_t blocks() const { return block_column_.size(); }
+  std::size_t ghost_entries() const { return ghost_column_.size(); }
+  bool has_ghosts() const { return !ghost_column_.empty(); }
+
+  /// y = A x.
+  void multiply(const double* x, double* y) const;
+  /// r = b − A x.
+  void residual(const double* x, const double* b, double* r) const;
+  /// One step of the Chebyshev smoother (Ifpack2's recurrence), fused in one pass:
+  /// w ← c_r D⁻¹ (b − A x) + c_w w and x_next = x + w. With c_w = 0, w is not read (it may
+  /// hold anything). x and x_next must not alias (neighbours still read x).
+  void chebyshev_step(const double* x, const double* b, const double* d_inv, double c_r, double c_w,
+                      double* w, double* x_next) const;
+
+  /// The diagonal of A (rows entries): for D⁻¹ of the smoother.
+  std::vector<double> diagonal() const;
+
+ private:
+  template <class Finish>
+  void for_each_row_product(const double* x, Finish&& finish) const;
+  double ghost_product(std::size_t row, const double* x) const;
+
+  std::size_t rows_ = 0;
+  std::vector<std::size_t> block_start_;  // per node, into block_column_
+  std::vector<int> block_column_;         // the column node of each block
+  std::vector<double> block_value_;       // 9 per block, row-major
+  std::vector<std::size_t> ghost_start_;  // per row, into ghost_column_ (empty: no ghosts)
+  std::vector<int> ghost_column_;
+  std::vector<double> ghost_value_;
+};
+
+}  // namespace forcechain::lattice

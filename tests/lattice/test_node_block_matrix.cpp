@@ -1,0 +1,132 @@
+// The node-block kernels (lattice/node_block_matrix.h) against the scalar CSR product they
+// replace, written out here on the same rows.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "lattice/node_block_matrix.h"
+
+using forcechain::lattice::NodeBlockMatrix;
+
+namespace {
+
+struct Csr {
+  std::size_t rows = 0;
+  std::vector<std::size_t> row_start{0};
+  std::vector<int> column;
+  std::vector<double> value;
+
+  std::vector<double> product(const std::vector<double>& x) const {
+    std::vector<double> y(rows, 0.0);
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) y[r] += value[e] * x[column[e]];
+    return y;
+  }
+};
+
+/// A chain of `nodes` nodes, each coupled to its next two (3 × 3 blocks, random values), some
+/// entries missing inside blocks, and per row a few ghost columns at rows + g. Columns of a
+/// row are shuffled: the kernel must not rely on their order.
+Csr chain(std::size_t nodes, std::size_t ghosts, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  Csr m;
+  m.rows = 3 * nodes;
+  for (std::size_t r = 0; r < m.rows; ++r) {
+    const std::size_t a = r / 3;
+    std::vector<std::pair<int, double>> row;
+    for (std::size_t b = a >= 2 ? a - 2 : 0; b <= std::min(nodes - 1, a + 2); ++b)
+      for (int c = 0; c < 3; ++c) {
+        if ((r + b + c) % 7 == 3 && b != a) continue;  // a hole inside the block
+        row.push_back({static_cast<int>(3 * b + c),
+                       b == a && std::size_t(c) == r % 3 ? 10.0 + value(rng) : value(rng)});
+      }
+    for (std::size_t g = 0; g < ghosts; ++g)
+      if ((r + g) % 3 == 0)
+        row.push_back({static_cast<int>(m.rows + (r + 5 * g) % 17), value(rng)});
+    std::shuffle(row.begin(), row.end(), rng);
+    for (const auto& [c, v] : row) {
+      m.column.push_back(c);
+      m.value.push_back(v);
+    }
+    m.row_start.push_back(m.column.size());
+  }
+  return m;
+}
+
+double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, std::abs(a[i] - b[i]));
+    scale = std::max(scale, std::abs(b[i]));
+  }
+  return worst / scale;
+}
+
+class NodeBlockKernels : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(NodeBlockKernels, MatchTheScalarProduct) {
+  const std::size_t ghosts = GetParam();
+  const Csr m = chain(40, ghosts, 7);
+  const NodeBlockMatrix K(m.rows, m.row_start.data(), m.column.data(), m.value.data());
+  EXPECT_EQ(K.rows(), 120u);
+  EXPECT_EQ(K.blocks(), 40u + 2 * 39u + 2 * 38u);  // |a − b| ≤ 2
+  EXPECT_EQ(K.has_ghosts(), ghosts > 0);
+
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> x(m.rows + 17), b(m.rows), d_inv(m.rows), w(m.rows);
+  for (double& v : x) v = u(rng);
+  for (double& v : b) v = u(rng);
+  for (double& v : w) v = u(rng);
+  for (std::size_t i = 0; i < m.rows; ++i) d_inv[i] = 1.0 / (2.0 + u(rng));
+  const std::vector<double> Ax = m.product(x);
+
+  std::vector<double> y(m.rows);
+  K.multiply(x.data(), y.data());
+  EXPECT_LT(max_relative_difference(y, Ax), 1e-14);
+
+  std::vector<double> r(m.rows), r_expected(m.rows);
+  K.residual(x.data(), b.data(), r.data());
+  for (std::size_t i = 0; i < m.rows; ++i) r_expected[i] = b[i] - Ax[i];
+  EXPECT_LT(max_relative_difference(r, r_expected), 1e-14);
+
+  // w ← c_r D⁻¹ (b − A x) + c_w w, x_next = x + w; and with c_w = 0, w not read (NaN here).
+  for (const double c_w : {0.37, 0.0}) {
+    std::vector<double> w_step = w, x_next(m.rows + 17), w_expected(m.rows), x_expected(m.rows);
+    if (c_w == 0) std::fill(w_step.begin(), w_step.end(), std::nan(""));
+    const double c_r = 0.81;
+    K.chebyshev_step(x.data(), b.data(), d_inv.data(), c_r, c_w, w_step.data(), x_next.data());
+    for (std::size_t i = 0; i < m.rows; ++i) {
+      w_expected[i] = c_r * d_inv[i] * r_expected[i] + c_w * w[i];
+      x_expected[i] = x[i] + w_expected[i];
+    }
+    x_next.resize(m.rows);
+    EXPECT_LT(max_relative_difference(w_step, w_expected), 1e-14) << "c_w " << c_w;
+    EXPECT_LT(max_relative_difference(x_next, x_expected), 1e-14) << "c_w " << c_w;
+  }
+
+  const std::vector<double> d = K.diagonal();
+  for (std::size_t i = 0; i < m.rows; ++i) {
+    double expected = 0;
+    for (std::size_t e = m.row_start[i]; e < m.row_start[i + 1]; ++e)
+      if (std::size_t(m.column[e]) == i) expected = m.value[e];
+    EXPECT_EQ(d[i], expected) << "row " << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Ghosts, NodeBlockKernels, ::testing::Values(0u, 3u));
+
+TEST(NodeBlockMatrix, RejectsRowsThatAreNotWholeNodes) {
+  const std::vector<std::size_t> row_start{0, 1, 2, 3, 4};
+  const std::vector<int> column{0, 1, 2, 3};
+  const std::vector<double> value{1, 1, 1, 1};
+  EXPECT_THROW(NodeBlockMatrix(4, row_start.data(), column.data(), value.data()),
+               std::invalid_argument);
+}
+
+}  // namespace
