@@ -295,8 +295,16 @@ Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const Fin
   if (!all) return Teuchos::null;
   std::vector<std::size_t> row_start(rows + 1);
   for (std::size_t r = 0; r <= rows; ++r) row_start[r] = local.graph.row_map(r);
-  auto K = std::make_shared<const NodeBlockMatrix>(rows, row_start.data(),
-                                                   local.graph.entries.data(), local.values.data());
+  std::shared_ptr<const NodeBlockMatrix> K;
+  int symmetric = 1, all_symmetric = 0;
+  try {
+    K = std::make_shared<const NodeBlockMatrix>(rows, row_start.data(), local.graph.entries.data(),
+                                                local.values.data());
+  } catch (const std::invalid_argument&) {
+    symmetric = 0;  // Tpetra's product then
+  }
+  Teuchos::reduceAll(*A->getComm(), Teuchos::REDUCE_MIN, symmetric, Teuchos::outArg(all_symmetric));
+  if (!all_symmetric) return Teuchos::null;
   return rcp(new NodeBlockOperator(A, std::move(K)));
 }
 

@@ -1,5 +1,6 @@
 #include "lattice/node_block_matrix.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -13,60 +14,89 @@ NodeBlockMatrix::NodeBlockMatrix(std::size_t rows, const std::size_t* row_start,
     throw std::invalid_argument("NodeBlockMatrix: " + std::to_string(rows) +
                                 " rows are not whole nodes of 3 DOFs");
   const std::size_t nodes = rows / kBlock;
-  // A node row's blocks: the distinct column nodes of its three rows, in order of first
-  // appearance (ascending columns give ascending blocks).
+  std::size_t ghosts = 0;
+  double largest = 0;
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
+      if (column[e] < 0)
+        throw std::invalid_argument("NodeBlockMatrix: negative column in row " + std::to_string(r));
+      if (std::size_t(column[e]) >= rows) ++ghosts;
+      largest = std::max(largest, std::abs(value[e]));
+    }
+  // Node a's blocks: its diagonal block first, then the distinct column nodes b > a of its
+  // three rows. Counted first, for one allocation (design.md pitfalls: fresh memory).
   std::vector<long long> stamp(nodes, -1);
   std::vector<std::size_t> slot(nodes, 0);
+  auto for_each_upper = [&](auto&& visit) {
+    for (std::size_t a = 0; a < nodes; ++a) {
+      visit(a, a, -1, 0.0);  // the diagonal block, always
+      for (int c = 0; c < kBlock; ++c) {
+        const std::size_t r = kBlock * a + c;
+        for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
+          const std::size_t col = std::size_t(column[e]);
+          if (col < rows && col / kBlock >= a)
+            visit(a, col / kBlock, int(kBlock * c + col % kBlock), value[e]);
+        }
+      }
+    }
+  };
+  std::size_t blocks = 0;
+  for_each_upper([&](std::size_t a, std::size_t b, int, double) {
+    if (stamp[b] != static_cast<long long>(a)) {
+      stamp[b] = static_cast<long long>(a);
+      ++blocks;
+    }
+  });
+  std::fill(stamp.begin(), stamp.end(), -1);
   block_start_.assign(nodes + 1, 0);
-  std::size_t ghosts = 0;
+  block_column_.reserve(blocks);
+  block_value_.assign(blocks * kBlock * kBlock, 0.0);
+  for_each_upper([&](std::size_t a, std::size_t b, int entry, double v) {
+    if (stamp[b] != static_cast<long long>(a)) {
+      stamp[b] = static_cast<long long>(a);
+      slot[b] = block_column_.size();
+      block_column_.push_back(static_cast<int>(b));
+    }
+    if (entry >= 0) block_value_[kBlock * kBlock * slot[b] + std::size_t(entry)] += v;
+    block_start_[a + 1] = block_column_.size();
+  });
+  // The lower entries are not stored: each must be its upper mirror (the LEM stiffness is
+  // symmetric; Jacobi scaling leaves it so to a few ulps).
+  const double floor = 1e-14 * largest;
   for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e)
-      if (column[e] < 0 || std::size_t(column[e]) >= rows) ++ghosts;
+    for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
+      const std::size_t col = std::size_t(column[e]);
+      if (col >= rows || col / kBlock >= r / kBlock) continue;
+      const std::size_t a = col / kBlock, b = r / kBlock;  // the mirror lies in block (a, b)
+      const auto first = block_column_.begin() + std::ptrdiff_t(block_start_[a]),
+                 last = block_column_.begin() + std::ptrdiff_t(block_start_[a + 1]);
+      const auto found = std::find(first, last, static_cast<int>(b));
+      const double mirror =
+          found == last
+              ? 0.0
+              : block_value_[kBlock * kBlock * std::size_t(found - block_column_.begin()) +
+                             kBlock * (col % kBlock) + r % kBlock];
+      if (std::abs(mirror - value[e]) >
+          1e-12 * std::max(std::abs(mirror), std::abs(value[e])) + floor)
+        throw std::invalid_argument("NodeBlockMatrix: not symmetric: entry (" + std::to_string(r) +
+                                    ", " + std::to_string(col) + ") is " +
+                                    std::to_string(value[e]) + ", its mirror " +
+                                    std::to_string(mirror));
+    }
   if (ghosts > 0) {
     ghost_start_.assign(rows + 1, 0);
     ghost_column_.reserve(ghosts);
     ghost_value_.reserve(ghosts);
-  }
-  // Count the blocks first: one allocation of the values (design.md pitfalls: fresh memory).
-  std::size_t blocks = 0;
-  for (std::size_t a = 0; a < nodes; ++a)
-    for (std::size_t r = kBlock * a; r < kBlock * (a + 1); ++r)
-      for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
-        const std::size_t col = std::size_t(column[e]);
-        if (column[e] < 0 || col >= rows) continue;
-        if (stamp[col / kBlock] != static_cast<long long>(a)) {
-          stamp[col / kBlock] = static_cast<long long>(a);
-          ++blocks;
-        }
-      }
-  std::fill(stamp.begin(), stamp.end(), -1);
-  block_column_.reserve(blocks);
-  block_value_.assign(blocks * kBlock * kBlock, 0.0);
-  for (std::size_t a = 0; a < nodes; ++a) {
-    for (int c = 0; c < kBlock; ++c) {
-      const std::size_t r = kBlock * a + c;
-      for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
-        if (column[e] < 0)
-          throw std::invalid_argument("NodeBlockMatrix: negative column in row " +
-                                      std::to_string(r));
-        const std::size_t col = std::size_t(column[e]);
-        if (col >= rows) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e)
+        if (std::size_t(column[e]) >= rows) {
           ghost_column_.push_back(column[e]);
           ghost_value_.push_back(value[e]);
-          continue;
         }
-        const std::size_t b = col / kBlock;
-        if (stamp[b] != static_cast<long long>(a)) {
-          stamp[b] = static_cast<long long>(a);
-          slot[b] = block_column_.size();
-          block_column_.push_back(static_cast<int>(b));
-        }
-        block_value_[kBlock * kBlock * slot[b] + kBlock * c + col % kBlock] += value[e];
-      }
-      if (ghosts > 0) ghost_start_[r + 1] = ghost_column_.size();
+      ghost_start_[r + 1] = ghost_column_.size();
     }
-    block_start_[a + 1] = block_column_.size();
   }
+  carry_.assign(rows, 0.0);
 }
 
 double NodeBlockMatrix::ghost_product(std::size_t row, const double* x) const {
@@ -76,31 +106,45 @@ double NodeBlockMatrix::ghost_product(std::size_t row, const double* x) const {
   return sum;
 }
 
-// For every node a: (A x) on its three rows, then finish(a, Ax0, Ax1, Ax2). Each block's
-// product is summed on its own before it joins the row's sum: one dependent addition per
-// block and row instead of three (the loop was bound by that latency chain).
+// For every node a in order: (A x) on its three rows, then finish(3a, Ax0, Ax1, Ax2). Block
+// (a, b > a) adds B x_b to node a's rows and Bᵀ x_a to node b's, which waits in carry_ until
+// b's turn: every contribution to a row is in when its node is reached, so the Chebyshev
+// update can follow at once. carry_ is zero between calls.
 template <class Finish>
 void NodeBlockMatrix::for_each_row_product(const double* x, Finish&& finish) const {
   const std::size_t nodes = rows_ / kBlock;
   const bool ghosts = has_ghosts();
+  double* __restrict carry = carry_.data();
+  const double* __restrict B = block_value_.data();
+  const int* __restrict column = block_column_.data();
   for (std::size_t a = 0; a < nodes; ++a) {
-    double y0 = 0, y1 = 0, y2 = 0;
-    const double* B = block_value_.data() + kBlock * kBlock * block_start_[a];
-    for (std::size_t k = block_start_[a]; k < block_start_[a + 1]; ++k, B += 9) {
-      const double* xb = x + kBlock * std::size_t(block_column_[k]);
-      const double x0 = xb[0], x1 = xb[1], x2 = xb[2];
+    const std::size_t i = kBlock * a;
+    const double xa0 = x[i], xa1 = x[i + 1], xa2 = x[i + 2];
+    std::size_t k = block_start_[a];
+    const std::size_t end = block_start_[a + 1];
+    // The diagonal block first.
+    double y0 = carry[i] + B[0] * xa0 + B[1] * xa1 + B[2] * xa2;
+    double y1 = carry[i + 1] + B[3] * xa0 + B[4] * xa1 + B[5] * xa2;
+    double y2 = carry[i + 2] + B[6] * xa0 + B[7] * xa1 + B[8] * xa2;
+    carry[i] = carry[i + 1] = carry[i + 2] = 0;
+    B += 9;
+    for (++k; k < end; ++k, B += 9) {
+      const std::size_t j = kBlock * std::size_t(column[k]);
+      const double x0 = x[j], x1 = x[j + 1], x2 = x[j + 2];
       y0 += B[0] * x0 + B[1] * x1 + B[2] * x2;
       y1 += B[3] * x0 + B[4] * x1 + B[5] * x2;
       y2 += B[6] * x0 + B[7] * x1 + B[8] * x2;
+      carry[j] += B[0] * xa0 + B[3] * xa1 + B[6] * xa2;
+      carry[j + 1] += B[1] * xa0 + B[4] * xa1 + B[7] * xa2;
+      carry[j + 2] += B[2] * xa0 + B[5] * xa1 + B[8] * xa2;
     }
     if (ghosts) {
       // (No address taken of y0-y2: that would keep them out of registers in the loop above.)
-      const std::size_t r = kBlock * a;
-      y0 += ghost_product(r, x);
-      y1 += ghost_product(r + 1, x);
-      y2 += ghost_product(r + 2, x);
+      y0 += ghost_product(i, x);
+      y1 += ghost_product(i + 1, x);
+      y2 += ghost_product(i + 2, x);
     }
-    finish(kBlock * a, y0, y1, y2);
+    finish(i, y0, y1, y2);
   }
 }
 
@@ -145,12 +189,9 @@ void NodeBlockMatrix::chebyshev_step(const double* x, const double* b, const dou
 
 std::vector<double> NodeBlockMatrix::diagonal() const {
   std::vector<double> d(rows_, 0.0);
-  const std::size_t nodes = rows_ / kBlock;
-  for (std::size_t a = 0; a < nodes; ++a)
-    for (std::size_t k = block_start_[a]; k < block_start_[a + 1]; ++k)
-      if (std::size_t(block_column_[k]) == a)
-        for (int c = 0; c < kBlock; ++c)
-          d[kBlock * a + c] = block_value_[kBlock * kBlock * k + kBlock * c + c];
+  for (std::size_t a = 0; a < rows_ / kBlock; ++a)  // the diagonal block leads each node
+    for (int c = 0; c < kBlock; ++c)
+      d[kBlock * a + c] = block_value_[kBlock * kBlock * block_start_[a] + kBlock * c + c];
   return d;
 }
 

@@ -7,22 +7,24 @@
 
 namespace forcechain::lattice {
 
-/// A sparse matrix whose rows come in nodes of three DOFs (u_x, u_y, θ in 2D), node-major
-/// (DOF 3a + c). Two coupled nodes are one dense 3 × 3 block under one column index: 76 bytes
-/// where the scalar CSR of Tpetra takes 108 (9 values and 9 indices), and the 3 × 3 product
-/// reuses each loaded x three times. On the 2.56M-DOF reference lattice a product took 0.65
-/// of Tpetra's time (bench/README.md, session 14).
+/// A symmetric sparse matrix whose rows come in nodes of three DOFs (u_x, u_y, θ in 2D),
+/// node-major (DOF 3a + c). Two coupled nodes are one dense 3 × 3 block under one column index,
+/// and only the diagonal and upper blocks are stored: a coupling costs 76 bytes where Tpetra's
+/// scalar CSR takes 216 (both triangles, an index per value). The solve's products are bound
+/// by memory traffic (bench/README.md, session 14).
 ///
 /// Built from the local CSR rows of one rank: rows 0…rows−1 are owned; a column below `rows`
 /// is an owned DOF, one at or above it a ghost (another rank's DOF, in the order of the
-/// caller's column vector), kept as a scalar entry. Every x passed in has rows + ghosts
-/// entries (owned first); every y, b, w has `rows`.
+/// caller's column vector), kept as a scalar entry of its row. Every x passed in has
+/// rows + ghosts entries (owned first); every y, b, w has `rows`. The products share a scratch
+/// row (the transposed contributions in flight): one product at a time per matrix.
 class NodeBlockMatrix {
  public:
   static constexpr int kBlock = 3;
 
   /// `row_start` has rows + 1 entries; columns within a row may come in any order. Throws
-  /// std::invalid_argument if `rows` is not a multiple of 3.
+  /// std::invalid_argument if `rows` is not a multiple of 3 or if the owned part is not
+  /// symmetric (to 1e-12 relative to the larger of an entry and its mirror).
   NodeBlockMatrix(std::size_t rows, const std::size_t* row_start, const int* column,
                   const double* value);
 
@@ -50,12 +52,13 @@ class NodeBlockMatrix {
   double ghost_product(std::size_t row, const double* x) const;
 
   std::size_t rows_ = 0;
-  std::vector<std::size_t> block_start_;  // per node, into block_column_
+  std::vector<std::size_t> block_start_;  // per node, into block_column_: diagonal, then b > a
   std::vector<int> block_column_;         // the column node of each block
   std::vector<double> block_value_;       // 9 per block, row-major
   std::vector<std::size_t> ghost_start_;  // per row, into ghost_column_ (empty: no ghosts)
   std::vector<int> ghost_column_;
   std::vector<double> ghost_value_;
+  mutable std::vector<double> carry_;  // Bᵀ x_a for the nodes b > a not yet reached; zero between
 };
 
 }  // namespace forcechain::lattice

@@ -28,28 +28,29 @@ struct Csr {
   }
 };
 
-/// A chain of `nodes` nodes, each coupled to its next two (3 × 3 blocks, random values), some
-/// entries missing inside blocks, and per row a few ghost columns at rows + g. Columns of a
-/// row are shuffled: the kernel must not rely on their order.
+/// A symmetric chain of `nodes` nodes, each coupled to its next two (3 × 3 blocks, random
+/// values), some entries missing in pairs (i, j), (j, i), and per row a few ghost columns at
+/// rows + g. Columns of a row are shuffled: the kernel must not rely on their order.
 Csr chain(std::size_t nodes, std::size_t ghosts, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> value(-1.0, 1.0);
+  const std::size_t rows = 3 * nodes;
+  std::vector<std::vector<std::pair<int, double>>> row(rows);
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = i; j < std::min(rows, 3 * (i / 3 + 3)); ++j) {
+      if ((i + j) % 7 == 3 && j / 3 != i / 3) continue;  // a hole inside an off-diagonal block
+      const double v = i == j ? 10.0 + value(rng) : value(rng);
+      row[i].push_back({static_cast<int>(j), v});
+      if (j != i) row[j].push_back({static_cast<int>(i), v});
+    }
   Csr m;
-  m.rows = 3 * nodes;
-  for (std::size_t r = 0; r < m.rows; ++r) {
-    const std::size_t a = r / 3;
-    std::vector<std::pair<int, double>> row;
-    for (std::size_t b = a >= 2 ? a - 2 : 0; b <= std::min(nodes - 1, a + 2); ++b)
-      for (int c = 0; c < 3; ++c) {
-        if ((r + b + c) % 7 == 3 && b != a) continue;  // a hole inside the block
-        row.push_back({static_cast<int>(3 * b + c),
-                       b == a && std::size_t(c) == r % 3 ? 10.0 + value(rng) : value(rng)});
-      }
+  m.rows = rows;
+  for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t g = 0; g < ghosts; ++g)
       if ((r + g) % 3 == 0)
-        row.push_back({static_cast<int>(m.rows + (r + 5 * g) % 17), value(rng)});
-    std::shuffle(row.begin(), row.end(), rng);
-    for (const auto& [c, v] : row) {
+        row[r].push_back({static_cast<int>(rows + (r + 5 * g) % 17), value(rng)});
+    std::shuffle(row[r].begin(), row[r].end(), rng);
+    for (const auto& [c, v] : row[r]) {
       m.column.push_back(c);
       m.value.push_back(v);
     }
@@ -74,7 +75,7 @@ TEST_P(NodeBlockKernels, MatchTheScalarProduct) {
   const Csr m = chain(40, ghosts, 7);
   const NodeBlockMatrix K(m.rows, m.row_start.data(), m.column.data(), m.value.data());
   EXPECT_EQ(K.rows(), 120u);
-  EXPECT_EQ(K.blocks(), 40u + 2 * 39u + 2 * 38u);  // |a − b| ≤ 2
+  EXPECT_EQ(K.blocks(), 40u + 39u + 38u);  // the diagonal and upper blocks, b − a ≤ 2
   EXPECT_EQ(K.has_ghosts(), ghosts > 0);
 
   std::mt19937 rng(11);
@@ -88,6 +89,8 @@ TEST_P(NodeBlockKernels, MatchTheScalarProduct) {
 
   std::vector<double> y(m.rows);
   K.multiply(x.data(), y.data());
+  EXPECT_LT(max_relative_difference(y, Ax), 1e-14);
+  K.multiply(x.data(), y.data());  // again: the scratch row is back to zero
   EXPECT_LT(max_relative_difference(y, Ax), 1e-14);
 
   std::vector<double> r(m.rows), r_expected(m.rows);
@@ -120,6 +123,14 @@ TEST_P(NodeBlockKernels, MatchTheScalarProduct) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Ghosts, NodeBlockKernels, ::testing::Values(0u, 3u));
+
+TEST(NodeBlockMatrix, RejectsANonSymmetricMatrix) {
+  Csr m = chain(5, 0, 3);
+  for (std::size_t e = m.row_start[7]; e < m.row_start[8]; ++e)
+    if (m.column[e] == 1) m.value[e] *= 1.001;  // (7, 1) no longer mirrors (1, 7)
+  EXPECT_THROW(NodeBlockMatrix(m.rows, m.row_start.data(), m.column.data(), m.value.data()),
+               std::invalid_argument);
+}
 
 TEST(NodeBlockMatrix, RejectsRowsThatAreNotWholeNodes) {
   const std::vector<std::size_t> row_start{0, 1, 2, 3, 4};

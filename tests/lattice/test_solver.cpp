@@ -235,9 +235,10 @@ TEST(LemSolver, StrengthGraphEqualsMueLus) {
 
 // The finest multigrid level on 3 × 3 node blocks (lattice/detail/fine_level.h) is MueLu's
 // V-cycle to round-off: Ifpack2's Chebyshev recurrence with MueLu's λ_max, ratio and degree,
-// and CG's products on the same blocks. Any other polynomial, eigenvalue bound or a residual
-// of the wrong sign would change the preconditioner, the iterates at the 1e-10 tolerance and
-// the iteration count.
+// and CG's products on the same blocks (one triangle stored, so the products differ from
+// Tpetra's in the last bits: 2e-12 between the solutions). Another polynomial changes the
+// iterates at the 1e-10 tolerance: one Chebyshev degree less or more gave 26 or 19 iterations
+// against 20, and solutions 1.4e-8 and 2.6e-8 apart.
 TEST(LemSolver, NodeBlockFineLevelEqualsMueLus) {
   const auto [ours, muelus] = test::solve_with_both_fine_levels(150, MPI_COMM_SELF);
   EXPECT_NE(ours.solver_description.find("finest level on 3x3 node blocks"), std::string::npos)
@@ -245,7 +246,7 @@ TEST(LemSolver, NodeBlockFineLevelEqualsMueLus) {
   EXPECT_EQ(muelus.solver_description.find("node blocks"), std::string::npos);
   EXPECT_EQ(ours.iterations, muelus.iterations);
   EXPECT_GT(ours.iterations, 5);
-  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-12);
+  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-10);
 }
 
 TEST(LemSolver, TimesEachStep) {

@@ -77,7 +77,7 @@ TEST(LemSolverMpi, NodeBlockFineLevelEqualsMueLus) {
       << ours.solver_description;
   EXPECT_EQ(ours.iterations, muelus.iterations);
   EXPECT_GT(ours.iterations, 5);
-  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-12);
+  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-10);
 }
 
 TEST(LemSolverMpi, EveryRankGetsTheWholeSolution) {
