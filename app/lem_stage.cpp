@@ -75,6 +75,14 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
                     "displacements (or those alone, whichever is nearer the solution in energy), "
                     "which leaves the heterogeneity's share of the residual (1-3 % of |b| on the "
                     "cemented samples); zero = from u = 0.");
+  prm.declare_entry("Fine level", "node blocks", Selection("node blocks|muelu"),
+                    "Who does the finest multigrid level with MueLu (its Chebyshev sweeps and "
+                    "residual) and CG's products: node blocks = forcechain, on the symmetric "
+                    "3×3 node blocks of the stiffness (the same preconditioner to round-off, "
+                    "a third faster); muelu = MueLu's own, on Tpetra's scalar matrix. Node "
+                    "blocks need 3 DOFs per node and MueLu's default Chebyshev smoother on level "
+                    "0; otherwise, and with another smoother in the Parameter file, MueLu's is "
+                    "used, and the solver line of the log says why.");
   prm.declare_entry(
       "Stress balance tolerance", "1e-4", Double(0, 1),
       "After the solve, |mean node σ_yy − top reaction/area|/|reaction/area| must be below "
@@ -152,6 +160,7 @@ LemStage<dim>::LemStage(dealii::ParameterHandler& prm, const std::string& scene_
   prm.set("Parameter file", solver_.xml_file);
   solver_.allow_unconverged = prm.get_bool("Allow unconverged");
   solver_.initial_guess = prm.get("Initial guess");
+  solver_.muelu_fine_level = prm.get("Fine level") == "muelu";
   stress_balance_tolerance_ = prm.get_double("Stress balance tolerance");
   prm.leave_subsection();
   prm.leave_subsection();
