@@ -19,6 +19,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "lattice/node_block_matrix.h"
@@ -293,12 +294,15 @@ Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const Fin
   int all = 0;
   Teuchos::reduceAll(*A->getComm(), Teuchos::REDUCE_MIN, whole, Teuchos::outArg(all));
   if (!all) return Teuchos::null;
-  std::vector<std::size_t> row_start(rows + 1);
-  for (std::size_t r = 0; r <= rows; ++r) row_start[r] = local.graph.row_map(r);
+  // Tpetra's row offsets are size_t on this platform: read in place.
+  static_assert(std::is_same_v<
+                std::remove_const_t<std::remove_pointer_t<decltype(local.graph.row_map.data())>>,
+                std::size_t>);
+  const std::size_t* row_start = local.graph.row_map.data();
   std::shared_ptr<const NodeBlockMatrix> K;
   int symmetric = 1, all_symmetric = 0;
   try {
-    K = std::make_shared<const NodeBlockMatrix>(rows, row_start.data(), local.graph.entries.data(),
+    K = std::make_shared<const NodeBlockMatrix>(rows, row_start, local.graph.entries.data(),
                                                 local.values.data());
   } catch (const std::invalid_argument&) {
     symmetric = 0;  // Tpetra's product then

@@ -15,17 +15,17 @@ NodeBlockMatrix::NodeBlockMatrix(std::size_t rows, const std::size_t* row_start,
                                 " rows are not whole nodes of 3 DOFs");
   const std::size_t nodes = rows / kBlock;
   std::size_t ghosts = 0;
-  double largest = 0;
+  int last_column = -1;
   for (std::size_t r = 0; r < rows; ++r)
     for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
       if (column[e] < 0)
         throw std::invalid_argument("NodeBlockMatrix: negative column in row " + std::to_string(r));
       if (std::size_t(column[e]) >= rows) ++ghosts;
-      largest = std::max(largest, std::abs(value[e]));
+      last_column = std::max(last_column, column[e]);
     }
   // Node a's blocks: its diagonal block first, then the distinct column nodes b > a of its
   // three rows. Counted first, for one allocation (design.md pitfalls: fresh memory).
-  std::vector<long long> stamp(nodes, -1);
+  std::vector<long long> stamp(nodes, -1);  // the node row that last saw block b
   std::vector<std::size_t> slot(nodes, 0);
   auto for_each_upper = [&](auto&& visit) {
     for (std::size_t a = 0; a < nodes; ++a) {
@@ -60,29 +60,6 @@ NodeBlockMatrix::NodeBlockMatrix(std::size_t rows, const std::size_t* row_start,
     if (entry >= 0) block_value_[kBlock * kBlock * slot[b] + std::size_t(entry)] += v;
     block_start_[a + 1] = block_column_.size();
   });
-  // The lower entries are not stored: each must be its upper mirror (the LEM stiffness is
-  // symmetric; Jacobi scaling leaves it so to a few ulps).
-  const double floor = 1e-14 * largest;
-  for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
-      const std::size_t col = std::size_t(column[e]);
-      if (col >= rows || col / kBlock >= r / kBlock) continue;
-      const std::size_t a = col / kBlock, b = r / kBlock;  // the mirror lies in block (a, b)
-      const auto first = block_column_.begin() + std::ptrdiff_t(block_start_[a]),
-                 last = block_column_.begin() + std::ptrdiff_t(block_start_[a + 1]);
-      const auto found = std::find(first, last, static_cast<int>(b));
-      const double mirror =
-          found == last
-              ? 0.0
-              : block_value_[kBlock * kBlock * std::size_t(found - block_column_.begin()) +
-                             kBlock * (col % kBlock) + r % kBlock];
-      if (std::abs(mirror - value[e]) >
-          1e-12 * std::max(std::abs(mirror), std::abs(value[e])) + floor)
-        throw std::invalid_argument("NodeBlockMatrix: not symmetric: entry (" + std::to_string(r) +
-                                    ", " + std::to_string(col) + ") is " +
-                                    std::to_string(value[e]) + ", its mirror " +
-                                    std::to_string(mirror));
-    }
   if (ghosts > 0) {
     ghost_start_.assign(rows + 1, 0);
     ghost_column_.reserve(ghosts);
@@ -97,6 +74,24 @@ NodeBlockMatrix::NodeBlockMatrix(std::size_t rows, const std::size_t* row_start,
     }
   }
   carry_.assign(rows, 0.0);
+  // The lower entries are not stored: each must be its upper mirror (the LEM stiffness is
+  // symmetric; Jacobi scaling leaves it so to a few ulps). Checked on one product with a
+  // generic x, against the scalar rows: any entry unlike its mirror shows in its row.
+  std::vector<double> x(std::size_t(last_column) + 1), y(rows);
+  for (std::size_t j = 0; j < x.size(); ++j) x[j] = 1.0 + 0.5 * std::sin(0.7 * double(j) + 0.3);
+  multiply(x.data(), y.data());
+  for (std::size_t r = 0; r < rows; ++r) {
+    double expected = 0, scale = 0;
+    for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
+      expected += value[e] * x[std::size_t(column[e])];
+      scale += std::abs(value[e] * x[std::size_t(column[e])]);
+    }
+    if (std::abs(y[r] - expected) > 1e-12 * scale)
+      throw std::invalid_argument("NodeBlockMatrix: not symmetric: row " + std::to_string(r) +
+                                  " differs from the mirror of the upper blocks by " +
+                                  std::to_string(std::abs(y[r] - expected) / scale) +
+                                  " of its size");
+  }
 }
 
 double NodeBlockMatrix::ghost_product(std::size_t row, const double* x) const {
