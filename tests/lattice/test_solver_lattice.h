@@ -173,31 +173,30 @@ inline double relative_difference(const Eigen::VectorXd& a, const Eigen::VectorX
 }
 
 /// Half particle, half matrix (split at mid-width), contrast 100, compressed and sheared,
-/// solved to 1e-10 with forcechain's strength graph (first) and with MueLu's (second).
-inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_with_both_graphs(int n,
-                                                                                MPI_Comm comm) {
+/// solved to 1e-10 with forcechain's defaults (first) and with MueLu's own `component` (the
+/// SolverParameters flag that selects it) instead (second).
+inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_ours_and_muelus(
+    int n, MPI_Comm comm, bool SolverParameters::*component) {
   const auto g = triangular_lattice(n, n, 1.0, 0.5 * n);
   SolverParameters ours, muelus;
   ours.tolerance = muelus.tolerance = 1e-10;
-  muelus.muelu_reference_graph = true;
+  muelus.*component = true;
   Timings timings;
   const auto bcs = compression(-1e-3, 1e5);
   return {solve_lem(g, beam_model(100), bcs, ours, comm, timings, Reporter(true)),
           solve_lem(g, beam_model(100), bcs, muelus, comm, timings, Reporter(true))};
 }
 
-/// The same solve as solve_with_both_graphs, with forcechain's finest level on node blocks
-/// (first) and with MueLu's own (second).
+/// forcechain's strength graph (first) and MueLu's (second).
+inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_with_both_graphs(int n,
+                                                                                MPI_Comm comm) {
+  return solve_ours_and_muelus(n, comm, &SolverParameters::muelu_reference_graph);
+}
+
+/// forcechain's finest level on node blocks (first) and MueLu's own (second).
 inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_with_both_fine_levels(
     int n, MPI_Comm comm) {
-  const auto g = triangular_lattice(n, n, 1.0, 0.5 * n);
-  SolverParameters ours, muelus;
-  ours.tolerance = muelus.tolerance = 1e-10;
-  muelus.muelu_fine_level = true;
-  Timings timings;
-  const auto bcs = compression(-1e-3, 1e5);
-  return {solve_lem(g, beam_model(100), bcs, ours, comm, timings, Reporter(true)),
-          solve_lem(g, beam_model(100), bcs, muelus, comm, timings, Reporter(true))};
+  return solve_ours_and_muelus(n, comm, &SolverParameters::muelu_fine_level);
 }
 
 }  // namespace forcechain::lattice::test
