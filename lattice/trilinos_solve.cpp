@@ -666,8 +666,9 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
     } else {
       RCP<OP> preconditioner;
       std::string preconditioner_text;
-      // CG's products on 3 × 3 node blocks (lattice/detail/fine_level.h): 0.65 of Tpetra's
-      // time at 2.56M DOF. The true residual above stays Tpetra's, an independent check.
+      // CG's products on 3 × 3 node blocks (lattice/detail/fine_level.h), faster than Tpetra's
+      // (bench/README.md, session 14). The true residual above stays Tpetra's: an independent
+      // check of them.
       RCP<OP> fine_blocks;
       if (parameters.preconditioner == "muelu") {
         Teuchos::ParameterList muelu =
@@ -705,8 +706,7 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
               create_muelu_preconditioner(As, muelu, parameters.muelu_reference_graph, levels);
           if (levels > 0)
             preconditioner_text += ", strength graphs built by forcechain (MueLu's classical rule)";
-          // After MueLu's setup, whose freed scratch the blocks can reuse (design.md pitfalls:
-          // fresh memory is slow to touch on this VM).
+          // The blocks copy the scaled matrix, as MueLu has it.
           hierarchy_timer.stop();
           ScopedTimer blocks_timer(timings, system.label + ".setup.node_blocks");
           if (system.dofs_per_node == 3 && !parameters.muelu_fine_level)
