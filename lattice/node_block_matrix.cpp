@@ -24,7 +24,8 @@ NodeBlockMatrix::NodeBlockMatrix(std::size_t rows, const std::size_t* row_start,
       last_column = std::max(last_column, column[e]);
     }
   // Node a's blocks: its diagonal block first, then the distinct column nodes b > a of its
-  // three rows. Counted first, for one allocation (design.md pitfalls: fresh memory).
+  // three rows. Counted first, for one allocation (fresh memory is slow on this VM:
+  // bench/README.md).
   std::vector<long long> stamp(nodes, -1);  // the node row that last saw block b
   std::vector<std::size_t> slot(nodes, 0);
   auto for_each_upper = [&](auto&& visit) {

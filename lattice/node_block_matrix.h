@@ -30,7 +30,6 @@ class NodeBlockMatrix {
 
   std::size_t rows() const { return rows_; }
   std::size_t blocks() const { return block_column_.size(); }
-  std::size_t ghost_entries() const { return ghost_column_.size(); }
   bool has_ghosts() const { return !ghost_column_.empty(); }
 
   /// y = A x.

@@ -16,8 +16,7 @@ using FineOperator = Tpetra::Operator<double>;
 /// y = A x with A stored by 3 × 3 node blocks (lattice/node_block_matrix.h): the same product
 /// as A->apply, to rounding. Null if A's rows are not whole nodes of 3 DOFs on every rank, or
 /// A is not symmetric (NodeBlockMatrix stores one triangle).
-/// The operator keeps its own copy of the values: A may be scaled or freed afterwards only
-/// if the product is not wanted to follow it.
+/// The operator copies A's values: a later change of A does not reach it.
 Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const FineMatrix>& A);
 
 /// The V-cycle of `muelu` (a MueLu::TpetraOperator from create_muelu_preconditioner) with its
