@@ -287,28 +287,25 @@ class NodeBlockVCycle : public FineOperator {
 Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const FineMatrix>& A) {
   const auto local = A->getLocalMatrixHost();
   const std::size_t rows = A->getNodeNumRows();
-  int whole = rows % NodeBlockMatrix::kBlock == 0 &&
-                      A->getRowMap()->getMinGlobalIndex() % NodeBlockMatrix::kBlock == 0
-                  ? 1
-                  : 0;
-  int all = 0;
-  Teuchos::reduceAll(*A->getComm(), Teuchos::REDUCE_MIN, whole, Teuchos::outArg(all));
-  if (!all) return Teuchos::null;
   // Tpetra's row offsets are size_t on this platform: read in place.
   static_assert(std::is_same_v<
                 std::remove_const_t<std::remove_pointer_t<decltype(local.graph.row_map.data())>>,
                 std::size_t>);
-  const std::size_t* row_start = local.graph.row_map.data();
+  // Whole nodes on every rank and a symmetric matrix (NodeBlockMatrix refuses the others),
+  // else Tpetra's product; one vote for both.
   std::shared_ptr<const NodeBlockMatrix> K;
-  int symmetric = 1, all_symmetric = 0;
-  try {
-    K = std::make_shared<const NodeBlockMatrix>(rows, row_start, local.graph.entries.data(),
-                                                local.values.data());
-  } catch (const std::invalid_argument&) {
-    symmetric = 0;  // Tpetra's product then
+  int usable = A->getRowMap()->getMinGlobalIndex() % NodeBlockMatrix::kBlock == 0 ? 1 : 0;
+  if (usable) {
+    try {
+      K = std::make_shared<const NodeBlockMatrix>(rows, local.graph.row_map.data(),
+                                                  local.graph.entries.data(), local.values.data());
+    } catch (const std::invalid_argument&) {
+      usable = 0;
+    }
   }
-  Teuchos::reduceAll(*A->getComm(), Teuchos::REDUCE_MIN, symmetric, Teuchos::outArg(all_symmetric));
-  if (!all_symmetric) return Teuchos::null;
+  int all_usable = 0;
+  Teuchos::reduceAll(*A->getComm(), Teuchos::REDUCE_MIN, usable, Teuchos::outArg(all_usable));
+  if (!all_usable) return Teuchos::null;
   return rcp(new NodeBlockOperator(A, std::move(K)));
 }
 
