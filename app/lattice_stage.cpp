@@ -3,6 +3,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <cmath>
+#include <optional>
 
 #include "app/parameters.h"
 #include "mesh/lattice_builder.h"
@@ -69,6 +70,15 @@ void LatticeStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Fill pores", "false", Bool(),
                     "Fill all the pore space the bridges can reach (voidless, embedded packing); "
                     "Matrix volume fraction is then ignored.");
+  prm.declare_entry(
+      "Pore boundaries", "conforming", Selection("conforming|cut"),
+      "conforming (2D random lattices over a packing; the others are cut): nodes on the "
+      "solid's outline and mirror images beyond it, cells and facets cut at it, and the "
+      "bridges' width set on the exact geometry (lattice.exact_matrix_volume_fraction) so "
+      "that the lattice and the continuum (FEM/Domain = composite) share one solid; cut: the "
+      "box's lattice less its pores' nodes and bonds, the bridges' width set on its cells "
+      "(the solid ends at a staircase of whole cells, about a third of a bond length short of "
+      "carrying its section at each free surface).");
   prm.declare_entry("Bridge maximum gap", "0.1", Double(0),
                     "Pairs whose gap is below this fraction of the smaller diameter get a bridge.");
   prm.declare_entry(
@@ -103,6 +113,8 @@ LatticeStage<dim>::LatticeStage(dealii::ParameterHandler& prm, const std::string
   matrix_fraction_tolerance_ = prm.get_double("Matrix fraction tolerance");
   fill_pores_ = prm.get_bool("Fill pores");
   bridge_gap_ = prm.get_double("Bridge maximum gap");
+  conforming_ = prm.get("Pore boundaries") == "conforming" && dim == 2 && type_ == "random" &&
+                prm.get("Domain") == "packing";
   remove_floating_ = prm.get("Floating pieces") == "remove";
   anchored_sets_ = split_list(prm.get("Anchored sets"));
   prm.leave_subsection();
@@ -173,6 +185,7 @@ void LatticeStage<dim>::run_box(RunContext<dim>& ctx) const {
   const auto& lattice = *ctx.lattice;
   auto& s = ctx.summary;
   s.set("lattice.type", type_);
+  s.set("lattice.pore_boundaries", std::string(conforming_ ? "conforming" : "cut"));
   s.set("lattice.realization", static_cast<long long>(realization_));
   s.set("lattice.nodes", lattice.nodes());
   s.set("lattice.bonds", lattice.bonds());
@@ -214,7 +227,24 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
                   "the domain");
   }
 
-  const mesh::LatticeParameters lp = lattice_parameters(d_min / nodes_per_d_min_, domain);
+  mesh::LatticeParameters lp = lattice_parameters(d_min / nodes_per_d_min_, domain);
+  mesh::LabellingParameters lab;
+  lab.matrix_volume_fraction = matrix_volume_fraction_;
+  lab.fill_pores = fill_pores_;
+  lab.tolerance = matrix_fraction_tolerance_;
+  lab.bridge_max_gap_ratio = bridge_gap_;
+  std::optional<mesh::SolidDomain> solid;
+  if constexpr (dim == 2) {
+    if (conforming_) {
+      ScopedTimer timer(ctx.timings, "lattice.bridges");
+      // Rows of d_min/200: the bridges' area to ~1e-5 of itself, far below the tolerance.
+      const mesh::BridgeLayout layout = mesh::layout_bridges(packing, domain, lab, d_min / 200);
+      solid.emplace(packing, domain, layout.pairs, layout.width_factor);
+      lp.solid = &*solid;
+      lab.given_width_factor = layout.width_factor;
+      ctx.summary.set("lattice.exact_matrix_volume_fraction", layout.matrix_volume_fraction);
+    }
+  }
   RandomStream random(ctx.seed, random_stream_name());
   {
     ScopedTimer timer(ctx.timings, "lattice.build");
@@ -224,11 +254,6 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   const std::size_t sampled_nodes = lattice.nodes();
   const double resolution = mesh::mean_bond_length(lattice) / d_min;
 
-  mesh::LabellingParameters lab;
-  lab.matrix_volume_fraction = matrix_volume_fraction_;
-  lab.fill_pores = fill_pores_;
-  lab.tolerance = matrix_fraction_tolerance_;
-  lab.bridge_max_gap_ratio = bridge_gap_;
   mesh::LabellingReport labels;
   {
     ScopedTimer timer(ctx.timings, "lattice.label");
@@ -270,6 +295,7 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   for (bool c : lattice.bond_is_contact) contact_bonds += c;
   auto& s = ctx.summary;
   s.set("lattice.type", type_);
+  s.set("lattice.pore_boundaries", std::string(conforming_ ? "conforming" : "cut"));
   s.set("lattice.realization", static_cast<long long>(realization_));
   s.set("lattice.sampled_nodes", sampled_nodes);
   s.set("lattice.nodes", lattice.nodes());

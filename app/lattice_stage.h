@@ -43,6 +43,7 @@ class LatticeStage {
   double matrix_fraction_tolerance_ = 1e-3;
   bool fill_pores_ = false;
   double bridge_gap_ = 0.1;
+  bool conforming_ = false;  // Pore boundaries = conforming
   bool remove_floating_ = true;
   std::vector<std::string> anchored_sets_;
 };

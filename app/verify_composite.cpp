@@ -24,12 +24,14 @@ constexpr double fem_cell_size = 1.2e-4;
 // differences below twice this are not the lattice's, and are left out of its order.
 double continuum_error(double contrast) { return contrast > 10 ? 4e-3 : 1e-4; }
 
-// Lattices of one packing per row with series bonds: their mean-stress difference scatters by
-// about ±0.6 % of σ̄ at 8 nodes per d_min from one realization to the next (k^p/k^m = 100).
+// Lattices of one packing per claimed row: the mean-stress difference of series bonds on the
+// cut lattice scatters by about ±0.6 % of σ̄ at 8 nodes per d_min from one realization to the
+// next (k^p/k^m = 100).
 constexpr int series_realizations = 3;
 
 // scenes/verify/lem-vs-fem-composite.prm at `nodes` lattice nodes per minimum diameter.
-std::string scene(int nodes, const std::string& interface_bonds, double contrast, int realization) {
+std::string scene(int nodes, const std::string& interface_bonds, const std::string& pore_boundaries,
+                  double contrast, int realization) {
   std::ostringstream s;
   s << "set Dimension = 2\nset Seed = 1\nset Stages = packing, lattice, lem, fem\n"
     << "subsection Packing\n  set Source = deposition\n  set Particles = 150\n"
@@ -37,7 +39,7 @@ std::string scene(int nodes, const std::string& interface_bonds, double contrast
     << "\n  set Maximum diameter = " << 3 * minimum_diameter << "\n  set Trim top = 1\nend\n"
     << "subsection Lattice\n  set Type = random\n  set Nodes per minimum diameter = " << nodes
     << "\n  set Crop margin = 0.5\n  set Matrix volume fraction = 0.05\n  set Realization = "
-    << realization << "\nend\n"
+    << realization << "\n  set Pore boundaries = " << pore_boundaries << "\nend\n"
     << "subsection LEM\n  set Element = facet spring\n  set Shear ratio = 1\n"
     << "  set Interface bonds = " << interface_bonds
     << "\n  set Particle Young's modulus = " << contrast * matrix_modulus
@@ -82,8 +84,8 @@ coupling::VerificationRow run_scene_row(const std::string& scene_text,
   row.dofs = static_cast<long long>(summary.number("lattice.dofs"));
   row.iterations = static_cast<int>(summary.number("lem.iterations"));
   // The lattice's time: build, labelling and the LEM (a continuum or an analysis is not in it).
-  for (const char* t : {"lattice.build", "lattice.label", "lattice.connectivity", "lem.setup",
-                        "lem.assemble", "lem.solve", "lem.postprocess"})
+  for (const char* t : {"lattice.bridges", "lattice.build", "lattice.label", "lattice.connectivity",
+                        "lem.setup", "lem.assemble", "lem.solve", "lem.postprocess"})
     row.seconds += summary.number_in("timings", t, 0.0);
   return row;
 }
@@ -96,27 +98,33 @@ coupling::VerificationCase composite_verification_case(
   c.description =
       "a cemented packing (102 disks, d_max = 3 d_min, ρ^m = 0.05, facet springs α = 1) against "
       "the continuum of its particles and bridges (P2, triangles of at most 1.2e-4 m, fixed), "
-      "vertical compression, interface bonds as a phase of their own and in series, at "
-      "k^p/k^m = 10 and 100; over the lattice's nodes per d_min";
+      "vertical compression, at k^p/k^m = 10 and 100, over the lattice's nodes per d_min: "
+      "interface bonds in series on a lattice conforming to the pores (the defaults), in "
+      "series on the box's lattice cut at the pores, and as a phase of their own on it (the "
+      "reference study's lattice)";
   c.parameter = "nodes per d_min";
   c.error = "mean-stress difference |σ̄_LEM − σ̄_FEM|/|σ̄_FEM|";
   c.second_error =
       "relative L2 difference of u at the lattice nodes but for a rigid translation (the "
       "horizontal support is one node, whose own fluctuation moves all of a lattice)";
   c.criterion =
-      "with interface bonds in series, the mean σ_yy within 5 % of the continuum's at 8 nodes "
+      "with interface bonds in series on the conforming lattice, the mean σ_yy within 5 % of "
+      "the continuum's at 8 nodes "
       "per d_min for both contrasts, and its difference falling at a least-squares order of at "
       "least 1 in the bond length over 8 to 24 nodes per d_min (the lattice then converges to "
       "the continuum of its own geometry), over the rows where the difference is above twice "
       "the continuum's own error (1e-4 of σ̄ at k^p/k^m = 10, 4e-3 at 100: its change when "
-      "its cells are halved); series rows are means over three lattices of the packing; the "
-      "phase model is shown beside it, with no claim: "
-      "it is a different material (an interface phase of its own)";
+      "its cells are halved); those rows are means over three lattices of the packing; the "
+      "cut lattice and the phase model are shown beside them, with no claim (the phase model "
+      "is a different material: an interface phase of its own)";
   const std::vector<int> resolutions = {8, 12, 16, 24};
-  for (const std::string option : {"phase", "series"})
+  for (const std::string option : {"phase", "series-cut", "series"})
     for (const double contrast : {10.0, 100.0}) {
       const std::string variant = option + "-" + figure(contrast);
-      const int realizations = option == "series" ? series_realizations : 1;
+      const bool claimed = option == "series";  // series bonds, conforming lattice
+      const std::string interface_bonds = option == "phase" ? "phase" : "series";
+      const std::string pore_boundaries = claimed ? "conforming" : "cut";
+      const int realizations = claimed ? series_realizations : 1;
       std::vector<double> h, mean_stress, displacement, stress_yy;
       for (int nodes : resolutions) {
         coupling::VerificationRow row;
@@ -129,7 +137,8 @@ coupling::VerificationCase composite_verification_case(
                            ("composite-" + variant + "-" + std::to_string(nodes) +
                             (k ? "-" + std::to_string(k) : ""));
           Summary s;
-          const auto one = run_scene_row(scene(nodes, option, contrast, k), dir, comm, s);
+          const auto one = run_scene_row(
+              scene(nodes, interface_bonds, pore_boundaries, contrast, k), dir, comm, s);
           row.cell_size += one.cell_size / realizations;
           row.dofs = one.dofs;
           row.iterations = one.iterations;
@@ -158,7 +167,7 @@ coupling::VerificationCase composite_verification_case(
         for (double d : differences) spread = std::max(spread, std::abs(d - row.error));
         row.figures.push_back({"realizations", double(realizations)});
         row.figures.push_back({"mean_stress_difference_scatter", spread});
-        if (option == "series" && nodes == 8) row.error_bound = 0.05;
+        if (claimed && nodes == 8) row.error_bound = 0.05;
         progress(c.name + ": " + variant + ", " + std::to_string(nodes) +
                  " nodes per d_min, mean-stress difference " + figure(row.error, 3) +
                  (realizations > 1 ? " (mean of " + std::to_string(realizations) + ", ± " +
@@ -179,7 +188,7 @@ coupling::VerificationCase composite_verification_case(
       c.figures.push_back({"order_displacement." + variant, coupling::log_slope(h, displacement)});
       c.figures.push_back({"order_stress_yy." + variant, coupling::log_slope(h, stress_yy)});
       c.figures.push_back({"order_rows." + variant, double(h.size())});
-      if (option == "series" && !(order >= 1))
+      if (claimed && !(order >= 1))
         c.failures.push_back("the mean-stress difference of " + variant + " falls at order " +
                              figure(order, 3) + " (below 1)");
     }

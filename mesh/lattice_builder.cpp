@@ -91,9 +91,16 @@ std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
   const std::vector<Vec<2>> on_circle =
       circle.active ? circle_points(circle, random_mean_bond_over_spacing * p.spacing)
                     : std::vector<Vec<2>>{};
-  const double chord = on_circle.size() > 1 ? (on_circle[1] - on_circle[0]).norm() : p.spacing;
+  double chord = on_circle.size() > 1 ? (on_circle[1] - on_circle[0]).norm() : p.spacing;
+  // The outline's points at the circle's spacing, none closer than 0.7 spacing to another.
+  const double outline_closest = 0.7 * p.spacing;
+  const std::vector<Vec<2>> on_outline =
+      p.solid ? p.solid->outline_points(random_mean_bond_over_spacing * p.spacing, outline_closest)
+              : std::vector<Vec<2>>{};
+  if (p.solid) chord = std::min(chord, outline_closest);
   RandomSequentialAddition rsa(box, p.spacing, {nx, ny}, chord);
   for (const auto& x : on_circle) rsa.force_insert(x);
+  for (const auto& x : on_outline) rsa.force_insert(x);
   const bool faces = !circle.active || circle.hole;  // a disk has no points on the box faces
   for (long i = 0; faces && i <= nx; ++i) {
     const double x = i == nx ? hi[0] : lo[0] + box.extent()[0] * double(i) / double(nx);
@@ -106,6 +113,16 @@ std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
     rsa.force_insert(Vec<2>(hi[0], y));
   }
   rsa.fill(p.max_consecutive_failures, random);
+  if (p.solid) {
+    // The pores' points near the outline would bound the solid's cells short of it: the
+    // images do (triangulate).
+    std::vector<Vec<2>> points;
+    Vec<2> foot;
+    for (const auto& x : rsa.points())
+      if (p.solid->contains(x) || !p.solid->nearest_outline_point(x, 2 * p.spacing, foot))
+        points.push_back(x);
+    return points;
+  }
   if (!circle.active) return rsa.points();
   // The box is saturated around the circle's points; keep the domain's side.
   std::vector<Vec<2>> points;
@@ -273,17 +290,35 @@ struct BondRecord {
 // the Voronoi measures. Returns false if the band was too narrow (an unbounded real cell, or
 // cells that do not tile the box), so that the caller widens it.
 // Vertex info of the images: across a box face, across the circle.
-constexpr int box_image = -1, circle_image = -2;
+constexpr int box_image = -1, circle_image = -2, outline_image = -3;
+
+// The mirror image of a solid's point across the outline (2q − x, q its nearest point on it)
+// if x is within `band` of the outline, the image lies in a pore, and no other part of the
+// outline is nearer to it (at a pore's corners and in its narrow throats an image would cut
+// another part's cells inside the solid).
+bool outline_image_of(const SolidDomain& solid, const Vec<2>& x, double band, double on_face,
+                      Vec<2>& image) {
+  Vec<2> q;
+  if (!solid.contains(x) || !solid.nearest_outline_point(x, band, q)) return false;
+  const double distance = (x - q).norm();
+  if (distance <= on_face) return false;  // on the outline: its own image
+  image = 2 * q - x;
+  Vec<2> other;
+  return !solid.contains(image) && !solid.nearest_outline_point(image, 0.9 * distance, other);
+}
 
 bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double spacing, double band,
-                 const Circle& circle, LatticeGeometry<2>& lattice,
-                 std::vector<char>& touches_circle) {
+                 const Circle& circle, const SolidDomain* solid, double solid_area,
+                 LatticeGeometry<2>& lattice, std::vector<char>& touches_circle) {
   std::vector<std::pair<Point, int>> sites;
   sites.reserve(points.size() + points.size() / 8);
   const double on_face = 1e-9 * spacing;  // a point on a face is its own mirror image
   for (std::size_t n = 0; n < points.size(); ++n) {
     const Vec<2>& x = points[n];
     sites.emplace_back(Point(x[0], x[1]), int(n));
+    Vec<2> mirrored;
+    if (solid && outline_image_of(*solid, x, 2 * spacing, on_face, mirrored))
+      sites.emplace_back(Point(mirrored[0], mirrored[1]), outline_image);
     if (circle.active) {  // the radial image r → 2R − r of the points within band of the circle
       const Vec<2> d = x - circle.center;
       const double r = d.norm(), R = circle.radius;
@@ -363,8 +398,9 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
         Vec<2> p(f->info().x(), f->info().y()), q(g->info().x(), g->info().y());
         if (clip_segment(p, q, box)) {
           Vec<2> center = 0.5 * (p + q);
-          const double facet =
-              circle.active ? clip_segment_to_circle(p, q, circle, center) : (q - p).norm();
+          const double facet = circle.active ? clip_segment_to_circle(p, q, circle, center)
+                               : solid       ? solid->segment_in_solid(p, q, center)
+                                             : (q - p).norm();
           // A zero facet is a degenerate Delaunay edge (four cocircular points), not a pair
           // of Voronoi neighbours: it transmits nothing.
           if (facet > 1e-12 * spacing)
@@ -374,7 +410,7 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
       }
     } while (++f != done);
     if (!inside_box(cell, box)) cell = clip_to_box(std::move(cell), box);
-    lattice.node_volume[a] = polygon_area(cell);
+    lattice.node_volume[a] = solid ? solid->polygon_in_solid(cell) : polygon_area(cell);
     if (circle.active) {  // the cell cut by the circle (exact circular segments)
       const double in_disk = polygon_disk_area(cell, circle.center, circle.radius);
       lattice.node_volume[a] = circle.hole ? lattice.node_volume[a] - in_disk : in_disk;
@@ -392,15 +428,17 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
     }
   }
   const double R = circle.radius;
-  const double domain = !circle.active ? box.volume()
-                        : circle.hole  ? box.volume() - M_PI * R * R
-                                       : M_PI * R * R;
+  const double domain = solid            ? solid_area
+                        : !circle.active ? box.volume()
+                        : circle.hole    ? box.volume() - M_PI * R * R
+                                         : M_PI * R * R;
   lattice.domain_volume = circle.active ? domain : 0.0;
-  lattice.domain_volume_error = total / domain - 1;
+  lattice.domain_volume_error = domain > 0 ? total / domain - 1 : 0.0;
   // The images bound the cells at a circle only approximately: a deficit of order
   // spacing³/R per boundary cell remains (measured ~1e-4 at R/spacing = 20), a larger one
-  // means cells the band left unbounded.
-  if (std::abs(lattice.domain_volume_error) > (circle.active ? 1e-2 : 1e-9)) return false;
+  // means cells the band left unbounded. At a solid's outline the images are left out at the
+  // pores' corners and throats, where the solid's cells then stop short of it.
+  if (std::abs(lattice.domain_volume_error) > (circle.active || solid ? 1e-2 : 1e-9)) return false;
 
   const std::size_t n_bonds = lattice.bond_nodes.size();
   lattice.bond_kind.assign(n_bonds, BondKind::matrix);
@@ -475,6 +513,8 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
   require_input(p.type == LatticeType::triangular || p.max_consecutive_failures > 0,
                 "lattice: \"Max consecutive failures\" must be at least 1");
 
+  require_input(!p.solid || (p.type == LatticeType::random && p.shape == LatticeShape::box),
+                "lattice: a lattice conforming to the pores is a random lattice of the box");
   const Circle circle = circle_of(box, p);
   if (circle.active) {
     const double half = 0.5 * extent.minCoeff();
@@ -519,7 +559,20 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
   const double band_max = std::max(extent[0], extent[1]) + 2 * p.spacing;
   double band = std::min(4 * p.spacing, band_max);
   std::vector<char> touches_circle;
-  while (!triangulate(points, box, p.spacing, band, circle, lattice, touches_circle)) {
+  const double solid_area = p.solid ? p.solid->area(p.spacing / 8) : 0.0;
+  while (!triangulate(points, box, p.spacing, band, circle, p.solid, solid_area, lattice,
+                      touches_circle)) {
+    if (band >= band_max && p.solid) {
+      // The pores' points are dropped, and the images placed, within two spacings of the
+      // outline: an unsaturated lattice's cells reach farther.
+      std::ostringstream s;
+      s << "lattice: \"Pore boundaries\" = conforming needs a saturated random lattice; the "
+           "cells of this one (\"Maximum consecutive failures\" = "
+        << p.max_consecutive_failures << ") fill its solid only to " << lattice.domain_volume_error
+        << ": raise Maximum consecutive failures or set Pore "
+           "boundaries = cut";
+      throw InputError(s.str());
+    }
     if (band >= band_max)
       throw NumericalError(
           "lattice: the Voronoi cells do not tile the box even with every point mirrored");

@@ -8,6 +8,7 @@
 #include "core/random.h"
 #include "core/vec.h"
 #include "mesh/lattice_geometry.h"
+#include "mesh/solid_domain.h"
 
 namespace forcechain::mesh {
 
@@ -33,6 +34,9 @@ struct LatticeParameters {
   LatticeShape shape = LatticeShape::box;
   double radius = 0;                      // of the hole or the disk [m]
   double load_arc = 0.10471975511965977;  // disk: half-angle of the top and bottom sets [rad]
+  // Random lattice in a box: the solid of a cemented packing to conform to (solid_domain.h),
+  // or none (the box's lattice, cut at the pores later by the labelling).
+  const SolidDomain* solid = nullptr;
 };
 
 /// The lattice of the box: node positions, Voronoi cells, volumes (cell areas clipped to the
@@ -62,6 +66,13 @@ struct LatticeParameters {
 /// (the bottom node of largest x); a disk has "rim" (cells reaching outside the circle),
 /// "top" and "bottom" (the rim nodes within load_arc of the vertical axis) and "corner" (the
 /// lowest rim node).
+/// Conforming to a solid (random lattice, box shape): points are first placed on the solid's
+/// outline too (spaced ≤ 1.45 spacing, as on a circle), the box is filled around them, the
+/// points of the pores within two spacings of the outline dropped, and the cells of the
+/// solid's points within two spacings of it bounded by their mirror images across it (the
+/// nearest point of the outline); node volumes and facets are those cells and facets cut by
+/// the solid, so that the pores' nodes (labelled void later) hold none of it, and
+/// domain_volume_error is Σ V^a / solid area − 1 (the domain stays the box).
 /// Periodic boxes are not supported yet (InputError).
 template <int dim>
 LatticeGeometry<dim> build_lattice(const Box<dim>& box, const LatticeParameters& parameters,

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "mesh/solid_domain.h"
 
 namespace forcechain::mesh {
 
@@ -151,6 +152,45 @@ double disk_triangle_area(const Vec<2>& a, const Vec<2>& b, double r) {
 
 }  // namespace
 
+std::vector<std::array<int, 2>> bridge_candidate_pairs(const Packing<2>& packing,
+                                                       double max_gap_ratio) {
+  std::vector<std::array<int, 2>> pairs;
+  for (const Pair& p : neighbour_pairs(packing, max_gap_ratio)) pairs.push_back({p.i, p.j});
+  return pairs;
+}
+
+BridgeLayout layout_bridges(const Packing<2>& packing, const Box<2>& box,
+                            const LabellingParameters& p, double row) {
+  BridgeLayout layout;
+  layout.pairs = bridge_candidate_pairs(packing, p.bridge_max_gap_ratio);
+  const double box_volume = box.volume();
+  const double particles = SolidDomain(packing, box, {}, 0).area(row);
+  auto matrix_fraction = [&](double w) {
+    return w > 0 ? (SolidDomain(packing, box, layout.pairs, w).area(row) - particles) / box_volume
+                 : 0.0;
+  };
+  layout.pore_fraction_available = matrix_fraction(p.max_width_factor);
+  if (p.fill_pores) {
+    layout.width_factor = p.max_width_factor;
+  } else if (p.matrix_volume_fraction > 0) {
+    const double target = p.matrix_volume_fraction;
+    if (target - layout.pore_fraction_available > p.tolerance * target) {
+      std::ostringstream s;
+      s << "lattice: \"Matrix volume fraction\" = " << target << " exceeds the pore fraction "
+        << layout.pore_fraction_available << " that bridges can fill in this packing";
+      throw InputError(s.str());
+    }
+    // ρ^m(w) is continuous and non-decreasing: bisection, to 1e-12 of w (the bridges'
+    // widths then match the target to round-off, not to the tolerance).
+    double lo = 0, hi = p.max_width_factor;
+    while (hi - lo > 1e-12 * p.max_width_factor)
+      (matrix_fraction(0.5 * (lo + hi)) < target ? lo : hi) = 0.5 * (lo + hi);
+    layout.width_factor = 0.5 * (lo + hi);
+  }
+  layout.matrix_volume_fraction = matrix_fraction(layout.width_factor);
+  return layout;
+}
+
 double segment_length_in_disk(const Vec<2>& a, const Vec<2>& b, const Vec<2>& center,
                               double radius) {
   // |a + t d − c|² = r² for t in [0, 1]: the chord's parameters, clipped to the segment.
@@ -261,7 +301,12 @@ LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& p
   report.pore_fraction_available = available / box_volume;
 
   std::size_t steps = 0;  // number of groups that become matrix
-  if (p.fill_pores) {
+  if (p.given_width_factor >= 0) {
+    // The lattice was built over these bridges: every node within them is matrix.
+    steps =
+        std::size_t(std::upper_bound(step_width.begin(), step_width.end(), p.given_width_factor) -
+                    step_width.begin());
+  } else if (p.fill_pores) {
     steps = step_width.size();
   } else if (p.matrix_volume_fraction > 0) {
     const double target = p.matrix_volume_fraction * box_volume;
@@ -288,7 +333,9 @@ LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& p
       throw InputError(s.str());
     }
   }
-  const double w = steps == 0 ? 0.0 : step_width[steps - 1];
+  const double w = p.given_width_factor >= 0 ? p.given_width_factor
+                   : steps == 0              ? 0.0
+                                             : step_width[steps - 1];
 
   // Phases.
   lattice.node_phase.assign(n_nodes, NodePhase::void_space);

@@ -2,6 +2,7 @@
 // Phases of a lattice in a packing and cementing bridges (physics.md §2 "Phases and
 // labelling", "Cementing matrix"), and the detection of floating pieces (design.md
 // "Numerical rules"). No CGAL here: the regular triangulation lives in the .cpp.
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -24,6 +25,10 @@ struct LabellingParameters {
   // as the smaller particle: wider "bridges" would reach round the particles' sides into the
   // neighbouring pores. This bounds pore_fraction_available.
   double max_width_factor = 1;
+  // ≥ 0: the bridges' width factor w, taken as given instead of searched for on the lattice's
+  // cells (a lattice built conforming to the bridges of layout_bridges); ρ^m is then reported,
+  // not imposed.
+  double given_width_factor = -1;
 };
 
 struct LabellingReport {
@@ -55,6 +60,24 @@ struct LabellingReport {
 template <int dim>
 LabellingReport label_phases(LatticeGeometry<dim>& lattice, const Packing<dim>& packing,
                              const LabellingParameters& parameters);
+
+/// The pairs that bridges may join (i < j, sorted): as label_phases takes them.
+std::vector<std::array<int, 2>> bridge_candidate_pairs(const Packing<2>& packing,
+                                                       double max_gap_ratio);
+
+struct BridgeLayout {
+  std::vector<std::array<int, 2>> pairs;  // bridge_candidate_pairs
+  double width_factor = 0;                // w
+  double matrix_volume_fraction = 0;      // of the bridges at w, outside the particles
+  double pore_fraction_available = 0;     // at the largest w
+};
+
+/// The bridges of label_phases on the exact geometry instead of a lattice's cells: the one w
+/// at which the bridges' area outside the particles (SolidDomain::area, rows of height `row`)
+/// is ρ^m of the box, by bisection to `tolerance` of ρ^m; the largest w if the pores are
+/// filled. Throws InputError as label_phases does for a target beyond the pore fraction.
+BridgeLayout layout_bridges(const Packing<2>& packing, const Box<2>& box,
+                            const LabellingParameters& parameters, double row);
 
 /// Length of the segment [a, b] inside the disk (center, radius): the chord of the line
 /// clipped to the segment (0 if they do not meet).

@@ -104,10 +104,15 @@ TEST(Quickstart, RunsAndItsStressesBalanceTheBoundaryReactions) {
   EXPECT_LT(s.number("lem.mean_vs_boundary_stress_error"), 1e-6);
   // Compression: the top platen pushes down on the sample (Cauchy stress, tension positive).
   EXPECT_LT(s.number("lem.boundary_stress_yy"), 0);
-  // The bisection reaches the target matrix fraction (physics.md §2) to 1e-3 relative.
-  EXPECT_NEAR(s.number("lattice.matrix_volume_fraction"),
-              s.number("lattice.target_matrix_volume_fraction"),
-              1e-3 * s.number("lattice.target_matrix_volume_fraction"));
+  // The bridges reach the target matrix fraction (physics.md §2) on the exact geometry (the
+  // bisection runs to 1e-12 of w, the area rule to ~1e-6); the conforming lattice's cells hold
+  // it to their resolution: there is no closed form for that, and it scatters in sign with
+  // the lattice (+3.4 % at 8 nodes per d_min here, −2.2 % at 12, −0.3 % at 24), so the band is
+  // the size of the largest of those.
+  const double target = s.number("lattice.target_matrix_volume_fraction");
+  EXPECT_EQ(s.text("lattice.pore_boundaries"), "conforming");
+  EXPECT_NEAR(s.number("lattice.exact_matrix_volume_fraction"), target, 1e-5 * target);
+  EXPECT_NEAR(s.number("lattice.matrix_volume_fraction"), target, 0.04 * target);
   // The executable runs on the allocator it was built with (core/allocator.cpp): a link that
   // dropped jemalloc would fall back to glibc's malloc silently, and the runs would be slower.
   const std::string summary_text = read(out / "summary.json");

@@ -4,3 +4,4 @@ forcechain_test(test_mesh_convergence SOURCES test_mesh_convergence.cpp LIBS for
 forcechain_test(test_mesh_composite SOURCES test_composite_mesh.cpp LIBS forcechain_mesh LABEL unit)
 forcechain_test(test_mesh_outline_lengths SOURCES test_outline_lengths.cpp LIBS forcechain_mesh LABEL unit)
 forcechain_test(test_mesh_rsa SOURCES test_random_sequential_addition.cpp LIBS forcechain_mesh LABEL unit)
+forcechain_test(test_mesh_solid_domain SOURCES test_solid_domain.cpp LIBS forcechain_mesh forcechain_lattice LABEL unit)
