@@ -392,8 +392,10 @@ LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& p
   report.removed_nodes = removed.removed_nodes;
   report.removed_bonds = removed.removed_bonds;
 
-  // Bridges that hold matrix, renumbered in pair order.
-  std::vector<int> bridge_index(pairs.size(), -1);
+  // Bridges that hold matrix, renumbered in pair order; with a given width, every bridge of
+  // the solid the lattice was built over (one thinner than the lattice's spacing may hold no
+  // node, and is still the continuum's).
+  std::vector<int> bridge_index(pairs.size(), p.given_width_factor > 0 ? 0 : -1);
   for (int b : lattice.node_bridge)
     if (b >= 0) bridge_index[std::size_t(b)] = 0;
   lattice.bridge_pairs.clear();

@@ -53,8 +53,9 @@ struct LabellingReport {
 /// nodes left with no bond. Bridges join the pairs of the regular (weight r²) triangulation of
 /// the centres whose gap is below bridge_max_gap_ratio·min(d_i, d_j); the bridge of (i, j) is
 /// {0 ≤ s ≤ |c_j − c_i|, distance to the axis ≤ w·min(r_i, r_j)} outside both particles, with
-/// one w for all pairs chosen so that ρ^m reaches its target within `tolerance`.
-/// Fills bridge_pairs (the bridges that hold matrix), node_bridge and bridge_width_factor.
+/// one w for all pairs chosen so that ρ^m reaches its target within `tolerance`, or the
+/// given_width_factor. Fills bridge_pairs (the bridges that hold matrix; all of them with a
+/// given width factor), node_bridge and bridge_width_factor.
 /// Throws InputError if the target exceeds pore_fraction_available or cannot be resolved on
 /// this lattice. 2D only for now (3D throws InputError).
 template <int dim>

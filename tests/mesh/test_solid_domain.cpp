@@ -201,16 +201,19 @@ TEST(ConformingLattice, AStripOfCementCarriesItsWholeSection) {
 }
 
 TEST(ConformingLattice, CellsOfAPackingFillItsSolid) {
-  // Three disks and their bridges in a box: the conforming lattice's particle and matrix
+  // Four disks and their bridges in a box: the conforming lattice's particle and matrix
   // cells sum to the solid's area (the images are left out only at the pores' corners, where
   // the cells stop short of the outline: below 1 % here, against the 1e-2 the builder allows)
-  // and the particle cells to the disks' area within the same.
+  // and the particle cells to the disks' within the same.
   const Box<2> box = unit_box(3, 2);
   Packing<2> packing;
   packing.box = box;
   packing.add(Vec<2>(0.8, 1.0), 0.5);
   packing.add(Vec<2>(1.85, 1.0), 0.5);
   packing.add(Vec<2>(1.3, 1.9), 0.45);
+  // Deep in the first disk's side: the bridge of that pair (half-width ≤ 0.3 w) lies inside
+  // the two disks' union and holds no node.
+  packing.add(Vec<2>(0.8, 0.45), 0.3);
   LabellingParameters lab;
   lab.matrix_volume_fraction = 0.03;
   const BridgeLayout layout = layout_bridges(packing, box, lab, 1e-4);
@@ -229,6 +232,12 @@ TEST(ConformingLattice, CellsOfAPackingFillItsSolid) {
     (lattice.node_phase[a] == NodePhase::particle ? particle : matrix) += lattice.node_volume[a];
   const double solid_area = solid.area(1e-4);
   EXPECT_NEAR((particle + matrix) / solid_area, 1.0, 1e-2);
-  EXPECT_NEAR(report.particle_volume_error, 0.0, 1e-2);
+  // (particle_volume_error counts the lens of disks 0 and 3 twice: the union is the reference.)
+  EXPECT_NEAR(particle / SolidDomain(packing, box, {}, 0).area(1e-4), 1.0, 1e-2);
   EXPECT_NEAR(report.matrix_volume_fraction / 0.03, 1.0, 0.1);
+  // Every bridge of the solid is the lattice's (and so the continuum's), whether or not it
+  // holds a node.
+  ASSERT_EQ(layout.pairs.size(), 3u);  // (0, 1), (0, 2), (0, 3): (1, 2) is 0.105 apart
+  EXPECT_EQ(lattice.bridge_pairs.size(), layout.pairs.size());
+  EXPECT_EQ(lattice.bridge_width_factor, layout.width_factor);
 }
