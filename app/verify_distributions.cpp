@@ -15,8 +15,11 @@ namespace forcechain::app {
 namespace {
 
 // scenes/paper/lem2d-cemented.prm with 1200 disks deposited (about 1000 below the trimmed
-// top), at `nodes` lattice nodes per d_min, with the given element and interface bonds.
+// top), at `nodes` lattice nodes per d_min, with the given element and interface bonds: the
+// phase model on the paper scenes' lattice (cut at the pores), series bonds on the default
+// one (conforming to them).
 std::string scene(int nodes, const std::string& element, const std::string& interface_bonds) {
+  const char* pores = interface_bonds == "phase" ? "cut" : "conforming";
   std::ostringstream s;
   s << "set Dimension = 2\nset Seed = 2010\nset Stages = packing, lattice, lem, output\n"
     << "subsection Packing\n  set Source = deposition\n  set Particles = 1200\n"
@@ -25,7 +28,7 @@ std::string scene(int nodes, const std::string& element, const std::string& inte
     << "subsection Lattice\n  set Type = random\n  set Nodes per minimum diameter = " << nodes
     << "\n  set Crop margin = 1\n  set Matrix volume fraction = 0.01\n"
     // ρ^m moves in whole nodes: 2 % of the target at 6 nodes per d_min.
-    << "  set Matrix fraction tolerance = 0.03\nend\n"
+    << "  set Matrix fraction tolerance = 0.03\n  set Pore boundaries = " << pores << "\nend\n"
     << "subsection LEM\n  set Element = " << element
     << "\n  set Interface bonds = " << interface_bonds
     << "\n  set Particle Young's modulus = 1e10\n  set Matrix Young's modulus = 1e8\n"
@@ -103,7 +106,8 @@ coupling::VerificationCase distribution_resolution_case(
   c.description =
       "a cemented sample made as the reference one (deposition, d_max = 3 d_min, ρ^m = 0.01, "
       "k^p/k^m = 100, about 1000 disks), vertical compression, beams and facet springs with "
-      "interface bonds as a phase and in series; over the lattice's nodes per d_min";
+      "interface bonds as a phase (on the paper scenes' lattice, cut at the pores) and in "
+      "series (on the default one, conforming to them); over the lattice's nodes per d_min";
   c.parameter = "nodes per d_min";
   c.error = "|β_c − β_c(finest)|/β_c(finest), β_c the σ_yy PDF's compressive tail exponent";
   c.second_error = "|β_f − β_f(finest)|/β_f(finest), β_f the contact-force PDF's exponent";
@@ -174,24 +178,33 @@ coupling::VerificationCase distribution_resolution_case(
            series(&DistributionFigures::tensile_share, &DistributionFigures::tensile_share_error)},
           {"beta_force",
            series(&DistributionFigures::beta_force, &DistributionFigures::beta_force_error)}};
+      // The paper scenes' lattice (beams, interface phase, cut at the pores) runs at 12 nodes
+      // per d_min: its figures must have settled there.
+      const double claimed_by = element_name == "beam" && option == "phase" ? 12 : 16;
       for (const auto& [name, from] : converged) {
         c.figures.push_back({"converged_from." + variant + "." + name, from});
-        if (name == "beta_tension") continue;  // reported; the criterion says why
-        if (!(from > 0 && from <= 16))
+        // Reported, not claimed: the criterion says why.
+        if (name == "beta_tension" || (name == "tensile_share" && option != "phase")) continue;
+        if (!(from > 0 && from <= claimed_by))
           c.failures.push_back(variant + ": " + name +
                                (from > 0 ? " settles only from " + figure(from) + " nodes per d_min"
                                          : " has not settled at 24 nodes per d_min"));
       }
     }
   c.criterion =
-      "in every variant the compressive tail exponent β_c, the tensile share and the "
-      "contact-force exponent β_f have settled by 16 nodes per d_min: from there on each row is "
-      "within max(5 %, two combined standard errors) of the 24-node row (the standard errors "
-      "of the exponential tails by maximum likelihood, β/√n, and the binomial one of the "
-      "tensile share); converged_from.<variant>.<figure> gives the coarsest resolution from "
-      "which it holds (0: not even 16). The tensile exponent β_t is reported with no claim: "
-      "the tension is carried where bridges meet particles and at the contacts' edges, where "
-      "the continuum's stress is singular, and each refinement resolves more of it";
+      "in every variant the compressive tail exponent β_c and the contact-force exponent β_f "
+      "have settled by 16 nodes per d_min, and with the interface as a phase on the cut lattice "
+      "the tensile share too (by 12 with beams: the paper scenes' lattice and resolution): from "
+      "there on each row is within max(5 %, two combined standard errors) of the 24-node row "
+      "(the standard errors of the exponential tails by maximum likelihood, β/√n, and the "
+      "binomial one of the tensile share); converged_from.<variant>.<figure> gives the coarsest "
+      "resolution from which it holds (0: not even 16). Reported with no claim: the tensile "
+      "exponent β_t, and the tensile share of series bonds on the conforming lattice. The "
+      "tension is carried where bridges meet particles and at the contacts' edges, re-entrant "
+      "corners of the solid where the continuum's stress is singular: on the cut lattice each "
+      "refinement resolves more of its tail; on the conforming one, whose outline has those "
+      "corners sharp, the tail's exponent settles early and the share of tensile nodes keeps "
+      "falling with the bond length";
   coupling::finish_case(c);
   return c;
 }

@@ -254,20 +254,25 @@ fs::path composite_variant(const fs::path& dir,
 }  // namespace
 
 // The heterogeneous composite (scenes/verify/lem-vs-fem-composite.prm): the continuum of the
-// packing's particles and the lattice's bridges on a CGAL triangle mesh. At k^p/k^m = 1 the
-// two methods model one porous elastic body (facet springs with α = 1 are elastically uniform),
-// which has no closed form: they differ by the lattice's resolution of the pores, whose
-// jagged free surfaces leave about 0.3 bond lengths of each surface's section unloaded (a
-// strip cut from a random lattice at W/h = 15 carries 3.9 % less than E ε W), 5.7 % here at
-// 8 nodes per d_min (6.5 % allowed).
+// packing's particles and bridges on a CGAL triangle mesh. At k^p/k^m = 1 the two methods
+// model one porous elastic body (facet springs with α = 1 are elastically uniform), which has
+// no closed form: they differ by the lattice's resolution of the pores. The box's lattice cut
+// at them ends at a staircase of whole cells whose outer bonds are gone (a strip of W = 15
+// bonds carries 3.6 % less than E ε W: tests/mesh/test_solid_domain.cpp), 5.7 % softer here at
+// 8 nodes per d_min; the lattice conforming to the pores (the default) is the softer by the
+// curvature of their outlines and the corners where its images are left out only, 4.3 %
+// (5 % allowed, and at most 0.85 of the cut lattice's).
 TEST(FemComposite, HomogeneousPorousBodyAgrees) {
   const fs::path out = fresh_dir("composite-contrast-1");
-  const auto scene = composite_variant(out / "scene", {{"set Particle Young's modulus = 1e10",
-                                                        "set Particle Young's modulus = 1e9"}});
+  const std::pair<std::string, std::string> one_modulus = {"set Particle Young's modulus = 1e10",
+                                                           "set Particle Young's modulus = 1e9"};
+  const auto scene = composite_variant(out / "scene", {one_modulus});
   const auto r = run("run " + scene.string() + " --output " + (out / "run").string() + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto s = summary(out / "run");
-  EXPECT_LT(s.number("fem.mean_stress_vs_lattice"), 0.065);
+  EXPECT_EQ(s.text("lattice.pore_boundaries"), "conforming");
+  const double conforming = s.number("fem.mean_stress_vs_lattice");
+  EXPECT_LT(conforming, 0.05);
   EXPECT_LT(s.number("fem.stress_yy_distribution.all.mean_lem") /
                 s.number("fem.stress_yy_distribution.all.mean_fem"),
             1);  // the free surfaces make the lattice the softer
@@ -276,15 +281,25 @@ TEST(FemComposite, HomogeneousPorousBodyAgrees) {
   EXPECT_LT(s.number("fem.stress_yy_distribution.particle.ks_distance"), 0.07);
   EXPECT_NEAR(s.number("fem.stress_yy_distribution.all.spread_lem"),
               s.number("fem.stress_yy_distribution.all.spread_fem"), 0.05);
+  const auto cut_scene =
+      composite_variant(out / "cut-scene", {one_modulus,
+                                            {"set Matrix volume fraction     = 0.05",
+                                             "set Matrix volume fraction     = 0.05\n"
+                                             "  set Pore boundaries = cut"}});
+  const auto rc =
+      run("run " + cut_scene.string() + " --output " + (out / "cut").string() + " --quiet");
+  ASSERT_EQ(rc.exit_code, 0) << rc.err;
+  const double cut = summary(out / "cut").number("fem.mean_stress_vs_lattice");
+  EXPECT_LT(conforming, 0.85 * cut) << "cut " << cut;
   fs::remove_all(out);
 }
 
-// At k^p/k^m = 10 with interface bonds in series (the default) the lattice meets the continuum
-// of its own geometry: the mean σ_yy within 5 % at 8 nodes per d_min (issue target, 3.7 %
-// measured), and the difference falls at least at first order in the bond length (8 → 12
-// nodes per d_min: at most (8/12)·1.1 of the coarse one; 0.64 measured). With the interface as
-// a phase of its own (E^m over every interface bond, half of which lies in a particle: a soft
-// skin round each particle) it is several times larger (36 % measured).
+// At k^p/k^m = 10 with interface bonds in series on the lattice conforming to the pores (the
+// defaults) the lattice meets the continuum of its own geometry: the mean σ_yy within 5 % at 8
+// nodes per d_min (issue target, 3.3 % measured), and the difference falls at least at first
+// order in the bond length (8 → 12 nodes per d_min: at most (8/12)·1.1 of the coarse one; 0.40
+// measured). With the interface as a phase of its own (E^m over every interface bond, half of
+// which lies in a particle: a soft skin round each particle) it is several times larger.
 TEST(FemComposite, SeriesBondsMeetTheContinuumOfTheirGeometry) {
   const fs::path out = fresh_dir("composite");
   const auto r = run("run " + std::string(SHIPPED_SCENES) +
@@ -292,12 +307,13 @@ TEST(FemComposite, SeriesBondsMeetTheContinuumOfTheirGeometry) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto s = summary(out);
   EXPECT_EQ(s.text("lem.interface_bonds"), "series");
-  // The mesh: the disks' area in equal-area polygons, the bridges' matrix within 5 % of the
-  // lattice's Voronoi measure of it, every lattice node compared.
+  // The mesh: the disks' area in equal-area polygons, the bridges' matrix that of the exact
+  // geometry the lattice conforms to (to 1 %: the disks' polygons move the bridges' ends by
+  // 1e-3 of their length), every lattice node compared.
   EXPECT_LT(std::abs(s.number("fem.composite.particle_volume_error")), 1e-4);
-  EXPECT_NEAR(
-      s.number("fem.composite.matrix_volume_fraction") / s.number("lattice.matrix_volume_fraction"),
-      1, 0.05);
+  EXPECT_NEAR(s.number("fem.composite.matrix_volume_fraction") /
+                  s.number("lattice.exact_matrix_volume_fraction"),
+              1, 0.01);
   EXPECT_EQ(s.number("fem.stress_yy_distribution.all.nodes"), s.number("lattice.nodes"));
   EXPECT_LT(s.number("fem.relative_residual"), 1e-9);
   const double coarse = s.number("fem.mean_stress_vs_lattice");
