@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "core/contact_network.h"
+#include "core/lattice_geometry.h"
+#include "core/lattice_solution.h"
 #include "core/packing.h"
 #include "core/progress.h"
 #include "core/summary.h"
@@ -20,9 +22,7 @@
 #include "coupling/lattice_calibration.h"
 #include "coupling/lattice_comparison.h"
 #include "io/hdf5_file.h"
-#include "lattice/lattice_solution.h"
 #include "lattice/lem_model.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::app {
 

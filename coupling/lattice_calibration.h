@@ -10,10 +10,10 @@
 
 #include <vector>
 
+#include "core/lattice_geometry.h"
 #include "core/progress.h"
 #include "core/timings.h"
 #include "lattice/lem_model.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::coupling {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "core/lattice_geometry.h"
+#include "core/lattice_solution.h"
 #include "coupling/fem_elasticity.h"
-#include "lattice/lattice_solution.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::coupling {
 

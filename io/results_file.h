@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "core/contact_network.h"
+#include "core/lattice_geometry.h"
+#include "core/lattice_solution.h"
 #include "core/packing.h"
 #include "io/hdf5_file.h"
-#include "lattice/lattice_solution.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::io {
 

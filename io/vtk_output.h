@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "core/contact_network.h"
+#include "core/lattice_geometry.h"
+#include "core/lattice_solution.h"
 #include "core/packing.h"
-#include "lattice/lattice_solution.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::io {
 

@@ -1,4 +1,4 @@
-# The lattice module sees the mesh types (header-only) but not the mesh library.
+# The lattice module reads the lattice's types from core (core/lattice_geometry.h), not mesh.
 # Trilinos stays private and inside trilinos_solve.cpp (design.md: no heavy headers in public ones).
 find_package(Trilinos 13.2 REQUIRED COMPONENTS Tpetra Belos MueLu Amesos2 Teuchos)
 

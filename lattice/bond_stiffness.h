@@ -4,8 +4,8 @@
 // then node b, all in the global frame.
 #include <Eigen/Core>
 
+#include "core/lattice_geometry.h"
 #include "lattice/lem_model.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::lattice {
 

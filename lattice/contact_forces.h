@@ -2,9 +2,9 @@
 // Interparticle forces from a solved lattice (physics.md §2, "Contact forces from the
 // lattice"), as a ContactNetwork with method "lem".
 #include "core/contact_network.h"
+#include "core/lattice_geometry.h"
+#include "core/lattice_solution.h"
 #include "core/packing.h"
-#include "lattice/lattice_solution.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::lattice {
 

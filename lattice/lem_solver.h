@@ -11,12 +11,12 @@
 #include <utility>
 #include <vector>
 
+#include "core/lattice_geometry.h"
+#include "core/lattice_solution.h"
 #include "core/progress.h"
 #include "core/timings.h"
 #include "lattice/bond_stiffness.h"
-#include "lattice/lattice_solution.h"
 #include "lattice/lem_model.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::lattice {
 

@@ -3,10 +3,10 @@
 // (physics.md §2). Plain Eigen: the solver (lem_solver) calls this after its solve.
 #include <vector>
 
+#include "core/lattice_geometry.h"
+#include "core/lattice_solution.h"
 #include "lattice/bond_stiffness.h"
-#include "lattice/lattice_solution.h"
 #include "lattice/lem_model.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::lattice {
 

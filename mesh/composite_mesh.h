@@ -8,9 +8,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/lattice_geometry.h"
 #include "core/packing.h"
 #include "core/vec.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::mesh {
 

@@ -4,10 +4,10 @@
 // No CGAL here: the triangulation lives in lattice_builder.cpp.
 #include <cstddef>
 
+#include "core/lattice_geometry.h"
 #include "core/progress.h"
 #include "core/random.h"
 #include "core/vec.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::mesh {
 

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "mesh/lattice_geometry.h"
+#include "core/lattice_geometry.h"
 
 namespace forcechain::mesh {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "core/lattice_geometry.h"
 #include "core/packing.h"
 #include "mesh/lattice_compaction.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::mesh {
 

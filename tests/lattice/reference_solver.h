@@ -11,10 +11,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/lattice_geometry.h"
+#include "core/lattice_solution.h"
 #include "lattice/bond_stiffness.h"
-#include "lattice/lattice_solution.h"
 #include "lattice/postprocess.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::lattice::testing {
 

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
+#include "core/lattice_geometry.h"
 #include "lattice/bond_stiffness.h"
 #include "lattice/lem_solver.h"
-#include "mesh/lattice_geometry.h"
 
 namespace forcechain::lattice::test {
 

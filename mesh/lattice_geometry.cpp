@@ -1,1 +1,0 @@
-#include "mesh/lattice_geometry.h"
