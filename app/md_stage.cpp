@@ -426,7 +426,7 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
       kept.box = box;
       plain = kept;
     }
-    particles = dem::ParticleState<dim>::from_packing(plain, materials);
+    particles = dem::particles_from_packing(plain, materials);
     particles.clamp = clamp;
   }
   std::vector<dem::PlaneWall<dim>> walls;

@@ -1,5 +1,5 @@
 #pragma once
-// Shared geometric value types: fixed-size vectors and axis-aligned boxes.
+// Shared geometric value types: fixed-size vectors, rotation vectors and axis-aligned boxes.
 #include <Eigen/Core>
 #include <array>
 
@@ -10,6 +10,14 @@ using Vec = Eigen::Matrix<double, dim, 1>;
 
 template <int dim>
 using Mat = Eigen::Matrix<double, dim, dim>;
+
+/// Components of a rotation, angular velocity, torque or moment: 1 in 2D (about the
+/// out-of-plane z axis), 3 in 3D.
+template <int dim>
+constexpr int angular_dim = dim == 2 ? 1 : 3;
+
+template <int dim>
+using AngularVec = Eigen::Matrix<double, angular_dim<dim>, 1>;
 
 /// Axis-aligned domain [min, max] with optional periodicity per axis.
 template <int dim>

@@ -25,12 +25,9 @@
 
 namespace forcechain::dem {
 
-template <int dim>
-constexpr int angular_dim = dim == 2 ? 1 : 3;
-
-/// Angular velocity, torque, moment: 1 component in 2D (z), 3 in 3D.
-template <int dim>
-using AngularVec = Eigen::Matrix<double, angular_dim<dim>, 1>;
+// Angular velocity, torque, moment: 1 component in 2D (z), 3 in 3D (core/vec.h).
+using forcechain::angular_dim;
+using forcechain::AngularVec;
 
 /// ω × r (in 2D ω is the z component: ω × r = ω (−r_y, r_x)).
 template <int dim>

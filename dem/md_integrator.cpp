@@ -98,8 +98,8 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
   const std::size_t n = particles_.size();
   require_input(n > 0, "md: no particles");
   require_input(materials_.materials() > 0, "md: the material table has no material");
-  particles_.validate(materials_);
-  for (const auto& wall : walls_) wall.validate(materials_);
+  particles_.validate(materials_.materials());
+  for (const auto& wall : walls_) wall.validate(materials_.walls());
   check_clamps(particles_);
   require_input(parameters_.gravity.allFinite(), "md: gravity is not finite");
   require_input(std::isfinite(parameters_.time_step) && parameters_.time_step >= 0,
@@ -609,7 +609,7 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
   for (const auto& h : s.wall_history)
     require_input(h.size() == particles_.size(),
                   "md restart: wall history of " + count(h.size()) + " particles");
-  s.particles.validate(materials_);
+  s.particles.validate(materials_.materials());
   check_clamps(s.particles);
   particles_ = s.particles;
   kicks_current_ = false;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/contact_network.h"
+#include "core/md_state.h"
 #include "dem/contact_geometry.h"
 #include "dem/materials.h"
 #include "dem/md_interaction.h"
@@ -40,24 +41,10 @@ namespace forcechain::dem {
 
 enum class NormalLawKind { linear, hertz_mindlin };
 
-/// Everything a contact keeps from step to step (kept per pair, dropped when it opens).
-template <int dim>
-struct ContactHistory {
-  TangentialHistory<dim> tangential;
-  RollingHistory<dim> rolling;
-};
-
-/// What a contact law returns for one pair: the force and rolling moment of j on i.
-template <int dim>
-struct ContactForce {
-  double normal_force = 0;                                   // f_n, compressive > 0 [N]
-  Vec<dim> tangential_force = Vec<dim>::Zero();              // f_t on i [N]
-  AngularVec<dim> rolling_moment = AngularVec<dim>::Zero();  // M_r on i [N·m]
-  /// −f_n n + f_t.
-  Vec<dim> force_on_i(const Vec<dim>& normal) const {
-    return -normal_force * normal + tangential_force;
-  }
-};
+// The contacts' histories and forces, plain data (core/md_state.h).
+using forcechain::ContactForce;
+using forcechain::ContactHistory;
+using forcechain::MdContact;
 
 /// The laws of one pair of materials (or a material and a wall), built from its
 /// PairParameters: the normal law (linear spring-dashpot with γ_n from e and the pair's m*,
@@ -198,14 +185,6 @@ struct MdParameters {
   std::size_t prefetch_particles = 30000;
 };
 
-/// Per contact of the last force evaluation (particle pairs).
-template <int dim>
-struct MdContact {
-  int i, j;
-  Vec<dim> point, normal, branch;
-  ContactForce<dim> force;
-};
-
 /// Energy flows of an MdSystem's steps since MdSystem::start_energy_ledger(), for the budget
 ///   W_boundary = ΔE_k + ΔE_elastic + ΔE_gravity + D_damping + D_friction
 /// (E_k, E_elastic, E_gravity: MdSystem's kinetic_energy, elastic_energy, gravitational_energy).
@@ -231,26 +210,9 @@ struct EnergyLedger {
   long steps = 0;
 };
 
-/// The whole dynamic state of an MdSystem, for checkpoints: restore(snapshot()) continues
-/// the run bit for bit (serial).
-template <int dim>
-struct MdSnapshot {
-  ParticleState<dim> particles;
-  Box<dim> box;
-  std::vector<PlaneWall<dim>> walls;
-  typename NeighbourList<dim>::State neighbours;
-  std::vector<ContactHistory<dim>> history;                    // parallel to neighbours.pairs
-  std::vector<std::vector<ContactHistory<dim>>> wall_history;  // [wall][particle]
-  std::vector<MdContact<dim>> contacts;
-  double wall_contact_force_sum = 0;
-  int wall_contact_count = 0;
-  Mat<dim> stress_moment = Mat<dim>::Zero();
-  Mat<dim> velocity_gradient = Mat<dim>::Zero();
-  double lees_edwards_offset = 0, time = 0;
-  long steps = 0;
-  bool friction_enabled = true;
-  std::vector<std::vector<double>> interaction_states;  // in the order they were added
-};
+/// The whole dynamic state of an MdSystem, for checkpoints (core/md_state.h):
+/// restore(snapshot()) continues the run bit for bit (serial).
+using forcechain::MdSnapshot;
 
 template <int dim>
 class MdSystem {

@@ -18,19 +18,16 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/md_state.h"
 #include "core/vec.h"
 
 namespace forcechain::dem {
 
-/// One candidate pair: i < j, and the periodic image of j that is within reach of i. The
-/// branch vector is c_j + image_shift(image, box, offset) − c_i, with c the positions given
-/// to build() (taken as they are, wrapped into the box or not) and the box and offset of the
-/// current step (the images follow the cell as it deforms).
-template <int dim>
-struct NeighbourPair {
-  int i, j;
-  std::array<int, dim> image;  // periodic image counts per axis (0 on non-periodic axes)
-};
+/// One candidate pair (core/md_state.h): i < j, and the periodic image of j that is within
+/// reach of i. The branch vector is c_j + image_shift(image, box, offset) − c_i, with c the
+/// positions given to build() (taken as they are, wrapped into the box or not) and the box
+/// and offset of the current step (the images follow the cell as it deforms).
+using forcechain::NeighbourPair;
 
 /// Translation of the periodic image with counts n: Σ_d n_d L_d e_d, plus n_y·offset along
 /// x (Lees–Edwards: the images above and below the cell, across the y faces, slide by the
@@ -104,17 +101,7 @@ class NeighbourList {
 
   /// Everything the list remembers, for checkpoints: a list restored with set_state() makes
   /// the same rebuild decisions and the same pairs as the one it was taken from.
-  struct State {
-    std::vector<NeighbourPair<dim>> pairs;
-    std::vector<std::size_t> row_begin;
-    std::vector<Vec<dim>> reference_positions;
-    Box<dim> reference_box;
-    double reference_offset = 0;
-    std::array<int, dim> reference_wrap{};
-    bool built = false;
-    std::size_t candidate_checks = 0, builds = 0;
-    int levels = 0;
-  };
+  using State = NeighbourListState<dim>;
   State state() const;
   /// InputError when the state is inconsistent (row starts not matching the pairs).
   void set_state(const State& state);

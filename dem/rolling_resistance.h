@@ -4,15 +4,12 @@
 //   M_r ← M_r − k_r ω_r dt,  |M_r| ≤ μ_r R* f_n,
 // ω_r = ω_i − ω_j without its twisting part along n (3D). The moment is reset to the cap
 // when it rolls. M_r acts on i, −M_r on j.
+#include "core/md_state.h"
 #include "dem/contact_geometry.h"
 
 namespace forcechain::dem {
 
-template <int dim>
-struct RollingHistory {
-  AngularVec<dim> moment = AngularVec<dim>::Zero();  // stored rolling moment on i [N·m]
-  bool rolling = false;                              // the last update hit the cap
-};
+using forcechain::RollingHistory;  // plain data: core/md_state.h
 
 class RollingResistance {
  public:

@@ -9,18 +9,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/md_state.h"
 #include "dem/contact_geometry.h"
 
 namespace forcechain::dem {
 
-/// The history slot of one contact, owned by the caller (kept per pair across steps,
-/// dropped when the contact opens).
-template <int dim>
-struct TangentialHistory {
-  Vec<dim> spring = Vec<dim>::Zero();  // stored spring force on i [N]
-  Vec<dim> normal = Vec<dim>::Zero();  // the normal the spring was stored with (0: none)
-  bool sliding = false;                // the last update hit the Coulomb cap
-};
+/// The history slot of one contact (plain data: core/md_state.h).
+using forcechain::TangentialHistory;
 
 /// Carries a stored tangential vector (spring force, bending moment), which lies in the tangent
 /// plane of `old_normal` (to round-off), into that of `new_normal`, also spinning it by

@@ -19,11 +19,12 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_library(forcechain_io SHARED hdf5_file.cpp results_file.cpp packing_import.cpp vtk_output.cpp
                                 md_checkpoint.cpp md_series.cpp)
-# The static forcechain_core and forcechain_dem objects pulled into this library stay private
-# to it (the executable has its own copy).
+# The static forcechain_core objects pulled into this library stay private to it (the
+# executable has its own copy).
 target_link_options(forcechain_io PRIVATE LINKER:--no-undefined LINKER:--exclude-libs,ALL)
-# forcechain_dem: the MD checkpoints and output series take its MdSnapshot and MdSystem.
-target_link_libraries(forcechain_io PUBLIC forcechain_core forcechain_dem PRIVATE ${VTK_LIBRARIES})
+# Only core: the lattice's and MD's plain types that io writes live there (core/lattice_*.h,
+# core/md_state.h), not in mesh/, lattice/ or dem/.
+target_link_libraries(forcechain_io PUBLIC forcechain_core PRIVATE ${VTK_LIBRARIES})
 target_include_directories(forcechain_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(forcechain_io PRIVATE ${HDF5_C_DEFINITIONS})
 target_link_libraries(forcechain_io PRIVATE ${HDF5_C_LIBRARIES})

@@ -65,20 +65,20 @@ bool all_zero_bits(const double* values, int n) {
 }
 
 template <int dim>
-bool is_default(const dem::ContactHistory<dim>& h) {
+bool is_default(const ContactHistory<dim>& h) {
   return !h.tangential.sliding && !h.rolling.rolling &&
          all_zero_bits(h.tangential.spring.data(), dim) &&
          all_zero_bits(h.tangential.normal.data(), dim) &&
-         all_zero_bits(h.rolling.moment.data(), dem::angular_dim<dim>);
+         all_zero_bits(h.rolling.moment.data(), angular_dim<dim>);
 }
 
 template <int dim>
 void write_histories(H5File& file, const std::string& group,
-                     const std::vector<dem::ContactHistory<dim>>& histories) {
-  constexpr int a = dem::angular_dim<dim>;
+                     const std::vector<ContactHistory<dim>>& histories) {
+  constexpr int a = angular_dim<dim>;
   const std::size_t n = histories.size();
   std::vector<Vec<dim>> spring, normal;
-  std::vector<dem::AngularVec<dim>> moment;
+  std::vector<AngularVec<dim>> moment;
   std::vector<int> sliding, rolling;
   for (const auto& h : histories) {
     spring.push_back(h.tangential.spring);
@@ -100,7 +100,7 @@ std::vector<long long> to_long_long(const std::vector<T>& values) {
 }
 
 template <int dim>
-void check_snapshot(const dem::MdSnapshot<dim>& s) {
+void check_snapshot(const MdSnapshot<dim>& s) {
   const auto& p = s.particles;
   const std::size_t n = p.size();
   const auto require = [](bool ok, const std::string& what) {
@@ -118,8 +118,8 @@ void check_snapshot(const dem::MdSnapshot<dim>& s) {
 }  // namespace
 
 template <int dim>
-void write_md_snapshot(H5File& file, const dem::MdSnapshot<dim>& s, const std::string& g) {
-  constexpr int a = dem::angular_dim<dim>;
+void write_md_snapshot(H5File& file, const MdSnapshot<dim>& s, const std::string& g) {
+  constexpr int a = angular_dim<dim>;
   check_snapshot(s);
   const std::string root = object_of(g);
   if (!g.empty()) file.create_group(g);
@@ -212,7 +212,7 @@ void write_md_snapshot(H5File& file, const dem::MdSnapshot<dim>& s, const std::s
   file.create_group(whg);
   std::vector<long long> sizes;
   std::vector<int> wall_index, particle_index;
-  std::vector<dem::ContactHistory<dim>> entries;
+  std::vector<ContactHistory<dim>> entries;
   for (std::size_t k = 0; k < s.wall_history.size(); ++k) {
     sizes.push_back(static_cast<long long>(s.wall_history[k].size()));
     for (std::size_t i = 0; i < s.wall_history[k].size(); ++i) {
@@ -233,7 +233,7 @@ void write_md_snapshot(H5File& file, const dem::MdSnapshot<dim>& s, const std::s
   std::vector<int> ci, cj;
   std::vector<Vec<dim>> cpoint, cnormal, cbranch, ctangential;
   std::vector<double> cnormal_force;
-  std::vector<dem::AngularVec<dim>> crolling;
+  std::vector<AngularVec<dim>> crolling;
   for (const auto& contact : s.contacts) {
     ci.push_back(contact.i);
     cj.push_back(contact.j);
@@ -387,14 +387,14 @@ class SnapshotReader {
 };
 
 template <int dim>
-std::vector<dem::ContactHistory<dim>> read_histories(const SnapshotReader& r,
-                                                     const std::string& group, std::size_t n) {
+std::vector<ContactHistory<dim>> read_histories(const SnapshotReader& r, const std::string& group,
+                                                std::size_t n) {
   const auto spring = r.vectors<Vec<dim>>(group + "/tangential_spring", n);
   const auto normal = r.vectors<Vec<dim>>(group + "/tangential_normal", n);
   const auto sliding = r.indices(group + "/sliding", n, 1);
-  const auto moment = r.vectors<dem::AngularVec<dim>>(group + "/rolling_moment", n);
+  const auto moment = r.vectors<AngularVec<dim>>(group + "/rolling_moment", n);
   const auto rolling = r.indices(group + "/rolling", n, 1);
-  std::vector<dem::ContactHistory<dim>> histories(n);
+  std::vector<ContactHistory<dim>> histories(n);
   for (std::size_t k = 0; k < n; ++k) {
     histories[k].tangential.spring = spring[k];
     histories[k].tangential.normal = normal[k];
@@ -413,9 +413,9 @@ std::size_t to_size(const SnapshotReader& r, long long value, const std::string&
 }  // namespace
 
 template <int dim>
-dem::MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) {
+MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) {
   const SnapshotReader r(file, g);
-  dem::MdSnapshot<dim> s;
+  MdSnapshot<dim> s;
   s.time = r.scalar("", "time");
   s.steps = static_cast<long>(r.integer("", "steps"));
   s.lees_edwards_offset = r.scalar("", "lees_edwards_offset");
@@ -433,8 +433,8 @@ dem::MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) 
   const std::size_t n = p.position.size();
   p.velocity = r.vectors<Vec<dim>>("particles/velocity", n);
   p.force = r.vectors<Vec<dim>>("particles/force", n);
-  p.angular_velocity = r.vectors<dem::AngularVec<dim>>("particles/angular_velocity", n);
-  p.torque = r.vectors<dem::AngularVec<dim>>("particles/torque", n);
+  p.angular_velocity = r.vectors<AngularVec<dim>>("particles/angular_velocity", n);
+  p.torque = r.vectors<AngularVec<dim>>("particles/torque", n);
   p.radius = r.column<double>("particles/radius", n);
   p.mass = r.column<double>("particles/mass", n);
   p.inertia = r.column<double>("particles/inertia", n);
@@ -495,7 +495,7 @@ dem::MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) 
   s.wall_history.resize(sizes.size());
   for (std::size_t k = 0; k < sizes.size(); ++k)
     s.wall_history[k].assign(to_size(r, sizes[k], "a size in " + r.path("wall_history/size")),
-                             dem::ContactHistory<dim>());
+                             ContactHistory<dim>());
   const auto wall_index = r.column<int>("wall_history/wall", any_rows);
   const std::size_t entries = wall_index.size();
   const auto particle_index = r.column<int>("wall_history/particle", entries);
@@ -517,7 +517,7 @@ dem::MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) 
   const auto cbranch = r.vectors<Vec<dim>>("contacts/branch", c);
   const auto cnormal_force = r.column<double>("contacts/normal_force", c);
   const auto ctangential = r.vectors<Vec<dim>>("contacts/tangential_force", c);
-  const auto crolling = r.vectors<dem::AngularVec<dim>>("contacts/rolling_moment", c);
+  const auto crolling = r.vectors<AngularVec<dim>>("contacts/rolling_moment", c);
   s.contacts.resize(c);
   for (std::size_t k = 0; k < c; ++k) {
     auto& contact = s.contacts[k];
@@ -546,7 +546,7 @@ dem::MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) 
 }
 
 template <int dim>
-void write_md_checkpoint(const std::string& path, const dem::MdSnapshot<dim>& snapshot,
+void write_md_checkpoint(const std::string& path, const MdSnapshot<dim>& snapshot,
                          const MdProtocolState& protocol,
                          const std::vector<PhaseContactNetwork<dim>>& phases) {
   check_snapshot(snapshot);
@@ -623,13 +623,13 @@ MdCheckpoint<dim> read_md_checkpoint(const std::string& path) {
   return checkpoint;
 }
 
-#define FORCECHAIN_IO_INSTANTIATE(D)                                                          \
-  template void write_md_checkpoint<D>(const std::string&, const dem::MdSnapshot<D>&,         \
-                                       const MdProtocolState&,                                \
-                                       const std::vector<PhaseContactNetwork<D>>&);           \
-  template MdCheckpoint<D> read_md_checkpoint<D>(const std::string&);                         \
-  template void write_md_snapshot<D>(H5File&, const dem::MdSnapshot<D>&, const std::string&); \
-  template dem::MdSnapshot<D> read_md_snapshot<D>(const H5File&, const std::string&);
+#define FORCECHAIN_IO_INSTANTIATE(D)                                                     \
+  template void write_md_checkpoint<D>(const std::string&, const MdSnapshot<D>&,         \
+                                       const MdProtocolState&,                           \
+                                       const std::vector<PhaseContactNetwork<D>>&);      \
+  template MdCheckpoint<D> read_md_checkpoint<D>(const std::string&);                    \
+  template void write_md_snapshot<D>(H5File&, const MdSnapshot<D>&, const std::string&); \
+  template MdSnapshot<D> read_md_snapshot<D>(const H5File&, const std::string&);
 FORCECHAIN_IO_INSTANTIATE(2)
 FORCECHAIN_IO_INSTANTIATE(3)
 #undef FORCECHAIN_IO_INSTANTIATE

@@ -1,9 +1,9 @@
 #pragma once
 // MD checkpoints (design.md: "Checkpoints (MD, CD) are HDF5 files written the same way", issue
-// 4): the whole dynamic state of an MdSystem (dem::MdSnapshot) and of the protocol driving it,
-// so that restore() of a checkpoint read back continues the run bit for bit (serial). Every
-// double is stored as an IEEE binary64 dataset or attribute (never through text), sizes and
-// counters as 64-bit integers, flags as 0/1.
+// 4): the whole dynamic state of a dem::MdSystem (MdSnapshot, core/md_state.h) and of the
+// protocol driving it, so that restore() of a checkpoint read back continues the run bit for
+// bit (serial). Every double is stored as an IEEE binary64 dataset or attribute (never
+// through text), sizes and counters as 64-bit integers, flags as 0/1.
 //
 // Layout (prefix "" for a checkpoint file; write_md_snapshot can put it under a group, e.g.
 // "/md" of results.h5). N particles, W walls, P neighbour pairs, C contacts, K non-default
@@ -35,7 +35,7 @@
 #include <string>
 
 #include "core/contact_network.h"
-#include "dem/md_integrator.h"
+#include "core/md_state.h"
 #include "io/hdf5_file.h"
 
 namespace forcechain::io {
@@ -53,7 +53,7 @@ struct MdProtocolState {
 
 template <int dim>
 struct MdCheckpoint {
-  dem::MdSnapshot<dim> snapshot;
+  MdSnapshot<dim> snapshot;
   MdProtocolState protocol;
   std::vector<PhaseContactNetwork<dim>> phases;  // the phases ended before the checkpoint
 };
@@ -63,7 +63,7 @@ struct MdCheckpoint {
 /// not parallel) or a bad protocol key, before anything is written; std::runtime_error if a
 /// write fails. No file is left at path unless the whole checkpoint was written.
 template <int dim>
-void write_md_checkpoint(const std::string& path, const dem::MdSnapshot<dim>& snapshot,
+void write_md_checkpoint(const std::string& path, const MdSnapshot<dim>& snapshot,
                          const MdProtocolState& protocol,
                          const std::vector<PhaseContactNetwork<dim>>& phases = {});
 
@@ -76,9 +76,9 @@ MdCheckpoint<dim> read_md_checkpoint(const std::string& path);
 /// The snapshot's groups alone, under `group` ("" for the root), for other files (the final
 /// state in results.h5). Same errors as above.
 template <int dim>
-void write_md_snapshot(H5File& file, const dem::MdSnapshot<dim>& snapshot,
+void write_md_snapshot(H5File& file, const MdSnapshot<dim>& snapshot,
                        const std::string& group = "");
 template <int dim>
-dem::MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& group = "");
+MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& group = "");
 
 }  // namespace forcechain::io

@@ -14,7 +14,7 @@ namespace forcechain::io {
 namespace {
 
 template <int dim>
-Packing<dim> packing_of(const dem::ParticleState<dim>& particles, const Box<dim>& box) {
+Packing<dim> packing_of(const ParticleState<dim>& particles, const Box<dim>& box) {
   Packing<dim> packing;
   packing.box = box;
   packing.center = particles.position;
@@ -33,7 +33,7 @@ std::string numbered(const char* stem, std::size_t index) {
 }  // namespace
 
 template <int dim>
-void write_md_particles_vtp(const std::string& path, const dem::ParticleState<dim>& particles,
+void write_md_particles_vtp(const std::string& path, const ParticleState<dim>& particles,
                             const Box<dim>& box,
                             const std::map<std::string, std::vector<double>>& scalar_arrays) {
   static const std::set<std::string> reserved{
@@ -56,7 +56,7 @@ void write_md_particles_vtp(const std::string& path, const dem::ParticleState<di
 }
 
 template <int dim>
-void write_md_contacts_vtp(const std::string& path, const dem::ParticleState<dim>& particles,
+void write_md_contacts_vtp(const std::string& path, const ParticleState<dim>& particles,
                            const Box<dim>& box, const ContactNetwork<dim>& network) {
   write_contacts_vtp<dim>(path, packing_of(particles, box), network);
 }
@@ -81,13 +81,7 @@ std::string MdSeriesWriter<dim>::contacts_path(std::size_t index) const {
 }
 
 template <int dim>
-void MdSeriesWriter<dim>::write(const dem::MdSystem<dim>& system,
-                                const std::map<std::string, std::vector<double>>& scalar_arrays) {
-  write(system.time(), system.particles(), system.box(), system.contact_network(), scalar_arrays);
-}
-
-template <int dim>
-void MdSeriesWriter<dim>::write(double time, const dem::ParticleState<dim>& particles,
+void MdSeriesWriter<dim>::write(double time, const ParticleState<dim>& particles,
                                 const Box<dim>& box, const ContactNetwork<dim>& network,
                                 const std::map<std::string, std::vector<double>>& scalar_arrays) {
   const std::size_t index = times_.size();
@@ -106,10 +100,10 @@ void MdSeriesWriter<dim>::write(double time, const dem::ParticleState<dim>& part
 }
 
 #define FORCECHAIN_IO_INSTANTIATE(D)                                                          \
-  template void write_md_particles_vtp<D>(const std::string&, const dem::ParticleState<D>&,   \
+  template void write_md_particles_vtp<D>(const std::string&, const ParticleState<D>&,        \
                                           const Box<D>&,                                      \
                                           const std::map<std::string, std::vector<double>>&); \
-  template void write_md_contacts_vtp<D>(const std::string&, const dem::ParticleState<D>&,    \
+  template void write_md_contacts_vtp<D>(const std::string&, const ParticleState<D>&,         \
                                          const Box<D>&, const ContactNetwork<D>&);            \
   template class MdSeriesWriter<D>;
 FORCECHAIN_IO_INSTANTIATE(2)

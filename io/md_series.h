@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "core/contact_network.h"
-#include "dem/md_integrator.h"
+#include "core/md_state.h"
 #include "io/vtk_output.h"
 
 namespace forcechain::io {
@@ -30,12 +30,12 @@ namespace forcechain::io {
 /// scalar arrays (one value per particle) are added under their names; std::invalid_argument
 /// for a wrong length or a name the file already has (radius, velocity, ...).
 template <int dim>
-void write_md_particles_vtp(const std::string& path, const dem::ParticleState<dim>& particles,
+void write_md_particles_vtp(const std::string& path, const ParticleState<dim>& particles,
                             const Box<dim>& box,
                             const std::map<std::string, std::vector<double>>& scalar_arrays = {});
 /// One contacts.vtp: the network's branch segments, drawn from the particles' positions.
 template <int dim>
-void write_md_contacts_vtp(const std::string& path, const dem::ParticleState<dim>& particles,
+void write_md_contacts_vtp(const std::string& path, const ParticleState<dim>& particles,
                            const Box<dim>& box, const ContactNetwork<dim>& network);
 
 template <int dim>
@@ -45,14 +45,18 @@ class MdSeriesWriter {
   /// md.pvd is replaced at the first write.
   explicit MdSeriesWriter(std::string directory);
 
-  /// Writes output step steps_written() of the system's current state (its time,
-  /// particles(), box() and contact_network()) and rewrites md.pvd.
-  void write(const dem::MdSystem<dim>& system,
-             const std::map<std::string, std::vector<double>>& scalar_arrays = {});
-  /// The same from the parts (e.g. a state read from a checkpoint).
-  void write(double time, const dem::ParticleState<dim>& particles, const Box<dim>& box,
+  /// Writes output step steps_written() of a state given by its parts (e.g. a state read
+  /// from a checkpoint) and rewrites md.pvd.
+  void write(double time, const ParticleState<dim>& particles, const Box<dim>& box,
              const ContactNetwork<dim>& network,
              const std::map<std::string, std::vector<double>>& scalar_arrays = {});
+  /// The same from a system's current state: its time(), particles(), box() and
+  /// contact_network(). A template so that io/ needs no dem/ header for dem::MdSystem.
+  template <class System>
+  void write(const System& system,
+             const std::map<std::string, std::vector<double>>& scalar_arrays = {}) {
+    write(system.time(), system.particles(), system.box(), system.contact_network(), scalar_arrays);
+  }
 
   std::size_t steps_written() const { return times_.size(); }
   const std::string& directory() const { return directory_; }

@@ -70,7 +70,7 @@ Checkpoint measure(const MdSample<3>& sample) {
 TEST(FabricMdTriaxial, StressForceFabricRelationHoldsWithinTenPercent) {
   const Packing<3> packing = loose_packing(400, 11);
   const MaterialTable table = dem::test_util::one_material(kStiffness, 0.3, 0.4, 2600);
-  MdSystem<3> system(ParticleState<3>::from_packing(packing, table), packing.box, {}, table,
+  MdSystem<3> system(particles_from_packing(packing, table), packing.box, {}, table,
                      MdParameters<3>{});
   MdSample<3> sample(system, MdBoundary::periodic);
   QuasistaticControl control;

@@ -40,7 +40,7 @@ void particle_rests_on_wall_with_weight() {
   c[1] = r;  // just touching the floor y = 0
   packing.box.min.setConstant(-1);
   packing.add(c, r);
-  const auto state = ParticleState<dim>::from_packing(packing, table);
+  const auto state = particles_from_packing(packing, table);
   const double m = state.mass[0];
   EXPECT_NEAR(m / (2500 * ball_volume<dim>(r)), 1, 1e-14);
   MdParameters<dim> parameters;
@@ -286,7 +286,7 @@ void clamped_column_is_springs_in_series() {
     c[v] = (1 + 2 * q) * r;  // touching, no overlap
     packing.add(c, r);
   }
-  auto state = ParticleState<dim>::from_packing(packing, table);
+  auto state = particles_from_packing(packing, table);
   state.clamp = {2 * v, -1, 2 * v + 1};
   MdSystem<dim> md(state, packing.box, box_walls<dim>(packing.box), table, MdParameters<dim>());
   const double kp = md.pair_model(0, 0).parameters().normal_stiffness;

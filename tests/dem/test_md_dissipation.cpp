@@ -46,8 +46,8 @@ Sample compacted_sample(MdBoundary boundary, double mu) {
   out.packing = loose_packing(200, boundary == MdBoundary::periodic, 7);
   out.table = materials(mu);
   if (boundary == MdBoundary::walls) out.walls = box_walls<2>(out.packing.box);
-  MdSystem<2> system(ParticleState<2>::from_packing(out.packing, out.table), out.packing.box,
-                     out.walls, out.table, MdParameters<2>());
+  MdSystem<2> system(particles_from_packing(out.packing, out.table), out.packing.box, out.walls,
+                     out.table, MdParameters<2>());
   MdSample<2> sample(system, boundary);
   QuasistaticControl control;
   control.pressure_tolerance = 0.005;
@@ -67,7 +67,7 @@ Budget sheared_budget(const Sample& start, MdBoundary boundary, int refine, long
                       const Drive& drive) {
   MdParameters<2> parameters;
   parameters.time_step = start.time_step / refine;
-  MdSystem<2> run(ParticleState<2>::from_packing(start.packing, start.table), start.packing.box,
+  MdSystem<2> run(particles_from_packing(start.packing, start.table), start.packing.box,
                   start.walls, start.table, parameters);
   run.restore(start.compacted);
   MdSample<2> driven(run, boundary);

@@ -42,7 +42,7 @@ MdSystem<dim> make_system(const Packing<dim>& packing, MdBoundary boundary, doub
   std::vector<PlaneWall<dim>> walls;
   if (boundary == MdBoundary::walls) walls = box_walls<dim>(packing.box);
   MdParameters<dim> parameters;
-  return MdSystem<dim>(ParticleState<dim>::from_packing(packing, table), packing.box, walls, table,
+  return MdSystem<dim>(particles_from_packing(packing, table), packing.box, walls, table,
                        parameters);
 }
 

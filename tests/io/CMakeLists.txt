@@ -7,10 +7,10 @@ forcechain_test(test_io_import SOURCES test_packing_import.cpp LIBS forcechain_i
 forcechain_test(test_io_vtk SOURCES test_vtk_output.cpp LIBS forcechain_io ${VTK_LIBRARIES}
                 LABEL unit)
 # MD checkpoints (bit-for-bit restart, 2D and 3D) and the MD output series.
-forcechain_test(test_io_md_checkpoint SOURCES test_md_checkpoint.cpp LIBS forcechain_io
-                LABEL verification)
-forcechain_test(test_io_md_series SOURCES test_md_series.cpp LIBS forcechain_io ${VTK_LIBRARIES}
-                LABEL unit)
+forcechain_test(test_io_md_checkpoint SOURCES test_md_checkpoint.cpp
+                LIBS forcechain_io forcechain_dem LABEL verification)
+forcechain_test(test_io_md_series SOURCES test_md_series.cpp
+                LIBS forcechain_io forcechain_dem ${VTK_LIBRARIES} LABEL unit)
 foreach(t test_io_hdf5 test_io_import test_io_vtk test_io_md_checkpoint test_io_md_series)
   target_sources(${t} PRIVATE test_util.h vtk_test_util.h)
 endforeach()

@@ -17,6 +17,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "dem/md_integrator.h"
 #include "io/results_file.h"
 #include "test_util.h"
 

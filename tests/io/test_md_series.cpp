@@ -19,6 +19,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "dem/md_integrator.h"
 #include "test_util.h"
 #include "vtk_test_util.h"
 
