@@ -30,8 +30,7 @@ template <int dim>
 void CalibrationStage<dim>::run(RunContext<dim>& ctx) const {
   require_input(ctx.lattice.has_value(),
                 "stage calibration needs a lattice: add lattice before calibration in Stages");
-  auto model = lem_.model();
-  model.thickness = ctx.lattice->thickness;
+  const auto& model = lem_.model();
   const auto c = coupling::calibrate_lattice(*ctx.lattice, model, lem_.solver(), ctx.comm,
                                              ctx.timings, ctx.reporter, strain_);
   auto& summary = ctx.summary;

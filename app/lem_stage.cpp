@@ -289,8 +289,7 @@ void LemStage<dim>::run(RunContext<dim>& ctx) const {
   }
   require_input(ctx.lattice.has_value(),
                 "stage lem needs a lattice: add lattice before lem in Stages, or set Input");
-  auto model = model_;
-  model.thickness = ctx.lattice->thickness;
+  const auto& model = model_;
   const auto conditions = boundary_conditions(*ctx.lattice);
   auto solver = solver_;
   ctx.lem = lattice::solve_lem(*ctx.lattice, model, conditions, solver, ctx.comm, ctx.timings,

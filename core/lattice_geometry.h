@@ -16,7 +16,9 @@ enum class BondKind : int { particle = 1, matrix = 2, interface = 3 };
 template <int dim>
 struct LatticeGeometry {
   Box<dim> box;
-  double thickness = 1;  // out-of-plane thickness t in 2D [m]; 1 in 3D
+  // Out-of-plane thickness t in 2D [m]; 1 in 3D. The one place it is kept: bond_area and
+  // bond_facet_inertia include it, and the LEM's elements and node stresses read it here.
+  double thickness = 1;
 
   // Nodes.
   std::vector<Vec<dim>> node_position;

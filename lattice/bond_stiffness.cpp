@@ -60,8 +60,8 @@ BondMatrix<dim> bond_stiffness(const LatticeGeometry<dim>& lattice, std::size_t 
   const Vec<dim>& a = lattice.node_position[ia];
   const Vec<dim>& b = lattice.node_position[ib];
   const double L = (b - a).norm();
-  const double t = model.thickness;
-  const double facet_length = lattice.bond_area.at(bond) / lattice.thickness;
+  const double t = lattice.thickness;
+  const double facet_length = lattice.bond_area.at(bond) / t;
   const bool series = model.interface_bonds == InterfaceBonds::series &&
                       lattice.bond_kind[bond] == BondKind::interface;
   int crossings = 0;

@@ -23,8 +23,8 @@ const PhaseProperties& bond_phase(const LatticeGeometry<dim>& lattice, std::size
                                   const LemModel& model);
 
 /// Global-frame stiffness of bond `bond` of the lattice, from the element chosen in the model
-/// and the bond's phase (physics.md §2). The out-of-plane thickness is model.thickness; the
-/// facet length is ℓ = bond_area / lattice.thickness (the geometry's own thickness).
+/// and the bond's phase (physics.md §2). The out-of-plane thickness t is the lattice's
+/// (lattice.thickness); the facet length is ℓ = bond_area / t.
 ///  - beams: h = model.beam_height_ratio·L, or ℓ if that ratio is 0; A = h·t, I = t·h³/12;
 ///    Timoshenko: G = E/(2(1+ν)), κ = 5/6, φ_T = 12EI/(κGAL²) (frame_beam.h);
 ///  - facet springs: k_n = E·ℓ·t/L, k_s = α·k_n, k_θ = E·(tℓ³/12)/L (facet_spring.h).

@@ -38,7 +38,7 @@ struct LemModel {
   double beam_height_ratio = 0;
   // Facet springs: shear stiffness α·E·A/L.
   double shear_ratio = 1;  // α
-  double thickness = 1;    // t [m] (2D)
+  // The out-of-plane thickness t of a 2D lattice is the geometry's (LatticeGeometry::thickness).
 };
 
 enum class LoadKind { displacement, force };

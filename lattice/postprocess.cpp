@@ -77,7 +77,7 @@ void postprocess(const LatticeGeometry<dim>& lattice, const LemModel& model,
     }
   }
 
-  const double t = dim == 2 ? model.thickness : 1.0;
+  const double t = dim == 2 ? lattice.thickness : 1.0;
   Mat<dim> weighted = Mat<dim>::Zero();
   double volume = 0;
   for (std::size_t a = 0; a < nodes; ++a) {

@@ -29,7 +29,9 @@ struct LatticeParameters {
   double spacing = 0;
   // Random lattice: random sequential addition stops after this many consecutive rejections.
   std::size_t max_consecutive_failures = 2000;
-  double thickness = 1;  // out-of-plane thickness t in 2D [m]
+  // Out-of-plane thickness t in 2D [m]: the built lattice's LatticeGeometry::thickness, which
+  // its bond areas and facet inertias include.
+  double thickness = 1;
   LatticeShape shape = LatticeShape::box;
   double radius = 0;                      // of the hole or the disk [m]
   double load_arc = 0.10471975511965977;  // disk: half-angle of the top and bottom sets [rad]

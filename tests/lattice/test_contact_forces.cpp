@@ -82,7 +82,6 @@ TEST(LatticeContactForces, ContactAndBridgeForcesEqualTheAppliedLoad) {
   // distribution among the crossing bonds. Tolerance 1e-10 relative (direct solve).
   const Chain c = three_disk_chain();
   fl::LemModel model;
-  model.thickness = c.lattice.thickness;
   model.beam_height_ratio = 0.3;
   model.particle.youngs_modulus = 1e10;
   model.matrix.youngs_modulus = 1e8;

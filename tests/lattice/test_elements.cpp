@@ -173,7 +173,6 @@ TEST(BondStiffness, DispatchesOnElementAndPhase) {
   g.bond_area = {ell * g.thickness};
   g.bond_facet_center = {Vec<2>(0, L / 2)};
   fl::LemModel model;
-  model.thickness = g.thickness;
   model.interface.youngs_modulus = 7e8;
   model.interface.poisson_ratio = 0.2;
   model.matrix.youngs_modulus = 1;  // must not be used

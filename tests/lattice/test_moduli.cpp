@@ -35,7 +35,7 @@ struct Moduli {
 // Interior node stress of the 10×8 regular patch (spacing 1) under u = ε x on the contour.
 Mat<2> interior_stress(const fl::LemModel& model, const Mat<2>& strain, double& spread) {
   const auto grid = ft::triangular_grid(10, 8, 1.0, 0, 1, false);  // every interior node regular
-  const auto lattice = ft::grid_lattice(grid, model.thickness);
+  const auto lattice = ft::grid_lattice(grid, 0.1);
   std::map<int, double> fixed;
   ft::fix_affine(lattice, grid.sets.at("contour"), strain, fixed);
   const auto s = ft::reference_solve(lattice, model, fixed,
@@ -62,7 +62,6 @@ fl::LemModel model_of(fl::BondElement element) {
   model.element = element;
   model.matrix.youngs_modulus = 3e9;
   model.matrix.poisson_ratio = 0.25;
-  model.thickness = 0.1;
   return model;
 }
 

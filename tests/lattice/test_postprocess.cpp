@@ -29,9 +29,8 @@ TEST(PatchTest, FacetSpringsWithAlphaOneReproduceUniformStrainOnIrregularLattice
   fl::LemModel model;
   model.element = fl::BondElement::facet_spring;
   model.shear_ratio = 1;
-  model.thickness = 0.2;
   model.matrix.youngs_modulus = 5e9;
-  const auto lattice = ft::grid_lattice(grid, model.thickness);
+  const auto lattice = ft::grid_lattice(grid, 0.2);
   Mat<2> G;
   G << 1e-3, 4e-4, -2e-4, -5e-4;
   std::map<int, double> fixed;
@@ -63,10 +62,9 @@ TEST(MeanStress, VolumeAverageEqualsBoundaryReactionsOverArea) {
     fl::LemModel model;
     model.element = element;
     model.shear_ratio = 0.5;
-    model.thickness = 0.2;
     model.matrix.youngs_modulus = 5e9;
-    const auto lattice = ft::grid_lattice(grid, model.thickness);
-    const double dx = 2e-3, dy = -1e-3, W = grid.width, H = grid.height, t = model.thickness;
+    const auto lattice = ft::grid_lattice(grid, 0.2);
+    const double dx = 2e-3, dy = -1e-3, W = grid.width, H = grid.height, t = lattice.thickness;
     std::map<int, double> fixed;
     for (int a : grid.sets.at("left")) fixed[ft::dof<2>(a, 0)] = 0;
     for (int a : grid.sets.at("bottom")) fixed[ft::dof<2>(a, 1)] = 0;
@@ -132,7 +130,6 @@ TEST(Cantilever, BeamChainTipDeflectionMatchesBeamTheory) {
   for (auto element : {fl::BondElement::euler_bernoulli_beam, fl::BondElement::timoshenko_beam}) {
     fl::LemModel model;
     model.element = element;
-    model.thickness = t;
     model.matrix.youngs_modulus = E;
     model.matrix.poisson_ratio = nu;
     const auto s = ft::reference_solve(lattice, model, fixed, load);
@@ -155,7 +152,6 @@ TEST(Overstress, BondsAboveTheirPhaseStrengthAreListed) {
   auto lattice = chain(3, 1.5, 0.4, 0.1, 0.1);
   lattice.bond_kind = {BondKind::particle, BondKind::matrix, BondKind::interface};
   fl::LemModel model;
-  model.thickness = 0.1;
   model.beam_height_ratio = 0.1;
   model.particle.strength = 50;  // exceeded
   model.matrix.strength = 200;   // not exceeded

@@ -32,7 +32,6 @@ fl::LemModel two_phase_model(fl::BondElement element) {
   model.matrix = {Em, 0.3, 0};
   model.interface = {Ei, 0.25, 0};
   model.shear_ratio = 1;
-  model.thickness = 0.1;
   return model;
 }
 
@@ -269,7 +268,6 @@ TEST(SeriesBond, BilayerUnderNormalStressIsExactOnAnIrregularLattice) {
   const Eigen::VectorXd no_load = Eigen::VectorXd::Zero(3 * static_cast<int>(lattice.nodes()));
   const auto error = [&](fl::InterfaceBonds option) {
     auto model = two_phase_model(fl::BondElement::facet_spring);
-    model.thickness = lattice.thickness;
     model.interface = model.matrix;  // no lens here
     model.interface_bonds = option;
     const auto s = ft::reference_solve(lattice, model, fixed, no_load);
@@ -302,7 +300,6 @@ TEST(SeriesBond, PatchTestStaysExactInOnePhase) {
   const auto lattice = bilayer_lattice(grid, 0.5 * grid.height + 0.137, crossing);
   ASSERT_GT(crossing, 20);
   auto model = two_phase_model(fl::BondElement::facet_spring);
-  model.thickness = lattice.thickness;
   model.particle = model.interface = model.matrix;
   forcechain::Mat<2> G;
   G << 1e-3, 4e-4, -2e-4, -5e-4;
