@@ -95,11 +95,11 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Fine level", "node blocks", Selection("node blocks|muelu"),
                     "Who does the finest multigrid level with MueLu (its Chebyshev sweeps and "
                     "residual) and CG's products: node blocks = forcechain, on the symmetric "
-                    "3×3 node blocks of the stiffness (the same preconditioner to round-off, "
-                    "a third faster); muelu = MueLu's own, on Tpetra's scalar matrix. Node "
-                    "blocks need 3 DOFs per node and MueLu's default Chebyshev smoother on level "
-                    "0; otherwise, and with another smoother in the Parameter file, MueLu's is "
-                    "used, and the solver line of the log says why.");
+                    "node blocks of the stiffness, 3×3 in 2D and 6×6 in 3D (the same "
+                    "preconditioner to round-off, a third faster in 2D); muelu = MueLu's own, on "
+                    "Tpetra's scalar matrix. Node blocks need MueLu's default Chebyshev smoother "
+                    "on level 0; with another smoother in the Parameter file MueLu's is used, and "
+                    "the solver line of the log says why.");
   prm.declare_entry(
       "Stress balance tolerance", "1e-4", Double(0, 1),
       "After the solve, |mean node σ_yy − top reaction/area|/|reaction/area| must be below "

@@ -284,7 +284,10 @@ class NodeBlockVCycle : public FineOperator {
 
 }  // namespace
 
-Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const FineMatrix>& A) {
+Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const FineMatrix>& A,
+                                                    int dofs_per_node) {
+  // The same on every rank: no vote needed.
+  if (!NodeBlockMatrix::supports(dofs_per_node)) return Teuchos::null;
   const auto local = A->getLocalMatrixHost();
   const std::size_t rows = A->getNodeNumRows();
   // Tpetra's row offsets are size_t on this platform: read in place.
@@ -294,10 +297,10 @@ Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const Fin
   // Whole nodes on every rank and a symmetric matrix (NodeBlockMatrix refuses the others),
   // else Tpetra's product; one vote for both.
   std::shared_ptr<const NodeBlockMatrix> K;
-  int usable = A->getRowMap()->getMinGlobalIndex() % NodeBlockMatrix::kBlock == 0 ? 1 : 0;
+  int usable = A->getRowMap()->getMinGlobalIndex() % dofs_per_node == 0 ? 1 : 0;
   if (usable) {
     try {
-      K = std::make_shared<const NodeBlockMatrix>(rows, local.graph.row_map.data(),
+      K = std::make_shared<const NodeBlockMatrix>(dofs_per_node, rows, local.graph.row_map.data(),
                                                   local.graph.entries.data(), local.values.data());
     } catch (const std::invalid_argument&) {
       usable = 0;

@@ -78,7 +78,7 @@ struct SolverParameters {
   /// slower: lattice/detail/muelu_preconditioner.h); for checking the two against each other.
   bool muelu_reference_graph = false;
   /// MueLu's own finest level (Tpetra's scalar products, Ifpack2's Chebyshev) instead of
-  /// forcechain's on 3 × 3 node blocks (the same preconditioner, slower:
+  /// forcechain's on node blocks, 3 × 3 in 2D and 6 × 6 in 3D (the same preconditioner, slower:
   /// lattice/detail/fine_level.h); for checking the two against each other.
   bool muelu_fine_level = false;
 };

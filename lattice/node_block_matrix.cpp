@@ -7,13 +7,16 @@
 
 namespace forcechain::lattice {
 
-NodeBlockMatrix::NodeBlockMatrix(std::size_t rows, const std::size_t* row_start, const int* column,
-                                 const double* value)
-    : rows_(rows) {
-  if (rows % kBlock != 0)
+NodeBlockMatrix::NodeBlockMatrix(int dofs_per_node, std::size_t rows, const std::size_t* row_start,
+                                 const int* column, const double* value)
+    : dofs_per_node_(dofs_per_node), rows_(rows) {
+  if (!supports(dofs_per_node))
+    throw std::invalid_argument("NodeBlockMatrix: " + std::to_string(dofs_per_node) +
+                                " DOFs per node (expected 3 in 2D or 6 in 3D)");
+  if (rows % std::size_t(dofs_per_node) != 0)
     throw std::invalid_argument("NodeBlockMatrix: " + std::to_string(rows) +
-                                " rows are not whole nodes of 3 DOFs");
-  const std::size_t nodes = rows / kBlock;
+                                " rows are not whole nodes of " + std::to_string(dofs_per_node) +
+                                " DOFs");
   std::size_t ghosts = 0;
   int last_column = -1;
   for (std::size_t r = 0; r < rows; ++r)
@@ -23,57 +26,10 @@ NodeBlockMatrix::NodeBlockMatrix(std::size_t rows, const std::size_t* row_start,
       if (std::size_t(column[e]) >= rows) ++ghosts;
       last_column = std::max(last_column, column[e]);
     }
-  // Node a's blocks: its diagonal block first, then the distinct column nodes b > a of its
-  // three rows. Counted first, for one allocation (fresh memory is slow on this VM:
-  // bench/README.md).
-  std::vector<long long> stamp(nodes, -1);  // the node row that last saw block b
-  std::vector<std::size_t> slot(nodes, 0);
-  auto for_each_upper = [&](auto&& visit) {
-    for (std::size_t a = 0; a < nodes; ++a) {
-      visit(a, a, -1, 0.0);  // the diagonal block, always
-      for (int c = 0; c < kBlock; ++c) {
-        const std::size_t r = kBlock * a + c;
-        for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
-          const std::size_t col = std::size_t(column[e]);
-          if (col < rows && col / kBlock >= a)
-            visit(a, col / kBlock, int(kBlock * c + col % kBlock), value[e]);
-        }
-      }
-    }
-  };
-  std::size_t blocks = 0;
-  for_each_upper([&](std::size_t a, std::size_t b, int, double) {
-    if (stamp[b] != static_cast<long long>(a)) {
-      stamp[b] = static_cast<long long>(a);
-      ++blocks;
-    }
-  });
-  std::fill(stamp.begin(), stamp.end(), -1);
-  block_start_.assign(nodes + 1, 0);
-  block_column_.reserve(blocks);
-  block_value_.assign(blocks * kBlock * kBlock, 0.0);
-  for_each_upper([&](std::size_t a, std::size_t b, int entry, double v) {
-    if (stamp[b] != static_cast<long long>(a)) {
-      stamp[b] = static_cast<long long>(a);
-      slot[b] = block_column_.size();
-      block_column_.push_back(static_cast<int>(b));
-    }
-    if (entry >= 0) block_value_[kBlock * kBlock * slot[b] + std::size_t(entry)] += v;
-    block_start_[a + 1] = block_column_.size();
-  });
-  if (ghosts > 0) {
-    ghost_start_.assign(rows + 1, 0);
-    ghost_column_.reserve(ghosts);
-    ghost_value_.reserve(ghosts);
-    for (std::size_t r = 0; r < rows; ++r) {
-      for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e)
-        if (std::size_t(column[e]) >= rows) {
-          ghost_column_.push_back(column[e]);
-          ghost_value_.push_back(value[e]);
-        }
-      ghost_start_[r + 1] = ghost_column_.size();
-    }
-  }
+  if (dofs_per_node == 3)
+    build<3>(row_start, column, value, ghosts);
+  else
+    build<6>(row_start, column, value, ghosts);
   carry_.assign(rows, 0.0);
   // The lower entries are not stored: each must be its upper mirror (the LEM stiffness is
   // symmetric; Jacobi scaling leaves it so to a few ulps). Checked on one product with a
@@ -95,6 +51,64 @@ NodeBlockMatrix::NodeBlockMatrix(std::size_t rows, const std::size_t* row_start,
   }
 }
 
+// The blocks of n × n (n DOFs per node, a compile-time constant: the divisions by n below are
+// multiplications, as in the kernels).
+template <int n>
+void NodeBlockMatrix::build(const std::size_t* row_start, const int* column, const double* value,
+                            std::size_t ghosts) {
+  const std::size_t rows = rows_, nodes = rows / n;
+  // Node a's blocks: its diagonal block first, then the distinct column nodes b > a of its
+  // n rows. Counted first, for one allocation (fresh memory is slow on this VM:
+  // bench/README.md).
+  std::vector<long long> stamp(nodes, -1);  // the node row that last saw block b
+  std::vector<std::size_t> slot(nodes, 0);
+  auto for_each_upper = [&](auto&& visit) {
+    for (std::size_t a = 0; a < nodes; ++a) {
+      visit(a, a, -1, 0.0);  // the diagonal block, always
+      for (int c = 0; c < n; ++c) {
+        const std::size_t r = n * a + c;
+        for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) {
+          const std::size_t col = std::size_t(column[e]);
+          if (col < rows && col / n >= a) visit(a, col / n, int(n * c + col % n), value[e]);
+        }
+      }
+    }
+  };
+  std::size_t blocks = 0;
+  for_each_upper([&](std::size_t a, std::size_t b, int, double) {
+    if (stamp[b] != static_cast<long long>(a)) {
+      stamp[b] = static_cast<long long>(a);
+      ++blocks;
+    }
+  });
+  std::fill(stamp.begin(), stamp.end(), -1);
+  block_start_.assign(nodes + 1, 0);
+  block_column_.reserve(blocks);
+  block_value_.assign(blocks * n * n, 0.0);
+  for_each_upper([&](std::size_t a, std::size_t b, int entry, double v) {
+    if (stamp[b] != static_cast<long long>(a)) {
+      stamp[b] = static_cast<long long>(a);
+      slot[b] = block_column_.size();
+      block_column_.push_back(static_cast<int>(b));
+    }
+    if (entry >= 0) block_value_[n * n * slot[b] + std::size_t(entry)] += v;
+    block_start_[a + 1] = block_column_.size();
+  });
+  if (ghosts > 0) {
+    ghost_start_.assign(rows + 1, 0);
+    ghost_column_.reserve(ghosts);
+    ghost_value_.reserve(ghosts);
+    for (std::size_t r = 0; r < rows; ++r) {
+      for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e)
+        if (std::size_t(column[e]) >= rows) {
+          ghost_column_.push_back(column[e]);
+          ghost_value_.push_back(value[e]);
+        }
+      ghost_start_[r + 1] = ghost_column_.size();
+    }
+  }
+}
+
 double NodeBlockMatrix::ghost_product(std::size_t row, const double* x) const {
   double sum = 0;
   for (std::size_t e = ghost_start_[row]; e < ghost_start_[row + 1]; ++e)
@@ -102,79 +116,100 @@ double NodeBlockMatrix::ghost_product(std::size_t row, const double* x) const {
   return sum;
 }
 
-// For every node a in order: (A x) on its three rows, then finish(3a, Ax0, Ax1, Ax2). Block
-// (a, b > a) adds B x_b to node a's rows and Bᵀ x_a to node b's, which waits in carry_ until
-// b's turn: every contribution to a row is in when its node is reached, so the Chebyshev
-// update can follow at once. carry_ is zero between calls.
-template <class Finish>
-void NodeBlockMatrix::for_each_row_product(const double* x, Finish&& finish) const {
-  const std::size_t nodes = rows_ / kBlock;
+// For every node a in order: (A x) on its n rows, then finish(n a, Ax) with Ax those n values.
+// Block (a, b > a) adds B x_b to node a's rows and Bᵀ x_a to node b's, which waits in carry_
+// until b's turn: every contribution to a row is in when its node is reached, so the Chebyshev
+// update can follow at once. carry_ is zero between calls. The loops over n are unrolled, so
+// that the node's sums stay in registers; B x_b is summed on its own, then added to the row's
+// sum (a shorter chain of dependent additions).
+// Inlined into each caller, so that the captures of its `finish` stay in registers (called,
+// GCC passes the closure in memory: Chebyshev steps 5-10 % slower on a 3M-row 2D lattice).
+template <int n, class Finish>
+__attribute__((always_inline)) inline void NodeBlockMatrix::for_each_row_product(
+    const double* x, Finish&& finish) const {
+  const std::size_t nodes = rows_ / n;
   const bool ghosts = has_ghosts();
   double* __restrict carry = carry_.data();
   const double* __restrict B = block_value_.data();
   const int* __restrict column = block_column_.data();
   for (std::size_t a = 0; a < nodes; ++a) {
-    const std::size_t i = kBlock * a;
-    const double xa0 = x[i], xa1 = x[i + 1], xa2 = x[i + 2];
+    const std::size_t i = n * a;
+    double xa[n], y[n];
+#pragma GCC unroll 6
+    for (int c = 0; c < n; ++c) xa[c] = x[i + c];
     std::size_t k = block_start_[a];
     const std::size_t end = block_start_[a + 1];
     // The diagonal block first.
-    double y0 = carry[i] + B[0] * xa0 + B[1] * xa1 + B[2] * xa2;
-    double y1 = carry[i + 1] + B[3] * xa0 + B[4] * xa1 + B[5] * xa2;
-    double y2 = carry[i + 2] + B[6] * xa0 + B[7] * xa1 + B[8] * xa2;
-    carry[i] = carry[i + 1] = carry[i + 2] = 0;
-    B += 9;
-    for (++k; k < end; ++k, B += 9) {
-      const std::size_t j = kBlock * std::size_t(column[k]);
-      const double x0 = x[j], x1 = x[j + 1], x2 = x[j + 2];
-      y0 += B[0] * x0 + B[1] * x1 + B[2] * x2;
-      y1 += B[3] * x0 + B[4] * x1 + B[5] * x2;
-      y2 += B[6] * x0 + B[7] * x1 + B[8] * x2;
-      carry[j] += B[0] * xa0 + B[3] * xa1 + B[6] * xa2;
-      carry[j + 1] += B[1] * xa0 + B[4] * xa1 + B[7] * xa2;
-      carry[j + 2] += B[2] * xa0 + B[5] * xa1 + B[8] * xa2;
+#pragma GCC unroll 6
+    for (int r = 0; r < n; ++r) {
+      double sum = carry[i + r];
+#pragma GCC unroll 6
+      for (int c = 0; c < n; ++c) sum += B[n * r + c] * xa[c];
+      y[r] = sum;
+    }
+#pragma GCC unroll 6
+    for (int r = 0; r < n; ++r) carry[i + r] = 0;
+    B += n * n;
+    for (++k; k < end; ++k, B += n * n) {
+      const std::size_t j = n * std::size_t(column[k]);
+      double xb[n];
+#pragma GCC unroll 6
+      for (int c = 0; c < n; ++c) xb[c] = x[j + c];
+#pragma GCC unroll 6
+      for (int r = 0; r < n; ++r) {
+        double sum = B[n * r] * xb[0];
+#pragma GCC unroll 6
+        for (int c = 1; c < n; ++c) sum += B[n * r + c] * xb[c];
+        y[r] += sum;
+      }
+#pragma GCC unroll 6
+      for (int c = 0; c < n; ++c) {
+        double sum = B[c] * xa[0];
+#pragma GCC unroll 6
+        for (int r = 1; r < n; ++r) sum += B[n * r + c] * xa[r];
+        carry[j + c] += sum;
+      }
     }
     if (ghosts) {
-      // (No address taken of y0-y2: that would keep them out of registers in the loop above.)
-      y0 += ghost_product(i, x);
-      y1 += ghost_product(i + 1, x);
-      y2 += ghost_product(i + 2, x);
+#pragma GCC unroll 6
+      for (int r = 0; r < n; ++r) y[r] += ghost_product(i + r, x);
     }
-    finish(i, y0, y1, y2);
+    finish(i, static_cast<const double*>(y));
   }
 }
 
-void NodeBlockMatrix::multiply(const double* x, double* y) const {
-  for_each_row_product(x, [y](std::size_t r, double y0, double y1, double y2) {
-    y[r] = y0;
-    y[r + 1] = y1;
-    y[r + 2] = y2;
+template <int n>
+void NodeBlockMatrix::multiply_nodes(const double* x, double* y) const {
+  for_each_row_product<n>(x, [y](std::size_t i, const double* ax) {
+#pragma GCC unroll 6
+    for (int c = 0; c < n; ++c) y[i + c] = ax[c];
   });
 }
 
-void NodeBlockMatrix::residual(const double* x, const double* b, double* r) const {
-  for_each_row_product(x, [b, r](std::size_t i, double y0, double y1, double y2) {
-    r[i] = b[i] - y0;
-    r[i + 1] = b[i + 1] - y1;
-    r[i + 2] = b[i + 2] - y2;
+template <int n>
+void NodeBlockMatrix::residual_nodes(const double* x, const double* b, double* r) const {
+  for_each_row_product<n>(x, [b, r](std::size_t i, const double* ax) {
+#pragma GCC unroll 6
+    for (int c = 0; c < n; ++c) r[i + c] = b[i + c] - ax[c];
   });
 }
 
-void NodeBlockMatrix::chebyshev_step(const double* x, const double* b, const double* d_inv,
-                                     double c_r, double c_w, double* w, double* x_next) const {
+template <int n>
+void NodeBlockMatrix::chebyshev_nodes(const double* x, const double* b, const double* d_inv,
+                                      double c_r, double c_w, double* w, double* x_next) const {
   if (c_w == 0) {
-    for_each_row_product(x, [=](std::size_t i, double y0, double y1, double y2) {
-      const double ax[3] = {y0, y1, y2};
-      for (int c = 0; c < kBlock; ++c) {
+    for_each_row_product<n>(x, [=](std::size_t i, const double* ax) {
+#pragma GCC unroll 6
+      for (int c = 0; c < n; ++c) {
         const double wi = c_r * d_inv[i + c] * (b[i + c] - ax[c]);
         w[i + c] = wi;
         x_next[i + c] = x[i + c] + wi;
       }
     });
   } else {
-    for_each_row_product(x, [=](std::size_t i, double y0, double y1, double y2) {
-      const double ax[3] = {y0, y1, y2};
-      for (int c = 0; c < kBlock; ++c) {
+    for_each_row_product<n>(x, [=](std::size_t i, const double* ax) {
+#pragma GCC unroll 6
+      for (int c = 0; c < n; ++c) {
         const double wi = c_r * d_inv[i + c] * (b[i + c] - ax[c]) + c_w * w[i + c];
         w[i + c] = wi;
         x_next[i + c] = x[i + c] + wi;
@@ -183,11 +218,34 @@ void NodeBlockMatrix::chebyshev_step(const double* x, const double* b, const dou
   }
 }
 
+void NodeBlockMatrix::multiply(const double* x, double* y) const {
+  if (dofs_per_node_ == 3)
+    multiply_nodes<3>(x, y);
+  else
+    multiply_nodes<6>(x, y);
+}
+
+void NodeBlockMatrix::residual(const double* x, const double* b, double* r) const {
+  if (dofs_per_node_ == 3)
+    residual_nodes<3>(x, b, r);
+  else
+    residual_nodes<6>(x, b, r);
+}
+
+void NodeBlockMatrix::chebyshev_step(const double* x, const double* b, const double* d_inv,
+                                     double c_r, double c_w, double* w, double* x_next) const {
+  if (dofs_per_node_ == 3)
+    chebyshev_nodes<3>(x, b, d_inv, c_r, c_w, w, x_next);
+  else
+    chebyshev_nodes<6>(x, b, d_inv, c_r, c_w, w, x_next);
+}
+
 std::vector<double> NodeBlockMatrix::diagonal() const {
+  const std::size_t n = std::size_t(dofs_per_node_);
   std::vector<double> d(rows_, 0.0);
-  for (std::size_t a = 0; a < rows_ / kBlock; ++a)  // the diagonal block leads each node
-    for (int c = 0; c < kBlock; ++c)
-      d[kBlock * a + c] = block_value_[kBlock * kBlock * block_start_[a] + kBlock * c + c];
+  for (std::size_t a = 0; a < rows_ / n; ++a)  // the diagonal block leads each node
+    for (std::size_t c = 0; c < n; ++c)
+      d[n * a + c] = block_value_[n * n * block_start_[a] + n * c + c];
   return d;
 }
 

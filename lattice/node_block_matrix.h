@@ -7,11 +7,12 @@
 
 namespace forcechain::lattice {
 
-/// A symmetric sparse matrix whose rows come in nodes of three DOFs (u_x, u_y, θ in 2D),
-/// node-major (DOF 3a + c). Two coupled nodes are one dense 3 × 3 block under one column index,
-/// and only the diagonal and upper blocks are stored: a coupling costs 76 bytes where Tpetra's
-/// scalar CSR takes 216 (both triangles, an index per value). The solve's products are bound
-/// by memory traffic (bench/README.md, "LEM size series").
+/// A symmetric sparse matrix whose rows come in nodes of dofs_per_node DOFs, node-major
+/// (DOF n·a + c for n DOFs per node): 3 in 2D (u_x, u_y, θ), 6 in 3D (u_x, u_y, u_z, θ_x, θ_y,
+/// θ_z). Two coupled nodes are one dense n × n block under one column index, and only the
+/// diagonal and upper blocks are stored: in 2D a coupling costs 76 bytes where Tpetra's scalar
+/// CSR takes 216 (both triangles, an index per value), in 3D 292 against 864. The solve's
+/// products are bound by memory traffic (bench/README.md, "LEM size series").
 ///
 /// Built from the local CSR rows of one rank: rows 0…rows−1 are owned; a column below `rows`
 /// is an owned DOF, one at or above it a ghost (another rank's DOF, in the order of the
@@ -20,14 +21,17 @@ namespace forcechain::lattice {
 /// row (the transposed contributions in flight): one product at a time per matrix.
 class NodeBlockMatrix {
  public:
-  static constexpr int kBlock = 3;
+  /// The DOFs per node the kernels are compiled for: 3 (2D) and 6 (3D).
+  static bool supports(int dofs_per_node) { return dofs_per_node == 3 || dofs_per_node == 6; }
 
   /// `row_start` has rows + 1 entries; columns within a row may come in any order. Throws
-  /// std::invalid_argument if `rows` is not a multiple of 3 or if the owned part is not
-  /// symmetric (to 1e-12 relative to the larger of an entry and its mirror).
-  NodeBlockMatrix(std::size_t rows, const std::size_t* row_start, const int* column,
-                  const double* value);
+  /// std::invalid_argument if dofs_per_node is not supported, if `rows` is not a multiple of it
+  /// or if the owned part is not symmetric (to 1e-12 relative to the larger of an entry and its
+  /// mirror).
+  NodeBlockMatrix(int dofs_per_node, std::size_t rows, const std::size_t* row_start,
+                  const int* column, const double* value);
 
+  int dofs_per_node() const { return dofs_per_node_; }
   std::size_t rows() const { return rows_; }
   std::size_t blocks() const { return block_column_.size(); }
   bool has_ghosts() const { return !ghost_column_.empty(); }
@@ -46,14 +50,27 @@ class NodeBlockMatrix {
   std::vector<double> diagonal() const;
 
  private:
-  template <class Finish>
+  template <int n>
+  void build(const std::size_t* row_start, const int* column, const double* value,
+             std::size_t ghosts);
+  // The kernels for n = dofs_per_node_ DOFs per node, a compile-time constant (the loops over
+  // a node's DOFs unrolled, its sums in registers); the public functions pick one.
+  template <int n, class Finish>
   void for_each_row_product(const double* x, Finish&& finish) const;
+  template <int n>
+  void multiply_nodes(const double* x, double* y) const;
+  template <int n>
+  void residual_nodes(const double* x, const double* b, double* r) const;
+  template <int n>
+  void chebyshev_nodes(const double* x, const double* b, const double* d_inv, double c_r,
+                       double c_w, double* w, double* x_next) const;
   double ghost_product(std::size_t row, const double* x) const;
 
+  int dofs_per_node_ = 0;
   std::size_t rows_ = 0;
   std::vector<std::size_t> block_start_;  // per node, into block_column_: diagonal, then b > a
   std::vector<int> block_column_;         // the column node of each block
-  std::vector<double> block_value_;       // 9 per block, row-major
+  std::vector<double> block_value_;       // n² per block, row-major
   std::vector<std::size_t> ghost_start_;  // per row, into ghost_column_ (empty: no ghosts)
   std::vector<int> ghost_column_;
   std::vector<double> ghost_value_;

@@ -619,9 +619,9 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
     } else {
       RCP<OP> preconditioner;
       std::string preconditioner_text;
-      // CG's products on 3 × 3 node blocks (lattice/detail/fine_level.h): less memory traffic
-      // than Tpetra's scalar CSR (bench/README.md, "LEM size series"). The true residual above
-      // stays Tpetra's: an independent check of them.
+      // CG's products on node blocks (lattice/detail/fine_level.h; 3 × 3 in 2D, 6 × 6 in 3D):
+      // less memory traffic than Tpetra's scalar CSR (bench/README.md, "LEM size series"). The
+      // true residual above stays Tpetra's: an independent check of them.
       RCP<OP> fine_blocks;
       if (parameters.preconditioner == "muelu") {
         Teuchos::ParameterList muelu =
@@ -662,14 +662,15 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
           // The blocks copy the scaled matrix, as MueLu has it.
           hierarchy_timer.stop();
           ScopedTimer blocks_timer(timings, system.label + ".setup.node_blocks");
-          if (system.dofs_per_node == 3 && !parameters.muelu_fine_level)
-            fine_blocks = make_node_block_operator(As);
+          if (!parameters.muelu_fine_level)
+            fine_blocks = make_node_block_operator(As, system.dofs_per_node);
           if (!fine_blocks.is_null()) {
             std::string why_not;
             RCP<OP> vcycle = make_node_block_vcycle(preconditioner, fine_blocks, muelu, why_not);
             if (!vcycle.is_null()) {
               preconditioner = vcycle;
-              preconditioner_text += ", finest level on 3x3 node blocks";
+              preconditioner_text += ", finest level on " + std::to_string(system.dofs_per_node) +
+                                     "x" + std::to_string(system.dofs_per_node) + " node blocks";
             } else {
               preconditioner_text += ", finest level MueLu's (" + why_not + ")";
             }

@@ -13,11 +13,13 @@ namespace forcechain::lattice::detail {
 using FineMatrix = Tpetra::CrsMatrix<double>;
 using FineOperator = Tpetra::Operator<double>;
 
-/// y = A x with A stored by 3 × 3 node blocks (lattice/node_block_matrix.h): the same product
-/// as A->apply, to rounding. Null if A's rows are not whole nodes of 3 DOFs on every rank, or
-/// A is not symmetric (NodeBlockMatrix stores one triangle).
+/// y = A x with A stored by node blocks of dofs_per_node × dofs_per_node (3 in 2D, 6 in 3D:
+/// lattice/node_block_matrix.h): the same product as A->apply, to rounding. Null if
+/// NodeBlockMatrix has no kernels for dofs_per_node, if A's rows are not whole nodes on every
+/// rank, or A is not symmetric (NodeBlockMatrix stores one triangle).
 /// The operator copies A's values: a later change of A does not reach it.
-Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const FineMatrix>& A);
+Teuchos::RCP<FineOperator> make_node_block_operator(const Teuchos::RCP<const FineMatrix>& A,
+                                                    int dofs_per_node);
 
 /// The V-cycle of `muelu` (a MueLu::TpetraOperator from create_muelu_preconditioner) with its
 /// finest level — the Chebyshev pre- and post-smoothing and the residual, which were two

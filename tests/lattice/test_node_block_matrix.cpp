@@ -1,11 +1,13 @@
 // The node-block kernels (lattice/node_block_matrix.h) against the scalar CSR product they
-// replace, written out here on the same rows.
+// replace, written out here on the same rows, and against the dense matrix of those rows; with
+// 3 DOFs per node (2D) and 6 (3D).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include "lattice/node_block_matrix.h"
@@ -26,19 +28,36 @@ struct Csr {
       for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e) y[r] += value[e] * x[column[e]];
     return y;
   }
+
+  /// The rows as a dense rows × columns matrix (row-major), duplicate entries summed.
+  std::vector<double> dense(std::size_t columns) const {
+    std::vector<double> a(rows * columns, 0.0);
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t e = row_start[r]; e < row_start[r + 1]; ++e)
+        a[r * columns + std::size_t(column[e])] += value[e];
+    return a;
+  }
 };
 
-/// A symmetric chain of `nodes` nodes, each coupled to its next two (3 × 3 blocks, random
-/// values), some entries missing in pairs (i, j), (j, i), and per row a few ghost columns at
-/// rows + g. Columns of a row are shuffled: the kernel must not rely on their order.
-Csr chain(std::size_t nodes, std::size_t ghosts, unsigned seed) {
+std::vector<double> dense_product(const std::vector<double>& a, const std::vector<double>& x) {
+  const std::size_t columns = x.size(), rows = a.size() / columns;
+  std::vector<double> y(rows, 0.0);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t c = 0; c < columns; ++c) y[r] += a[r * columns + c] * x[c];
+  return y;
+}
+
+/// A symmetric chain of `nodes` nodes of n DOFs, each coupled to its next two (n × n blocks,
+/// random values), some entries missing in pairs (i, j), (j, i), and per row a few ghost
+/// columns at rows + g. Columns of a row are shuffled: the kernel must not rely on their order.
+Csr chain(std::size_t nodes, std::size_t ghosts, unsigned seed, std::size_t n = 3) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> value(-1.0, 1.0);
-  const std::size_t rows = 3 * nodes;
+  const std::size_t rows = n * nodes;
   std::vector<std::vector<std::pair<int, double>>> row(rows);
   for (std::size_t i = 0; i < rows; ++i)
-    for (std::size_t j = i; j < std::min(rows, 3 * (i / 3 + 3)); ++j) {
-      if ((i + j) % 7 == 3 && j / 3 != i / 3) continue;  // a hole inside an off-diagonal block
+    for (std::size_t j = i; j < std::min(rows, n * (i / n + 3)); ++j) {
+      if ((i + j) % 7 == 3 && j / n != i / n) continue;  // a hole inside an off-diagonal block
       const double v = i == j ? 10.0 + value(rng) : value(rng);
       row[i].push_back({static_cast<int>(j), v});
       if (j != i) row[j].push_back({static_cast<int>(i), v});
@@ -68,13 +87,15 @@ double max_relative_difference(const std::vector<double>& a, const std::vector<d
   return worst / scale;
 }
 
-class NodeBlockKernels : public ::testing::TestWithParam<std::size_t> {};
+// (DOFs per node, ghost columns per row).
+class NodeBlockKernels : public ::testing::TestWithParam<std::tuple<int, std::size_t>> {};
 
 TEST_P(NodeBlockKernels, MatchTheScalarProduct) {
-  const std::size_t ghosts = GetParam();
-  const Csr m = chain(40, ghosts, 7);
-  const NodeBlockMatrix K(m.rows, m.row_start.data(), m.column.data(), m.value.data());
-  EXPECT_EQ(K.rows(), 120u);
+  const auto [n, ghosts] = GetParam();
+  const Csr m = chain(40, ghosts, 7, std::size_t(n));
+  const NodeBlockMatrix K(n, m.rows, m.row_start.data(), m.column.data(), m.value.data());
+  EXPECT_EQ(K.dofs_per_node(), n);
+  EXPECT_EQ(K.rows(), 40u * std::size_t(n));
   EXPECT_EQ(K.blocks(), 40u + 39u + 38u);  // the diagonal and upper blocks, b − a ≤ 2
   EXPECT_EQ(K.has_ghosts(), ghosts > 0);
 
@@ -87,9 +108,12 @@ TEST_P(NodeBlockKernels, MatchTheScalarProduct) {
   for (std::size_t i = 0; i < m.rows; ++i) d_inv[i] = 1.0 / (2.0 + u(rng));
   const std::vector<double> Ax = m.product(x);
 
+  // Each product sums at most 3n + 3 terms of size ≤ 11 against results of size ~10: a few
+  // ulps of that, far below 1e-14 (a wrong or missing entry is a difference of order 1e-2).
   std::vector<double> y(m.rows);
   K.multiply(x.data(), y.data());
   EXPECT_LT(max_relative_difference(y, Ax), 1e-14);
+  EXPECT_LT(max_relative_difference(y, dense_product(m.dense(x.size()), x)), 1e-14);
   K.multiply(x.data(), y.data());  // again: the scratch row is back to zero
   EXPECT_LT(max_relative_difference(y, Ax), 1e-14);
 
@@ -122,21 +146,35 @@ TEST_P(NodeBlockKernels, MatchTheScalarProduct) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Ghosts, NodeBlockKernels, ::testing::Values(0u, 3u));
+INSTANTIATE_TEST_SUITE_P(DofsAndGhosts, NodeBlockKernels,
+                         ::testing::Combine(::testing::Values(3, 6), ::testing::Values(0u, 3u)));
 
 TEST(NodeBlockMatrix, RejectsANonSymmetricMatrix) {
-  Csr m = chain(5, 0, 3);
-  for (std::size_t e = m.row_start[7]; e < m.row_start[8]; ++e)
-    if (m.column[e] == 1) m.value[e] *= 1.001;  // (7, 1) no longer mirrors (1, 7)
-  EXPECT_THROW(NodeBlockMatrix(m.rows, m.row_start.data(), m.column.data(), m.value.data()),
-               std::invalid_argument);
+  for (const int n : {3, 6}) {
+    Csr m = chain(5, 0, 3, std::size_t(n));
+    for (std::size_t e = m.row_start[7]; e < m.row_start[8]; ++e)
+      if (m.column[e] == 1) m.value[e] *= 1.001;  // (7, 1) no longer mirrors (1, 7)
+    EXPECT_THROW(NodeBlockMatrix(n, m.rows, m.row_start.data(), m.column.data(), m.value.data()),
+                 std::invalid_argument)
+        << n << " DOFs per node";
+  }
 }
 
 TEST(NodeBlockMatrix, RejectsRowsThatAreNotWholeNodes) {
-  const std::vector<std::size_t> row_start{0, 1, 2, 3, 4};
-  const std::vector<int> column{0, 1, 2, 3};
-  const std::vector<double> value{1, 1, 1, 1};
-  EXPECT_THROW(NodeBlockMatrix(4, row_start.data(), column.data(), value.data()),
+  // 9 rows: whole nodes of 3 DOFs, not of 6; and no kernels for 4 DOFs per node.
+  std::vector<std::size_t> row_start{0};
+  std::vector<int> column;
+  for (int r = 0; r < 9; ++r) {
+    column.push_back(r);
+    row_start.push_back(column.size());
+  }
+  const std::vector<double> value(9, 1.0);
+  EXPECT_NO_THROW(NodeBlockMatrix(3, 9, row_start.data(), column.data(), value.data()));
+  EXPECT_THROW(NodeBlockMatrix(6, 9, row_start.data(), column.data(), value.data()),
+               std::invalid_argument);
+  EXPECT_THROW(NodeBlockMatrix(3, 4, row_start.data(), column.data(), value.data()),
+               std::invalid_argument);
+  EXPECT_THROW(NodeBlockMatrix(4, 8, row_start.data(), column.data(), value.data()),
                std::invalid_argument);
 }
 
