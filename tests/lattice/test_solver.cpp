@@ -249,6 +249,29 @@ TEST(LemSolver, NodeBlockFineLevelEqualsMueLus) {
   EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-10);
 }
 
+// The same in 3D: the finest level and CG's products on 6 × 6 node blocks (6 DOFs per node),
+// not MueLu's scalar fine level, and still MueLu's V-cycle to round-off (tolerance as above).
+// 12³ nodes (10k DOFs, five times the 2000-row coarse limit: two levels at least), half of
+// them 100 times stiffer (cubic_bonds: a stand-in stiffness with the 3D DOFs and null space).
+TEST(LemSolver, NodeBlockFineLevelIn3dEqualsMueLus) {
+  const auto [ours, muelus] = test::solve_3d_with_both_fine_levels(12, MPI_COMM_SELF);
+  EXPECT_NE(ours.solver_description.find("finest level on 6x6 node blocks"), std::string::npos)
+      << ours.solver_description;
+  EXPECT_NE(ours.solver_description.find("6 equations per node"), std::string::npos);
+  EXPECT_EQ(muelus.solver_description.find("node blocks"), std::string::npos);
+  EXPECT_EQ(ours.iterations, muelus.iterations);
+  EXPECT_GT(ours.iterations, 5);
+  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus), 3), 1e-10);
+
+  // Against the Eigen reference (sparse LDLᵀ of the same stiffness): CG stops at a relative
+  // residual of 1e-10, so ‖u − u_ref‖/‖u_ref‖ ≤ κ·1e-10 = 4e-6, with κ = 4.0e4 the condition
+  // number of the free DOFs' stiffness (power and inverse iteration).
+  const auto g = test::cubic_lattice(12);
+  const Eigen::VectorXd reference =
+      test::reference_solution<3>(g, test::cubic_bonds(g, 100), test::cubic_compression());
+  EXPECT_LT((test::dofs_of(ours) - reference).norm() / reference.norm(), 4e-6);
+}
+
 TEST(LemSolver, TimesEachStep) {
   const auto g = triangular_lattice(8, 8);
   Timings timings;

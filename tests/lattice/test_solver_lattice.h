@@ -3,6 +3,7 @@
 // Voronoi cells are hexagons (facet ℓ = h/√3, cell area √3/2·h²), halved on the bottom and top
 // rows where the cells are clipped by the box; and an independent reference solve (Eigen).
 #include <Eigen/Sparse>
+#include <array>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -91,19 +92,22 @@ inline std::vector<BoundaryCondition> compression(double top_displacement,
   return bc;
 }
 
-/// Independent reference: global K from bond_stiffness in Eigen, constrained DOFs eliminated,
-/// sparse LDLᵀ. Returns the full DOF vector (u_x, u_y, θ per node).
-inline Eigen::VectorXd reference_solution(const LatticeGeometry<2>& g, const LemModel& model,
-                                          const std::vector<BoundaryCondition>& bcs) {
-  const int n = static_cast<int>(g.nodes()) * 3;
+/// Independent reference: global K from `stiffness` in Eigen, constrained DOFs eliminated,
+/// sparse LDLᵀ. Returns the full DOF vector (u_x, u_y, θ per node in 2D; u, θ in 3D).
+template <int dim>
+Eigen::VectorXd reference_solution(const LatticeGeometry<dim>& g,
+                                   const BondStiffnessFunction<dim>& stiffness,
+                                   const std::vector<BoundaryCondition>& bcs) {
+  constexpr int dpn = dofs_per_node<dim>;
+  const int n = static_cast<int>(g.nodes()) * dpn;
   std::vector<Eigen::Triplet<double>> entries;
   for (std::size_t b = 0; b < g.bonds(); ++b) {
-    const auto k = bond_stiffness(g, b, model);
-    const int dof[6] = {3 * g.bond_nodes[b][0],     3 * g.bond_nodes[b][0] + 1,
-                        3 * g.bond_nodes[b][0] + 2, 3 * g.bond_nodes[b][1],
-                        3 * g.bond_nodes[b][1] + 1, 3 * g.bond_nodes[b][1] + 2};
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) entries.emplace_back(dof[i], dof[j], k(i, j));
+    const BondMatrix<dim> k = stiffness(b);
+    int dof[2 * dpn];
+    for (int end = 0; end < 2; ++end)
+      for (int c = 0; c < dpn; ++c) dof[end * dpn + c] = dpn * g.bond_nodes[b][end] + c;
+    for (int i = 0; i < 2 * dpn; ++i)
+      for (int j = 0; j < 2 * dpn; ++j) entries.emplace_back(dof[i], dof[j], k(i, j));
   }
   Eigen::SparseMatrix<double> K(n, n);
   K.setFromTriplets(entries.begin(), entries.end());
@@ -111,7 +115,7 @@ inline Eigen::VectorXd reference_solution(const LatticeGeometry<2>& g, const Lem
   std::vector<bool> fixed(n, false);
   for (const auto& bc : bcs)
     for (int node : g.boundary_nodes.at(bc.set)) {
-      const int d = 3 * node + bc.component;
+      const int d = dpn * node + bc.component;
       if (bc.kind == LoadKind::displacement) {
         fixed[d] = true;
         u[d] = bc.value;
@@ -145,24 +149,34 @@ inline Eigen::VectorXd reference_solution(const LatticeGeometry<2>& g, const Lem
   return u;
 }
 
+/// The same with the bonds of `model` (bond_stiffness).
+inline Eigen::VectorXd reference_solution(const LatticeGeometry<2>& g, const LemModel& model,
+                                          const std::vector<BoundaryCondition>& bcs) {
+  return reference_solution<2>(
+      g, [&](std::size_t b) { return bond_stiffness(g, b, model); }, bcs);
+}
+
 /// The solution's DOFs in the order of reference_solution.
-inline Eigen::VectorXd dofs_of(const LatticeSolution<2>& s) {
-  Eigen::VectorXd u(3 * s.displacement.size());
+template <int dim>
+Eigen::VectorXd dofs_of(const LatticeSolution<dim>& s) {
+  constexpr int dpn = dofs_per_node<dim>;
+  Eigen::VectorXd u(dpn * s.displacement.size());
   for (std::size_t i = 0; i < s.displacement.size(); ++i) {
-    u[3 * i] = s.displacement[i][0];
-    u[3 * i + 1] = s.displacement[i][1];
-    u[3 * i + 2] = s.rotation[i][0];
+    u.segment<dim>(dpn * i) = s.displacement[i];
+    u.segment<dpn - dim>(dpn * i + dim) = s.rotation[i];
   }
   return u;
 }
 
-/// max |a − b| / max |b|, translations and rotations separately (they have different units).
-inline double relative_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+/// max |a − b| / max |b|, translations and rotations separately (they have different units);
+/// DOFs of `dim` (2: u_x, u_y, θ per node; 3: u, θ).
+inline double relative_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int dim = 2) {
+  const int dpn = dim == 2 ? 3 : 6;
   double worst = 0;
   for (int part = 0; part < 2; ++part) {
     double diff = 0, scale = 0;
     for (int i = 0; i < a.size(); ++i) {
-      const bool rotation = i % 3 == 2;
+      const bool rotation = i % dpn >= dim;
       if (rotation != (part == 1)) continue;
       diff = std::max(diff, std::abs(a[i] - b[i]));
       scale = std::max(scale, std::abs(b[i]));
@@ -197,6 +211,96 @@ inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_with_both_graphs(
 inline std::pair<LatticeSolution<2>, LatticeSolution<2>> solve_with_both_fine_levels(
     int n, MPI_Comm comm) {
   return solve_ours_and_muelus(n, comm, &SolverParameters::muelu_fine_level);
+}
+
+/// n × n × n nodes of a cubic lattice, spacing 1, each bonded to its neighbours along x, y and
+/// z; nodes left of mid-width are particle 0, the rest matrix. Sets "bottom" (z = 0) and "top".
+inline LatticeGeometry<3> cubic_lattice(int n) {
+  LatticeGeometry<3> g;
+  auto id = [n](int i, int j, int k) { return (k * n + j) * n + i; };
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        g.node_position.emplace_back(i, j, k);
+        const bool particle = 2 * i < n;
+        g.node_phase.push_back(particle ? NodePhase::particle : NodePhase::matrix);
+        g.node_particle.push_back(particle ? 0 : -1);
+        g.node_volume.push_back(1.0);
+        if (k == 0) g.boundary_nodes["bottom"].push_back(id(i, j, k));
+        if (k == n - 1) g.boundary_nodes["top"].push_back(id(i, j, k));
+      }
+  g.box.max = Vec<3>::Constant(n - 1.0);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        for (const auto& [di, dj, dk] : {std::array{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}) {
+          if (i + di >= n || j + dj >= n || k + dk >= n) continue;
+          const int a = id(i, j, k), b = id(i + di, j + dj, k + dk);
+          g.bond_nodes.push_back({a, b});
+          const bool pa = g.node_phase[a] == NodePhase::particle,
+                     pb = g.node_phase[b] == NodePhase::particle;
+          g.bond_kind.push_back(pa && pb ? BondKind::particle
+                                         : (!pa && !pb ? BondKind::matrix : BondKind::interface));
+          g.bond_length.push_back(1.0);
+        }
+  return g;
+}
+
+/// A 3D bond of energy ½ k |δu|² + ½ k_r |δθ|², δu = u_b − u_a + (x_b − x_a) × (θ_a + θ_b)/2,
+/// δθ = θ_b − θ_a: zero for every rigid motion (u = t + ω × x, θ = ω: the six modes of the
+/// solver's near-nullspace), positive for every other. Not an element of physics.md: a
+/// stiffness with the 3D DOFs and null space of the frame elements, for the solver alone.
+inline BondMatrix<3> rigid_invariant_bond(const Vec<3>& a, const Vec<3>& b, double k,
+                                          double k_rotation) {
+  const Vec<3> L = b - a;
+  Eigen::Matrix3d cross;  // cross·v = L × v
+  cross << 0, -L.z(), L.y(), L.z(), 0, -L.x(), -L.y(), L.x(), 0;
+  Eigen::Matrix<double, 6, 12> B = Eigen::Matrix<double, 6, 12>::Zero();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  B.block<3, 3>(0, 0) = -I;
+  B.block<3, 3>(0, 3) = 0.5 * cross;
+  B.block<3, 3>(0, 6) = I;
+  B.block<3, 3>(0, 9) = 0.5 * cross;
+  B.block<3, 3>(3, 3) = -I;
+  B.block<3, 3>(3, 9) = I;
+  Eigen::Matrix<double, 6, 1> d;
+  d << k, k, k, k_rotation, k_rotation, k_rotation;
+  return B.transpose() * d.asDiagonal() * B;
+}
+
+/// The bonds of cubic_lattice: k = 1e9 N/m in the matrix, `contrast` times that where a bond
+/// touches the particle; k_r = k·(0.1 m)².
+inline BondStiffnessFunction<3> cubic_bonds(const LatticeGeometry<3>& g, double contrast) {
+  return [&g, contrast](std::size_t bond) {
+    const double k = g.bond_kind[bond] == BondKind::matrix ? 1e9 : 1e9 * contrast;
+    const auto [a, b] = g.bond_nodes[bond];
+    return rigid_invariant_bond(g.node_position[a], g.node_position[b], k, 1e-2 * k);
+  };
+}
+
+/// The bottom held (all six components), the top compressed by 1e-3 m and pushed along x by
+/// 1e5 N in total.
+inline std::vector<BoundaryCondition> cubic_compression() {
+  std::vector<BoundaryCondition> bc;
+  for (int c = 0; c < 6; ++c) bc.push_back({"bottom", c, LoadKind::displacement, 0.0});
+  bc.push_back({"top", 2, LoadKind::displacement, -1e-3});
+  bc.push_back({"top", 0, LoadKind::force, 1e5});
+  return bc;
+}
+
+/// cubic_lattice(n) at contrast 100 under cubic_compression, solved to 1e-10 with forcechain's
+/// finest level on node blocks (first) and MueLu's own (second).
+inline std::pair<LatticeSolution<3>, LatticeSolution<3>> solve_3d_with_both_fine_levels(
+    int n, MPI_Comm comm) {
+  const auto g = cubic_lattice(n);
+  SolverParameters ours, muelus;
+  ours.tolerance = muelus.tolerance = 1e-10;
+  muelus.muelu_fine_level = true;
+  Timings timings;
+  const auto stiffness = cubic_bonds(g, 100);
+  const auto bcs = cubic_compression();
+  return {solve_lem_displacements(g, stiffness, bcs, ours, comm, timings, Reporter(true)),
+          solve_lem_displacements(g, stiffness, bcs, muelus, comm, timings, Reporter(true))};
 }
 
 }  // namespace forcechain::lattice::test

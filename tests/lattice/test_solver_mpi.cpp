@@ -80,6 +80,18 @@ TEST(LemSolverMpi, NodeBlockFineLevelEqualsMueLus) {
   EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus)), 1e-10);
 }
 
+// As LemSolver.NodeBlockFineLevelIn3dEqualsMueLus, on two ranks: the ghost entries of the
+// 6 × 6 node blocks.
+TEST(LemSolverMpi, NodeBlockFineLevelIn3dEqualsMueLus) {
+  ASSERT_GE(ranks(), 2) << "run under mpirun -np 2";
+  const auto [ours, muelus] = test::solve_3d_with_both_fine_levels(12, MPI_COMM_WORLD);
+  EXPECT_NE(ours.solver_description.find("finest level on 6x6 node blocks"), std::string::npos)
+      << ours.solver_description;
+  EXPECT_EQ(ours.iterations, muelus.iterations);
+  EXPECT_GT(ours.iterations, 5);
+  EXPECT_LT(test::relative_difference(test::dofs_of(ours), test::dofs_of(muelus), 3), 1e-10);
+}
+
 TEST(LemSolverMpi, EveryRankGetsTheWholeSolution) {
   const auto g = triangular_lattice(20, 20);
   Timings timings;
