@@ -165,7 +165,6 @@ double strip_mean_stress(bool conforming, double spacing, double& matrix_area) {
   forcechain::lattice::LemModel model;
   model.element = forcechain::lattice::BondElement::facet_spring;
   model.shear_ratio = 1;
-  model.thickness = lattice.thickness;
   model.particle = model.matrix = model.interface = {1e9, 0, 0};
   const double strain = -1e-4;
   Mat<2> G;
