@@ -180,11 +180,31 @@ BridgeLayout layout_bridges(const Packing<2>& packing, const Box<2>& box,
         << layout.pore_fraction_available << " that bridges can fill in this packing";
       throw InputError(s.str());
     }
-    // ρ^m(w) is continuous and non-decreasing: bisection, to 1e-12 of w (the bridges'
-    // widths then match the target to round-off, not to the tolerance).
+    // ρ^m(w) is continuous and non-decreasing: regula falsi with the Illinois step (a dozen
+    // evaluations of the area where bisection takes forty), to 1e-12 of the target (the
+    // bridges then match it to round-off, not to the tolerance).
     double lo = 0, hi = p.max_width_factor;
-    while (hi - lo > 1e-12 * p.max_width_factor)
-      (matrix_fraction(0.5 * (lo + hi)) < target ? lo : hi) = 0.5 * (lo + hi);
+    double f_lo = -target, f_hi = layout.pore_fraction_available - target;
+    int side = 0;
+    for (int k = 0; k < 200 && hi - lo > 1e-15 * p.max_width_factor; ++k) {
+      const double w = f_hi > f_lo ? (lo * f_hi - hi * f_lo) / (f_hi - f_lo) : 0.5 * (lo + hi);
+      const double f = matrix_fraction(w) - target;
+      if (std::abs(f) <= 1e-12 * target) {
+        lo = hi = w;
+        break;
+      }
+      if (f < 0) {
+        lo = w;
+        f_lo = f;
+        if (side < 0) f_hi *= 0.5;
+        side = -1;
+      } else {
+        hi = w;
+        f_hi = f;
+        if (side > 0) f_lo *= 0.5;
+        side = 1;
+      }
+    }
     layout.width_factor = 0.5 * (lo + hi);
   }
   layout.matrix_volume_fraction = matrix_fraction(layout.width_factor);
