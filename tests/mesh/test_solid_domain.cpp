@@ -29,6 +29,15 @@ double lens_area(double r, double d) {
   return 2 * r * r * std::acos(d / (2 * r)) - 0.5 * d * std::sqrt(4 * r * r - d * d);
 }
 
+// Two disks of radius 0.5, 0.1 apart, in a 4 × 3 box.
+Packing<2> two_disks_with_a_gap() {
+  Packing<2> packing;
+  packing.box = unit_box(4, 3);
+  packing.add(Vec<2>(1.5, 1.5), 0.5);
+  packing.add(Vec<2>(2.6, 1.5), 0.5);
+  return packing;
+}
+
 }  // namespace
 
 TEST(SolidDomain, MeasuresOfTwoOverlappingDisksAndABridgeAgainstClosedForms) {
@@ -70,11 +79,8 @@ TEST(SolidDomain, MeasuresOfTwoOverlappingDisksAndABridgeAgainstClosedForms) {
 TEST(SolidDomain, ABridgeAcrossAGapFillsIt) {
   // Disks 0.1 apart, a bridge of half-width 0.2: the line y = 1.69 crosses the gap between
   // the circles inside the bridge, so the solid runs from the left circle to the right one.
-  const Box<2> box = unit_box(4, 3);
-  Packing<2> packing;
-  packing.box = box;
-  packing.add(Vec<2>(1.5, 1.5), 0.5);
-  packing.add(Vec<2>(2.6, 1.5), 0.5);
+  const Packing<2> packing = two_disks_with_a_gap();
+  const Box<2>& box = packing.box;
   const SolidDomain disks(packing, box, {}, 0), bridged(packing, box, {{0, 1}}, 0.4);
   const double y = 1.69, half_chord = std::sqrt(0.25 - 0.19 * 0.19);
   Vec<2> centroid;
@@ -82,21 +88,16 @@ TEST(SolidDomain, ABridgeAcrossAGapFillsIt) {
   EXPECT_NEAR(bridged.segment_in_solid(Vec<2>(0, y), Vec<2>(4, y), centroid),
               2.6 + half_chord - (1.5 - half_chord), 1e-12);
   EXPECT_NEAR(centroid[0], 2.05, 1e-12);
-  // The bridge's area outside the disks: its rectangle 1.1 × 0.4 less the two circular
-  // segments of height 0.5 − √(0.25 − 0.04)... each disk's part of the rectangle beyond its
-  // centre is b√(r² − b²) + r² asin(b/r), b = 0.2.
+  // The bridge's area outside the disks: its rectangle 1.1 × 0.4 less each disk's part of it
+  // beyond the disk's centre, b√(r² − b²) + r² asin(b/r) with b = 0.2.
   const double b = 0.2, r = 0.5;
   const double in_disk = b * std::sqrt(r * r - b * b) + r * r * std::asin(b / r);
   EXPECT_NEAR(bridged.area(1e-4) - disks.area(1e-4), 1.1 * 0.4 - 2 * in_disk, 1e-6);
 }
 
 TEST(SolidDomain, OutlinePointsLieOnTheOutlineAndTheNearestPointIsTheFoot) {
-  const Box<2> box = unit_box(4, 3);
-  Packing<2> packing;
-  packing.box = box;
-  packing.add(Vec<2>(1.5, 1.5), 0.5);
-  packing.add(Vec<2>(2.6, 1.5), 0.5);
-  const SolidDomain solid(packing, box, {{0, 1}}, 0.4);
+  const Packing<2> packing = two_disks_with_a_gap();
+  const SolidDomain solid(packing, packing.box, {{0, 1}}, 0.4);
   const double spacing = 0.05;
   const auto points = solid.outline_points(spacing, 0.7 * spacing);
   ASSERT_GT(points.size(), 50u);
