@@ -289,7 +289,7 @@ struct BondRecord {
 // Triangulates the real points and their mirror images within `band` of the faces, and fills
 // the Voronoi measures. Returns false if the band was too narrow (an unbounded real cell, or
 // cells that do not tile the box), so that the caller widens it.
-// Vertex info of the images: across a box face, across the circle.
+// Vertex info of the images: across a box face, across the circle, across a solid's outline.
 constexpr int box_image = -1, circle_image = -2, outline_image = -3;
 
 // The mirror image of a solid's point across the outline (2q − x, q its nearest point on it)
@@ -568,9 +568,10 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
       std::ostringstream s;
       s << "lattice: \"Pore boundaries\" = conforming needs a saturated random lattice; the "
            "cells of this one (\"Maximum consecutive failures\" = "
-        << p.max_consecutive_failures << ") fill its solid only to " << lattice.domain_volume_error
-        << ": raise Maximum consecutive failures or set Pore "
-           "boundaries = cut";
+        << p.max_consecutive_failures << ") miss its solid's area by "
+        << lattice.domain_volume_error
+        << " (relative) even with every point mirrored across the box: raise Maximum "
+           "consecutive failures or set Pore boundaries = cut";
       throw InputError(s.str());
     }
     if (band >= band_max)

@@ -82,6 +82,28 @@ TEST(ExtremeCaseFailure, UnreachableStressBalanceExitsWithCodeThreeAndItsFigures
   fs::remove_all(out);
 }
 
+// The unsaturated lattice (3 tries per point) asked to conform to the pores: its holes are
+// wider than the two spacings within which the images are placed, so its cells cannot end at
+// the outline: exit 2 naming what to set, and no output.
+TEST(ExtremeCaseFailure, AnUnsaturatedLatticeCannotConformToThePores) {
+  const fs::path out = forcechain::test::fresh_test_dir("unsaturated-conforming");
+  std::string text =
+      forcechain::test::read_text(fs::path(SHIPPED_SCENES) / "verify/lattice-unsaturated.prm");
+  const std::string cut = "set Pore boundaries            = cut";
+  const auto at = text.find(cut);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, cut.size(), "set Pore boundaries            = conforming");
+  fs::create_directories(out);
+  std::ofstream(out / "scene.prm") << text;
+  const auto r = forcechain::test::run_forcechain(
+      "run " + (out / "scene.prm").string() + " --output " + (out / "run").string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("Maximum consecutive failures"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Pore boundaries = cut"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "run" / "summary.json"));
+  fs::remove_all(out);
+}
+
 // MD at the time-step limit (scenes/verify/md-timestep-limit.prm, dt = 0.1·√(m_min/k_n)): the
 // compaction converges, and its packing is that of the default step (0.05) to what a chaotic
 // compaction allows (measured: φ 0.8428 against 0.8412, z 3.85 against 3.97).
