@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -309,6 +310,7 @@ bool outline_image_of(const SolidDomain& solid, const Vec<2>& x, double band, do
 
 bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double spacing, double band,
                  const Circle& circle, const SolidDomain* solid, double solid_area,
+                 const std::vector<std::optional<Vec<2>>>& outline_image_of_point,
                  LatticeGeometry<2>& lattice, std::vector<char>& touches_circle) {
   std::vector<std::pair<Point, int>> sites;
   sites.reserve(points.size() + points.size() / 8);
@@ -316,9 +318,10 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
   for (std::size_t n = 0; n < points.size(); ++n) {
     const Vec<2>& x = points[n];
     sites.emplace_back(Point(x[0], x[1]), int(n));
-    Vec<2> mirrored;
-    if (solid && outline_image_of(*solid, x, 2 * spacing, on_face, mirrored))
-      sites.emplace_back(Point(mirrored[0], mirrored[1]), outline_image);
+    if (!outline_image_of_point.empty() && outline_image_of_point[n]) {
+      const Vec<2>& image = *outline_image_of_point[n];
+      sites.emplace_back(Point(image[0], image[1]), outline_image);
+    }
     if (circle.active) {  // the radial image r → 2R − r of the points within band of the circle
       const Vec<2> d = x - circle.center;
       const double r = d.norm(), R = circle.radius;
@@ -559,9 +562,18 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
   const double band_max = std::max(extent[0], extent[1]) + 2 * p.spacing;
   double band = std::min(4 * p.spacing, band_max);
   std::vector<char> touches_circle;
+  // The solid's area and the outline's images do not depend on the band: once.
   const double solid_area = p.solid ? p.solid->area(p.spacing / 8) : 0.0;
-  while (!triangulate(points, box, p.spacing, band, circle, p.solid, solid_area, lattice,
-                      touches_circle)) {
+  std::vector<std::optional<Vec<2>>> outline_images;
+  if (p.solid)
+    for (const auto& x : points) {
+      Vec<2> image;
+      outline_images.push_back(outline_image_of(*p.solid, x, 2 * p.spacing, 1e-9 * p.spacing, image)
+                                   ? std::optional<Vec<2>>(image)
+                                   : std::nullopt);
+    }
+  while (!triangulate(points, box, p.spacing, band, circle, p.solid, solid_area, outline_images,
+                      lattice, touches_circle)) {
     if (band >= band_max && p.solid) {
       // The pores' points are dropped, and the images placed, within two spacings of the
       // outline: an unsaturated lattice's cells reach farther.
