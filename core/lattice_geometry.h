@@ -25,8 +25,14 @@ struct LatticeGeometry {
   std::vector<NodePhase> node_phase;
   std::vector<int> node_particle;  // particle index, or −1
   std::vector<double> node_volume;  // Voronoi cell clipped to the box [m^dim]; ×t in 2D → area only
-  // Voronoi cell of each node as a polygon (2D, counter-clockwise); empty in 3D for now.
+  // Voronoi cell of each node as a polygon (2D, counter-clockwise); empty in 3D.
   std::vector<std::vector<Vec<dim>>> node_cell;
+  // 3D: each node's Voronoi cell clipped to the box as a polyhedron, in VTK's face stream
+  // (VTK_POLYHEDRON): the number of faces, then for each face its number of vertices and their
+  // indices into cell_vertices, ordered counter-clockwise seen from outside the cell. Shared
+  // vertices keep it compact (a cell has about 14 faces of 5–6 vertices). Empty in 2D.
+  std::vector<std::vector<int>> node_cell_faces;
+  std::vector<Vec<dim>> cell_vertices;
 
   // Bonds (Delaunay edges or regular-lattice neighbours).
   std::vector<std::array<int, 2>> bond_nodes;
@@ -37,6 +43,12 @@ struct LatticeGeometry {
   std::vector<Vec<dim>> bond_facet_center;  // centroid of the Voronoi facet [m]
   std::vector<double>
       bond_facet_inertia;  // facet second moment about its centroid: 2D t·ℓ³/12 [m^4]
+  // 3D: the facet polygon's second-moment tensor about its centroid, ∫ r⊗r dA with r in the
+  // facet's plane, in the global frame [m^4]: its trace is the polar moment J, and its
+  // eigenvectors in the plane are the facet's principal axes (the facet's normal is the bond's
+  // direction, a Voronoi facet being normal to its Delaunay edge). bond_facet_inertia holds
+  // its smaller principal value. Empty in 2D.
+  std::vector<Mat<dim>> bond_facet_second_moment;
   // Length of the bond inside the particle outline of node a and of node b (0 for a node in no
   // particle; both |x_b − x_a| for a particle bond) [m]: where an interface or contact bond
   // crosses the outlines, for bonds of segments in series (lattice/series_bond.h). Where two

@@ -54,6 +54,7 @@ CompactionCounts compact_lattice(LatticeGeometry<dim>& lattice,
   keep_where(lattice.node_particle, keep_node);
   keep_where(lattice.node_volume, keep_node);
   keep_where(lattice.node_cell, keep_node);
+  keep_where(lattice.node_cell_faces, keep_node);  // cell_vertices stay: faces index into them
   keep_where(lattice.node_bridge, keep_node);
 
   keep_where(lattice.bond_nodes, keep_bond);
@@ -76,6 +77,7 @@ CompactionCounts compact_lattice(LatticeGeometry<dim>& lattice,
   keep_where(lattice.bond_area, keep_bond);
   keep_where(lattice.bond_facet_center, keep_bond);
   keep_where(lattice.bond_facet_inertia, keep_bond);
+  keep_where(lattice.bond_facet_second_moment, keep_bond);
   keep_where(lattice.bond_particle_length, keep_bond);
 
   for (auto& [name, set] : lattice.boundary_nodes) {
