@@ -123,8 +123,11 @@ void write_lattice(H5File& file, const LatticeGeometry<dim>& lattice, const std:
   file.write_attribute(group, "box_max", to_std<dim>(lattice.box.max));
   // Beyond the schema: what a later run needs to take this lattice as its Input. A lattice
   // without them (built by hand) is written without them.
+  const bool cells = dim == 2 ? lattice.node_cell.size() == m
+                              : lattice.node_cell_faces.size() == m &&
+                                    lattice.bond_facet_second_moment.size() == b;
   if (lattice.bond_is_contact.size() == b && lattice.bond_facet_center.size() == b &&
-      lattice.bond_facet_inertia.size() == b && lattice.node_cell.size() == m) {
+      lattice.bond_facet_inertia.size() == b && cells) {
     std::vector<int> contact(lattice.bond_is_contact.begin(), lattice.bond_is_contact.end());
     file.write(group + "/bond_is_contact", contact, b, 1, one);
     file.write(group + "/bond_facet_center", flatten(lattice.bond_facet_center), b, dim, metre);
@@ -133,14 +136,30 @@ void write_lattice(H5File& file, const LatticeGeometry<dim>& lattice, const std:
     file.write(group + "/bridge_pairs", flatten_pairs(lattice.bridge_pairs),
                lattice.bridge_pairs.size(), 2, one);
     file.write_attribute(group, "bridge_width_factor", lattice.bridge_width_factor);
-    std::vector<long long> offsets{0};
-    std::vector<Vec<dim>> vertices;
-    for (const auto& cell : lattice.node_cell) {
-      vertices.insert(vertices.end(), cell.begin(), cell.end());
-      offsets.push_back(static_cast<long long>(vertices.size()));
+    if constexpr (dim == 2) {
+      std::vector<long long> offsets{0};
+      std::vector<Vec<dim>> vertices;
+      for (const auto& cell : lattice.node_cell) {
+        vertices.insert(vertices.end(), cell.begin(), cell.end());
+        offsets.push_back(static_cast<long long>(vertices.size()));
+      }
+      file.write(group + "/node_cell_offsets", offsets, offsets.size(), 1, one);
+      file.write(group + "/node_cell_vertices", flatten(vertices), vertices.size(), dim, metre);
+    } else {
+      // Each cell's VTK face stream, concatenated, over the shared cell vertices.
+      std::vector<long long> offsets{0};
+      std::vector<int> streams;
+      for (const auto& stream : lattice.node_cell_faces) {
+        streams.insert(streams.end(), stream.begin(), stream.end());
+        offsets.push_back(static_cast<long long>(streams.size()));
+      }
+      file.write(group + "/node_cell_face_offsets", offsets, offsets.size(), 1, one);
+      file.write(group + "/node_cell_faces", streams, streams.size(), 1, one);
+      file.write(group + "/cell_vertices", flatten(lattice.cell_vertices),
+                 lattice.cell_vertices.size(), dim, metre);
+      file.write(group + "/bond_facet_second_moment",
+                 flatten_tensors<dim>(lattice.bond_facet_second_moment), b, dim * dim, "m^4");
     }
-    file.write(group + "/node_cell_offsets", offsets, offsets.size(), 1, one);
-    file.write(group + "/node_cell_vertices", flatten(vertices), vertices.size(), dim, metre);
   }
   if (lattice.bond_particle_length.size() == b)
     file.write(group + "/bond_particle_length", flatten_pairs(lattice.bond_particle_length), b, 2,
@@ -152,10 +171,11 @@ void write_lattice(H5File& file, const LatticeGeometry<dim>& lattice, const std:
 template <int dim>
 LatticeGeometry<dim> read_lattice(const H5File& file, const std::string& group) {
   const std::string source = file.path();
-  require_input(file.exists(group + "/node_cell_offsets"),
-                source + ": " + group +
-                    " is missing or lacks node_cell_offsets (expected a lattice "
-                    "written by this version of forcechain's lattice stage)");
+  const std::string cells = dim == 2 ? "node_cell_offsets" : "node_cell_face_offsets";
+  require_input(file.exists(group + "/" + cells),
+                source + ": " + group + " is missing or lacks " + cells +
+                    " (expected a lattice written by this version of forcechain's lattice "
+                    "stage)");
   LatticeGeometry<dim> g;
   const auto position = file.read<double>(group + "/node_position");
   const std::size_t m = position.rows();
@@ -223,15 +243,34 @@ LatticeGeometry<dim> read_lattice(const H5File& file, const std::string& group) 
     g.box.min[k] = box_min[k];
     g.box.max[k] = box_max[k];
   }
-  const auto offsets = file.read<long long>(group + "/node_cell_offsets");
-  require_shape(file, group + "/node_cell_offsets", offsets, m + 1, 1);
-  const auto vertices = unflatten<dim>(file.read<double>(group + "/node_cell_vertices"));
-  require_input(offsets.values.back() == static_cast<long long>(vertices.size()),
-                source + ": node_cell_offsets and node_cell_vertices disagree");
-  g.node_cell.resize(m);
-  for (std::size_t a = 0; a < m; ++a)
-    g.node_cell[a].assign(vertices.begin() + offsets.values[a],
-                          vertices.begin() + offsets.values[a + 1]);
+  const auto offsets = file.read<long long>(group + "/" + cells);
+  require_shape(file, group + "/" + cells, offsets, m + 1, 1);
+  if constexpr (dim == 2) {
+    const auto vertices = unflatten<dim>(file.read<double>(group + "/node_cell_vertices"));
+    require_input(offsets.values.back() == static_cast<long long>(vertices.size()),
+                  source + ": node_cell_offsets and node_cell_vertices disagree");
+    g.node_cell.resize(m);
+    for (std::size_t a = 0; a < m; ++a)
+      g.node_cell[a].assign(vertices.begin() + offsets.values[a],
+                            vertices.begin() + offsets.values[a + 1]);
+  } else {
+    g.cell_vertices = unflatten<dim>(file.read<double>(group + "/cell_vertices"));
+    const auto streams = file.read<int>(group + "/node_cell_faces").values;
+    require_input(offsets.values.back() == static_cast<long long>(streams.size()),
+                  source + ": node_cell_face_offsets and node_cell_faces disagree");
+    for (int v : streams)
+      require_input(v >= 0, source + ": node_cell_faces holds " + std::to_string(v));
+    g.node_cell_faces.resize(m);
+    for (std::size_t a = 0; a < m; ++a)
+      g.node_cell_faces[a].assign(streams.begin() + offsets.values[a],
+                                  streams.begin() + offsets.values[a + 1]);
+    const auto moments = read_double("bond_facet_second_moment", b, dim * dim).values;
+    g.bond_facet_second_moment.resize(b);
+    for (std::size_t k = 0; k < b; ++k)
+      for (int r = 0; r < dim; ++r)
+        for (int c = 0; c < dim; ++c)
+          g.bond_facet_second_moment[k](r, c) = moments[k * 9 + r * 3 + c];
+  }
   if (file.exists(group + "/boundary"))
     for (const auto& name : file.members(group + "/boundary")) {
       const auto set = file.read<int>(group + "/boundary/" + name);

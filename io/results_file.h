@@ -72,7 +72,9 @@ Packing<dim> read_packing(const H5File& file, const std::string& group = "/packi
 
 /// Reads /contacts/<method> back (e.g. for an analysis stage resumed from an earlier run).
 /// The lattice of an earlier run (its /lattice group, with the datasets beyond the schema that
-/// write_lattice adds: facets, contact flags, bridges, Voronoi cells, boundary sets), so that
+/// write_lattice adds: facets, contact flags, bridges, boundary sets, and the Voronoi cells:
+/// 2D polygons node_cell_offsets + node_cell_vertices; 3D polyhedra node_cell_face_offsets +
+/// node_cell_faces (VTK face streams) + cell_vertices, with bond_facet_second_moment), so that
 /// a later run can take it as its Input. InputError if the file or a dataset is missing.
 template <int dim>
 LatticeGeometry<dim> read_lattice_h5(const std::string& path);

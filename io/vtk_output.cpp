@@ -14,6 +14,7 @@
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -189,16 +190,32 @@ void write_cells_vtu(const std::string& path, const LatticeGeometry<dim>& lattic
   require_size(path, "node_particle", lattice.node_particle.size(), m);
   if (solution) require_size(path, "node_stress", solution->node_stress.size(), m);
   const bool polygons = dim == 2 && lattice.node_cell.size() == m;
+  const bool polyhedra = dim == 3 && lattice.node_cell_faces.size() == m;
 
-  vtkNew<vtkPoints> points;
+  vtkSmartPointer<vtkPoints> points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
+  // 3D: the cells' shared vertices are the points; each cell's face stream indexes them.
+  if (polyhedra) points = make_points<dim>(lattice.cell_vertices);
   vtkNew<vtkUnstructuredGrid> grid;
   std::vector<int> node_index, phase, particle;
   std::vector<Mat<dim>> stress;
   vtkNew<vtkIdList> ids;
+  std::vector<vtkIdType> faces, corners;
   for (std::size_t a = 0; a < m; ++a) {
     ids->Reset();
-    if (polygons) {
+    if (polyhedra) {
+      const std::vector<int>& stream = lattice.node_cell_faces[a];
+      if (stream.empty() || stream[0] < 4) continue;
+      faces.assign(stream.begin() + 1, stream.end());
+      corners.clear();
+      for (std::size_t k = 0; k < faces.size(); k += std::size_t(faces[k]) + 1)
+        corners.insert(corners.end(), faces.begin() + long(k) + 1,
+                       faces.begin() + long(k) + 1 + faces[k]);
+      std::sort(corners.begin(), corners.end());
+      corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+      grid->InsertNextCell(VTK_POLYHEDRON, vtkIdType(corners.size()), corners.data(),
+                           vtkIdType(stream[0]), faces.data());
+    } else if (polygons) {
       const auto& cell = lattice.node_cell[a];
       if (cell.size() < 3) continue;
       for (const auto& corner : cell) {
@@ -225,17 +242,21 @@ void write_cells_vtu(const std::string& path, const LatticeGeometry<dim>& lattic
   grid->GetCellData()->AddArray(int_array("node_particle", particle));
   if (solution) {
     const std::size_t n = stress.size();
-    std::vector<double> xx(n), yy(n), xy(n), pressure(n);
-    for (std::size_t c = 0; c < n; ++c) {
-      xx[c] = stress[c](0, 0);
-      yy[c] = stress[c](1, 1);
-      xy[c] = stress[c](0, 1);
-      pressure[c] = -stress[c].trace() / dim;
-    }
+    std::vector<double> pressure(n);
+    for (std::size_t c = 0; c < n; ++c) pressure[c] = -stress[c].trace() / dim;
     grid->GetCellData()->SetTensors(tensor_array<dim>("node_stress", stress));
-    grid->GetCellData()->AddArray(scalar_array("stress_xx", xx));
-    grid->GetCellData()->AddArray(scalar_array("stress_yy", yy));
-    grid->GetCellData()->AddArray(scalar_array("stress_xy", xy));
+    // The components as scalars (ParaView colours by them without a calculator): xx, yy, xy
+    // in 2D; xx, yy, zz, xy, xz, yz in 3D (z vertical).
+    using Pair = std::array<int, 2>;
+    const std::vector<Pair> components =
+        dim == 2 ? std::vector<Pair>{{0, 0}, {1, 1}, {0, 1}}
+                 : std::vector<Pair>{{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+    for (const auto& [i, j] : components) {
+      std::vector<double> component(n);
+      for (std::size_t c = 0; c < n; ++c) component[c] = stress[c](i, j);
+      grid->GetCellData()->AddArray(
+          scalar_array(std::string("stress_") + "xyz"[i] + "xyz"[j], component));
+    }
     grid->GetCellData()->SetScalars(scalar_array("pressure", pressure));
   }
   for (const auto& [name, values] : node_scalars) {

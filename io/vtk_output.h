@@ -24,11 +24,15 @@ template <int dim>
 void write_lattice_vtu(const std::string& path, const LatticeGeometry<dim>& lattice,
                        const LatticeSolution<dim>* solution = nullptr);
 
-/// The stress map: each node's Voronoi cell (lattice.node_cell) as a VTK_POLYGON.
+/// The stress map: each node's Voronoi cell as a VTK_POLYGON (2D, lattice.node_cell) or a
+/// VTK_POLYHEDRON (3D, lattice.node_cell_faces over lattice.cell_vertices), so that a ParaView
+/// Slice through a 3D sample shows the stress on the cut plane.
 /// Cell arrays: node_index, node_phase, node_particle, and with a solution node_stress
-/// (tensor, 9 comps), stress_xx, stress_yy, stress_xy and pressure (−tr σ / dim, compression > 0).
-/// Nodes with an empty cell are left out (node_index maps cells back to nodes). In 3D, where
-/// the lattice has no cells yet, each node is a VTK_VERTEX with the same arrays.
+/// (tensor, 9 comps), its components stress_xx, stress_yy, stress_xy (2D) or stress_xx, _yy,
+/// _zz, _xy, _xz, _yz (3D), and pressure (−tr σ / dim, compression > 0).
+/// Nodes with an empty cell are left out (node_index maps cells back to nodes). A lattice
+/// without cells (read from a file without them) gives each node as a VTK_VERTEX with the same
+/// arrays.
 /// node_scalars: more cell arrays, one value per node (e.g. the continuum's stress at the node
 /// and the difference); std::invalid_argument if one has not a value per node.
 template <int dim>

@@ -1,5 +1,6 @@
 # The VTK tests read the files back with VTK's own XML readers (an independent parser).
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+# FiltersCore: vtkCutter, ParaView's Slice, on the 3D cells.
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersCore)
 
 forcechain_test(test_io_hdf5 SOURCES test_hdf5_file.cpp test_results_file.cpp
                 LIBS forcechain_io LABEL unit)

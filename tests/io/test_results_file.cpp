@@ -228,6 +228,43 @@ TEST_F(ResultsFileTest, LatticeRoundTripKeepsWhatTheLemNeeds) {
   EXPECT_EQ(r.boundary_nodes.at("bottom"), g.boundary_nodes.at("bottom"));
 }
 
+TEST_F(ResultsFileTest, A3DLatticeRoundTripKeepsItsPolyhedraAndFacetMoments) {
+  // A 3D lattice is read back with each node's Voronoi polyhedron (face streams over shared
+  // vertices) and each facet's second-moment tensor: what cells.vtu and the 3D elements need.
+  LatticeGeometry<3> g;
+  g.box.max = Vec<3>(2, 1, 1);
+  g.node_position = {Vec<3>(0.5, 0.5, 0.5), Vec<3>(1.5, 0.5, 0.5)};
+  g.node_phase = {NodePhase::matrix, NodePhase::matrix};
+  g.node_particle = {-1, -1};
+  g.node_volume = {1, 1};
+  g.bond_nodes = {{0, 1}};
+  g.bond_kind = {BondKind::matrix};
+  g.bond_is_contact = {false};
+  g.bond_length = {1};
+  g.bond_area = {1};
+  g.bond_facet_center = {Vec<3>(1, 0.5, 0.5)};
+  g.bond_facet_inertia = {1.0 / 12};
+  Mat<3> moment;
+  moment << 0, 0, 0, 0, 1.0 / 12, 0.01, 0, 0.01, 1.0 / 12;
+  g.bond_facet_second_moment = {moment};
+  g.cell_vertices = {Vec<3>(0, 0, 0), Vec<3>(1, 0, 0), Vec<3>(0, 1, 0), Vec<3>(0, 0, 1)};
+  g.node_cell_faces = {{2, 3, 0, 1, 2, 3, 0, 3, 1}, {1, 3, 1, 2, 3}};
+  g.boundary_nodes["bottom"] = {0, 1};
+  const std::string path = file("lattice3.h5");
+  {
+    H5File out = H5File::create(path);
+    write_lattice(out, g, "/lattice");
+    out.commit();
+  }
+  const auto r = read_lattice_h5<3>(path);
+  EXPECT_EQ(r.node_position, g.node_position);
+  EXPECT_EQ(r.cell_vertices, g.cell_vertices);
+  EXPECT_EQ(r.node_cell_faces, g.node_cell_faces);
+  ASSERT_EQ(r.bond_facet_second_moment.size(), 1u);
+  EXPECT_EQ(r.bond_facet_second_moment[0], moment);  // row-major round trip, exact
+  EXPECT_TRUE(r.node_cell.empty());
+}
+
 TEST_F(ResultsFileTest, ReadPackingMissingFileOrDatasetIsAnInputError) {
   try {
     read_packing_h5<2>(file("nothing.h5"));

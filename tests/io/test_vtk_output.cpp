@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
+#include <vtkCutter.h>
 #include <vtkDataArray.h>
 #include <vtkNew.h>
+#include <vtkPlane.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
@@ -155,7 +157,93 @@ TEST_F(VtkOutputTest, CellsCarryExtraNodeScalarsInNodeOrder) {
                std::invalid_argument);
 }
 
-TEST_F(VtkOutputTest, CellsIn3DAreVertices) {
+/// Two unit cubes side by side along x (box [0, 2] × [0, 1] × [0, 1]), nodes at their centres,
+/// each cell a VTK face stream over the 12 shared corners v(x, y, z) = 4x + 2y + z, faces
+/// counter-clockwise seen from outside.
+LatticeGeometry<3> two_cubes() {
+  LatticeGeometry<3> g;
+  g.box.max = Vec<3>(2, 1, 1);
+  g.node_position = {Vec<3>(0.5, 0.5, 0.5), Vec<3>(1.5, 0.5, 0.5)};
+  g.node_phase = {NodePhase::particle, NodePhase::matrix};
+  g.node_particle = {3, -1};
+  g.node_volume = {1, 1};
+  for (int x = 0; x < 3; ++x)
+    for (int y = 0; y < 2; ++y)
+      for (int z = 0; z < 2; ++z) g.cell_vertices.emplace_back(x, y, z);
+  auto v = [](int x, int y, int z) { return 4 * x + 2 * y + z; };
+  for (int x0 = 0; x0 < 2; ++x0) {
+    const int x1 = x0 + 1;
+    g.node_cell_faces.push_back({6,                                                      //
+                                 4, v(x0, 0, 0), v(x0, 0, 1), v(x0, 1, 1), v(x0, 1, 0),  // −x
+                                 4, v(x1, 0, 0), v(x1, 1, 0), v(x1, 1, 1), v(x1, 0, 1),  // +x
+                                 4, v(x0, 0, 0), v(x1, 0, 0), v(x1, 0, 1), v(x0, 0, 1),  // −y
+                                 4, v(x0, 1, 0), v(x0, 1, 1), v(x1, 1, 1), v(x1, 1, 0),  // +y
+                                 4, v(x0, 0, 0), v(x0, 1, 0), v(x1, 1, 0), v(x1, 0, 0),  // −z
+                                 4, v(x0, 0, 1), v(x1, 0, 1), v(x1, 1, 1), v(x0, 1, 1)});
+  }
+  g.bond_nodes = {{0, 1}};
+  g.bond_kind = {BondKind::interface};
+  g.bond_length = {1};
+  g.bond_area = {1};
+  return g;
+}
+
+TEST_F(VtkOutputTest, CellsIn3DArePolyhedraThatASliceCuts) {
+  // ParaView's Slice is vtkCutter: a plane z = 0.3 through the two cubes must give two unit
+  // squares carrying their node's stress. That needs each cell's face stream closed (without
+  // one of its faces a cube cuts to nothing); the faces' orientation is the builder's to test.
+  const auto g = two_cubes();
+  LatticeSolution<3> s;
+  s.displacement.assign(2, Vec<3>::Zero());
+  s.rotation.assign(2, Vec<3>::Zero());
+  Mat<3> a, b;
+  a << -1, 0.5, 0.25, 0.5, -2, 0.125, 0.25, 0.125, -3;
+  b = 2 * a;
+  s.node_stress = {a, b};
+  write_cells_vtu(file("cells3.vtu"), g, &s);
+  const auto grid = read_vtu(file("cells3.vtu"));
+  ASSERT_EQ(grid->GetNumberOfCells(), 2);
+  EXPECT_EQ(grid->GetNumberOfPoints(), 12);  // the shared corners, once each
+  EXPECT_EQ(grid->GetCellType(0), VTK_POLYHEDRON);
+  EXPECT_EQ(grid->GetCell(1)->GetNumberOfFaces(), 6);
+  EXPECT_EQ(grid->GetCell(1)->GetNumberOfPoints(), 8);
+  auto* data = grid->GetCellData();
+  EXPECT_EQ(array(data, "stress_zz")->GetTuple1(0), -3);
+  EXPECT_EQ(array(data, "stress_yz")->GetTuple1(1), 0.25);
+  EXPECT_EQ(array(data, "stress_xz")->GetTuple1(0), 0.25);
+  EXPECT_EQ(array(data, "pressure")->GetTuple1(1), 4);  // −(−2 − 4 − 6)/3
+
+  vtkNew<vtkPlane> plane;
+  plane->SetOrigin(0, 0, 0.3);
+  plane->SetNormal(0, 0, 1);
+  vtkNew<vtkCutter> slice;
+  slice->SetCutFunction(plane);
+  slice->SetInputData(grid);
+  slice->Update();
+  vtkPolyData* cut = slice->GetOutput();
+  ASSERT_EQ(cut->GetNumberOfCells(), 2);
+  double area = 0;
+  for (vtkIdType c = 0; c < 2; ++c) {
+    vtkCell* polygon = cut->GetCell(c);
+    const vtkIdType n = polygon->GetNumberOfPoints();
+    double cell_area = 0, centre_x = 0;
+    for (vtkIdType k = 0; k < n; ++k) {
+      double p[3], q[3];
+      cut->GetPoint(polygon->GetPointId(k), p);
+      cut->GetPoint(polygon->GetPointId((k + 1) % n), q);
+      EXPECT_NEAR(p[2], 0.3, 1e-14);
+      cell_area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+      centre_x += p[0] / double(n);
+    }
+    area += std::abs(cell_area);
+    // The cut polygon left of x = 1 carries node 0's stress, the right one node 1's.
+    const double zz = array(cut->GetCellData(), "stress_zz")->GetTuple1(c);
+    EXPECT_EQ(zz, centre_x < 1 ? -3 : -6) << "cut polygon " << c << " at x " << centre_x;
+  }
+  EXPECT_NEAR(area, 2.0, 1e-12);
+}
+
+TEST_F(VtkOutputTest, CellsOfALatticeWithoutThemAreVertices) {
   LatticeGeometry<3> g;
   g.node_position = {Vec<3>(0.1, 0.2, 0.3), Vec<3>(0.4, 0.5, 0.6)};
   g.node_phase = {NodePhase::matrix, NodePhase::void_space};
