@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "app/run_context.h"
+#include "io/vtk_output.h"
 
 namespace dealii {
 class ParameterHandler;  // deal.II stays in the .cpp files (design.md)
@@ -22,6 +23,9 @@ class OutputStage {
  private:
   std::vector<std::string> vtk_files_;
   bool results_file_ = true;
+  io::VtkCompression compression_ = io::VtkCompression::lz4;
+  int compression_level_ = 5;
+  int writer_threads_ = 2;
 };
 
 }  // namespace forcechain::app

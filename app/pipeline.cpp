@@ -48,6 +48,30 @@ void declare_global(dealii::ParameterHandler& prm) {
                     dealii::Patterns::List(dealii::Patterns::Selection(names), 1),
                     "The stages to run, in order; a stage not named is not built, not run and "
                     "writes nothing.");
+  prm.enter_subsection("Report");
+  prm.declare_entry("Cut plane", "y = mid", dealii::Patterns::Anything(),
+                    "3D: the plane on which `forcechain report` draws the node-stress and phase "
+                    "maps, 'axis = position' with axis x, y or z and position in metres or mid "
+                    "(the middle of the lattice's box); the Voronoi cells it cuts are drawn. The "
+                    "default, a vertical plane, shows the vertical stress σ_zz along the chains.");
+  prm.leave_subsection();
+}
+
+// "axis = position" of Report/Cut plane: checked here, drawn by the report.
+void check_cut_plane(const std::string& text) {
+  const std::string where = entry_name("report", "Cut plane");
+  const auto parts = split_list(text, '=');
+  require_entry(parts.size() == 2 && (parts[0] == "x" || parts[0] == "y" || parts[0] == "z"), where,
+                text, "'axis = position' with axis x, y or z");
+  if (parts[1] == "mid") return;
+  std::size_t used = 0;
+  try {
+    std::stod(parts[1], &used);
+  } catch (const std::logic_error&) {
+    used = 0;
+  }
+  require_entry(used == parts[1].size() && used > 0, where, text,
+                "a position in metres or mid after '='");
 }
 
 template <int dim>
@@ -118,6 +142,7 @@ template <int dim>
 struct Pipeline {
   dealii::ParameterHandler prm;
   std::vector<std::string> stages;
+  std::string cut_plane;  // Report/Cut plane, for forcechain report (3D)
   std::optional<PackingStage<dim>> packing;
   std::optional<LatticeStage<dim>> lattice;
   std::optional<CalibrationStage<dim>> calibration;
@@ -160,6 +185,10 @@ struct Pipeline {
     };
     const std::string dir = std::filesystem::path(scene).parent_path().string();
     try {
+      prm.enter_subsection("Report");
+      cut_plane = prm.get("Cut plane");
+      prm.leave_subsection();
+      check_cut_plane(cut_plane);
       if (runs("packing")) packing.emplace(prm, dir);
       if (runs("lattice")) lattice.emplace(prm, dir);
       if (runs("calibration")) calibration.emplace(prm, dir);
@@ -224,6 +253,7 @@ void run_dim(const RunOptions& options, MPI_Comm comm) {
   ctx.summary.set("dim", dim);
   ctx.summary.set("version", std::string(FORCECHAIN_VERSION));
   ctx.summary.set("stages", pipeline.stages);
+  if (dim == 3) ctx.summary.set("report.cut_plane", pipeline.cut_plane);
   int ranks = 1;
   MPI_Comm_size(comm, &ranks);
   ctx.summary.set("mpi_ranks", ranks);

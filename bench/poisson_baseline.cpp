@@ -1,9 +1,10 @@
 // Baseline of the LEM size series (issue: solve time per DOF against a scalar problem):
-// MueLu + CG on the 5-point Laplacian of an n×n grid with Dirichlet sides, through the same
-// solve path as the lattice (lattice::detail::solve_distributed), so that the ratio measures
-// what the lattice's three coupled DOFs per node cost. Prints one JSON line.
-// Usage: bench_poisson_baseline UNKNOWNS [TOLERANCE] [XML] (bench/poisson-baseline.xml gives
-// MueLu's own defaults, as lem-size-series uses).
+// MueLu + CG on the 5-point Laplacian of an n×n grid (7-point of an n×n×n grid with --dim 3)
+// with Dirichlet sides, through the same solve path as the lattice
+// (lattice::detail::solve_distributed), so that the ratio measures what the lattice's three
+// (six in 3D) coupled DOFs per node cost. Prints one JSON line.
+// Usage: bench_poisson_baseline UNKNOWNS [TOLERANCE] [XML] [--dim 3] (bench/poisson-baseline.xml
+// gives MueLu's own defaults, as lem-size-series uses).
 #include <mpi.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <limits>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/allocator.h"
 #include "core/progress.h"
@@ -25,14 +27,26 @@ int main(int argc, char** argv) {
   int code = 0;
   {
     lattice::TrilinosScope trilinos(MPI_COMM_WORLD);
-    long long unknowns = argc > 1 ? std::atoll(argv[1]) : 100000;
-    const double tolerance = argc > 2 ? std::atof(argv[2]) : 1e-8;
-    const std::string xml_file = argc > 3 ? argv[3] : "";  // MueLu/Belos overrides
-    const long long n = std::max<long long>(2, std::llround(std::sqrt(double(unknowns))));
+    int dim = 2;
+    std::vector<std::string> positional;
+    for (int k = 1; k < argc; ++k) {
+      if (std::string(argv[k]) == "--dim" && k + 1 < argc)
+        dim = std::atoi(argv[++k]);
+      else
+        positional.emplace_back(argv[k]);
+    }
+    if (dim != 2 && dim != 3) {
+      std::fprintf(stderr, "bench_poisson_baseline: --dim %d: expected 2 or 3\n", dim);
+      MPI_Abort(MPI_COMM_WORLD, 2);
+    }
+    long long unknowns = positional.size() > 0 ? std::atoll(positional[0].c_str()) : 100000;
+    const double tolerance = positional.size() > 1 ? std::atof(positional[1].c_str()) : 1e-8;
+    const std::string xml_file = positional.size() > 2 ? positional[2] : "";  // overrides
+    const long long n = std::max<long long>(2, std::llround(std::pow(double(unknowns), 1.0 / dim)));
     int rank = 0, size = 1;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
-    const long long rows = n * n;
+    const long long rows = dim == 2 ? n * n : n * n * n;
     if (rows > std::numeric_limits<int>::max()) {
       std::fprintf(stderr, "bench_poisson_baseline: %lld unknowns exceed 2^31 - 1\n", rows);
       MPI_Abort(MPI_COMM_WORLD, 2);
@@ -46,21 +60,24 @@ int main(int argc, char** argv) {
     system.label = "poisson";
     const std::size_t local_rows = std::size_t(last - first);
     system.row_start.assign(local_rows + 1, 0);
-    system.column = lattice::detail::SolverArray<int>(5 * local_rows);  // ≤ 5 per row
-    system.value = lattice::detail::SolverArray<double>(5 * local_rows);
+    const std::size_t stencil = 2 * std::size_t(dim) + 1;
+    system.column = lattice::detail::SolverArray<int>(stencil * local_rows);
+    system.value = lattice::detail::SolverArray<double>(stencil * local_rows);
     std::size_t entries = 0;
     for (long long r = first; r < last; ++r) {
-      const long long i = r % n, j = r / n;
+      const long long i = r % n, j = (r / n) % n, k = r / (n * n);
       auto add = [&](long long c, double v) {
         system.column[entries] = static_cast<int>(c);
         system.value[entries++] = v;
       };
       // Ascending columns; missing neighbours are homogeneous Dirichlet values.
+      if (dim == 3 && k > 0) add(r - n * n, -1.0);
       if (j > 0) add(r - n, -1.0);
       if (i > 0) add(r - 1, -1.0);
-      add(r, 4.0);
+      add(r, 2.0 * dim);
       if (i + 1 < n) add(r + 1, -1.0);
       if (j + 1 < n) add(r + n, -1.0);
+      if (dim == 3 && k + 1 < n) add(r + n * n, -1.0);
       system.row_start[std::size_t(r - first) + 1] = entries;
       system.rhs.push_back(1.0 / double(rows));
     }

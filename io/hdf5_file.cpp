@@ -247,9 +247,11 @@ void H5File::write(const std::string& dataset, const std::vector<T>& values,
   std::vector<hsize_t> dims(shape.begin(), shape.end());
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  // Large arrays (lattices of 10^6 nodes) are chunked by rows and deflated: node phases and
-  // kinds compress by an order of magnitude. Small ones stay contiguous.
-  if (count >= 4096 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+  // Large integer arrays (lattices of 10^6 nodes) are chunked by rows and deflated: node
+  // phases, kinds and bond nodes compress by an order of magnitude. Floating-point arrays stay
+  // contiguous and raw: deflate saved 30 % of them at 25 times the write time (bench/README.md,
+  // "Output"). Small arrays stay contiguous.
+  if (std::is_integral_v<T> && count >= 4096 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
     std::vector<hsize_t> chunk = dims;
     const std::size_t row_size = count / shape[0];
     chunk[0] = std::max<hsize_t>(

@@ -15,6 +15,7 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -27,6 +28,11 @@
 namespace forcechain::io {
 
 namespace {
+
+// The process's VTK compression (set_vtk_compression): written by the output stage before any
+// file, read by writers that may run on several threads at once.
+std::atomic<int> vtk_compressor{int(VtkCompression::zlib)};
+std::atomic<int> vtk_compression_level{5};
 
 template <int dim>
 void set_point(vtkPoints* points, vtkIdType i, const Vec<dim>& x) {
@@ -129,7 +135,18 @@ void write_atomically(const std::string& path, vtkDataObject* data) {
   writer->SetInputData(data);
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();  // raw binary: ParaView reads it, a third smaller than base64
-  writer->SetCompressorTypeToZLib();
+  switch (VtkCompression(vtk_compressor.load())) {
+    case VtkCompression::none:
+      writer->SetCompressorTypeToNone();
+      break;
+    case VtkCompression::lz4:
+      writer->SetCompressorTypeToLZ4();
+      break;
+    case VtkCompression::zlib:
+      writer->SetCompressorTypeToZLib();
+      break;
+  }
+  if (writer->GetCompressor()) writer->SetCompressionLevel(vtk_compression_level.load());
   writer->SetHeaderTypeToUInt64();  // arrays over 4 GB
   if (writer->Write() != 1 || writer->GetErrorCode() != 0) {
     std::remove(partial.c_str());
@@ -139,6 +156,14 @@ void write_atomically(const std::string& path, vtkDataObject* data) {
 }
 
 }  // namespace
+
+void set_vtk_compression(VtkCompression compression, int level) {
+  if (level < 1 || level > 9)
+    throw std::invalid_argument("set_vtk_compression: level " + std::to_string(level) +
+                                " outside 1…9");
+  vtk_compressor = int(compression);
+  vtk_compression_level = level;
+}
 
 template <int dim>
 void write_lattice_vtu(const std::string& path, const LatticeGeometry<dim>& lattice,

@@ -15,6 +15,13 @@
 
 namespace forcechain::io {
 
+/// How the VTK files' binary data are compressed: none, LZ4 (fast, about 1.3× the size of
+/// zlib's output) or zlib, at a level 1…9 (VTK's vtkDataCompressor levels). Every reader of
+/// VTK 8 on (ParaView ≥ 5.5, so 5.11) reads all three. One setting for the process: the scene's
+/// Output/VTK compression, for every VTK file the run writes (MD series included).
+enum class VtkCompression { none, lz4, zlib };
+void set_vtk_compression(VtkCompression compression, int level);
+
 /// Bonds as VTK_LINE cells between the nodes.
 /// Cell arrays: bond_kind, bond_length, and with a solution bond_force (3 comps, force of node b
 /// on node a) and normal_force (−bond_force·e_ab: compression > 0, as in the contacts).

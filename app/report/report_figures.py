@@ -62,12 +62,12 @@ def mid_slab(z, width):
     return np.abs(z - mid) <= 0.5 * width, mid
 
 
-def plane_axes(ax, scale, unit, box_min, box_max):
+def plane_axes(ax, scale, unit, box_min, box_max, horizontal="x", vertical="y"):
     ax.set_aspect("equal")
     ax.set_xlim(box_min[0] * scale, box_max[0] * scale)
     ax.set_ylim(box_min[1] * scale, box_max[1] * scale)
-    ax.set_xlabel(f"x ({unit})")
-    ax.set_ylabel(f"y ({unit})")
+    ax.set_xlabel(f"{horizontal} ({unit})")
+    ax.set_ylabel(f"{vertical} ({unit})")
 
 
 # --- PDFs of forces with their fits (physics.md §7) -------------------------------------------
@@ -380,41 +380,112 @@ def _cells(h5):
     return [vertices[offsets[a]:offsets[a + 1]] for a in range(len(offsets) - 1)]
 
 
-def _node_map(h5, values, cmap, norm, title, path):
-    """Node values drawn on the Voronoi cells (2D) or as a scatter of the nodes (cells missing,
-    or 3D: the nodes of a thin slice around the mid-plane). Returns the kind of map drawn."""
+def cut_plane(summary, box_min, box_max):
+    """(axis, position, the two in-plane axes) of Report/Cut plane ('y = mid' by default)."""
+    text = summary.get("report", {}).get("cut_plane", "y = mid")
+    name, where = (part.strip() for part in text.split("="))
+    axis = "xyz".index(name)
+    position = 0.5 * (box_min[axis] + box_max[axis]) if where == "mid" else float(where)
+    return axis, position, [k for k in range(3) if k != axis]
+
+
+def _cut_cells(h5, axis, position):
+    """The sections of the 3D Voronoi cells (convex polyhedra, /lattice/node_cell_faces) by the
+    plane x_axis = position: (node indices, polygons in the plane's other two coordinates), or
+    None if the cells are not stored."""
+    if "/lattice/node_cell_face_offsets" not in h5:
+        return None
+    offsets = h5["/lattice/node_cell_face_offsets"][()]
+    streams = h5["/lattice/node_cell_faces"][()]
+    vertices = h5["/lattice/cell_vertices"][()]
+    position_of = h5["/lattice/node_position"][()]
+    others = [k for k in range(3) if k != axis]
+    # A cell reaches at most a few spacings from its node: only those nodes are cut.
+    span = np.ptp(vertices, axis=0)
+    spacing = (np.prod(span) / len(position_of)) ** (1 / 3)
+    nodes, polygons = [], []
+    for a in np.nonzero(np.abs(position_of[:, axis] - position) < 4 * spacing)[0]:
+        stream = streams[offsets[a]:offsets[a + 1]]
+        points, k = [], 1
+        for _ in range(int(stream[0]) if len(stream) else 0):
+            n = int(stream[k])
+            face = vertices[stream[k + 1:k + 1 + n]]
+            k += n + 1
+            h = face[:, axis] - position
+            for i in range(n):
+                j = (i + 1) % n
+                if h[i] == 0:
+                    points.append(face[i, others])
+                elif h[i] * h[j] < 0:
+                    t = h[i] / (h[i] - h[j])
+                    points.append((face[i] + t * (face[j] - face[i]))[others])
+        if len(points) < 3:
+            continue
+        points = np.unique(np.round(np.array(points), 15), axis=0)
+        if len(points) < 3:
+            continue
+        centre = points.mean(0)
+        order = np.argsort(np.arctan2(points[:, 1] - centre[1], points[:, 0] - centre[0]))
+        nodes.append(a)
+        polygons.append(points[order])
+    return np.array(nodes, int), polygons
+
+
+def _node_map(h5, summary, values, cmap, norm, title, path):
+    """Node values drawn on the Voronoi cells (2D), on the cells' sections by Report/Cut plane
+    (3D), or as a scatter of the nodes (cells missing; 3D: the nodes of a thin slice around the
+    plane). Returns the kind of map drawn."""
     position = need(h5, "/lattice/node_position")[()]
     dim = position.shape[1]
     box_min, box_max = position.min(0), position.max(0)
-    scale, unit = length_scale(float(np.max(box_max[:2] - box_min[:2])))
+    axes = [0, 1]
+    if dim == 3:
+        axis, where, axes = cut_plane(summary, box_min, box_max)
+    scale, unit = length_scale(float(np.max(box_max[axes] - box_min[axes])))
     cells = _cells(h5) if dim == 2 else None
+    cut = _cut_cells(h5, axis, where) if dim == 3 else None
     fig, ax = plt.subplots(figsize=(8.2, 7.2))
     if cells is not None:
         artist = PolyCollection([c * scale for c in cells], array=values, cmap=cmap, norm=norm,
                                 edgecolors="face", linewidths=0.1)
         ax.add_collection(artist)
         kind = "Voronoi cells of the lattice nodes"
+    elif cut is not None and len(cut[0]):
+        nodes, polygons = cut
+        artist = PolyCollection([c * scale for c in polygons], array=values[nodes], cmap=cmap,
+                                norm=norm, edgecolors="face", linewidths=0.1)
+        ax.add_collection(artist)
+        # The sections tile the plane's cut of the solid: the whole section of a lattice
+        # without pores.
+        area = sum(0.5 * abs(np.dot(c[:, 0], np.roll(c[:, 1], -1)) -
+                             np.dot(c[:, 1], np.roll(c[:, 0], -1))) for c in polygons)
+        section = float(np.prod(box_max[axes] - box_min[axes]))
+        kind = (f"sections of the Voronoi cells by the plane {'xyz'[axis]} = {fmt(where)} m "
+                f"({len(nodes)} cells covering {area / section:.6f} of the box's section)")
     else:
         sel = np.ones(len(position), bool)
         kind = "lattice nodes (Voronoi cells not stored)"
         if dim == 3:
             spacing = (np.prod(box_max - box_min) / len(position)) ** (1 / 3)
-            sel, mid = mid_slab(position[:, 2], 2 * spacing)
-            kind = f"lattice nodes within {fmt(spacing)} m of the mid-plane z = {fmt(mid)} m"
-        artist = ax.scatter(position[sel, 0] * scale, position[sel, 1] * scale, c=values[sel],
-                            cmap=cmap, norm=norm, s=4, marker="s", linewidths=0)
-    plane_axes(ax, scale, unit, box_min, box_max)
+            sel = np.abs(position[:, axis] - where) <= spacing
+            kind = (f"lattice nodes within {fmt(spacing)} m of the plane {'xyz'[axis]} = "
+                    f"{fmt(where)} m")
+        artist = ax.scatter(position[sel, axes[0]] * scale, position[sel, axes[1]] * scale,
+                            c=values[sel], cmap=cmap, norm=norm, s=4, marker="s", linewidths=0)
+    plane_axes(ax, scale, unit, box_min[axes], box_max[axes], "xyz"[axes[0]], "xyz"[axes[1]])
     ax.set_title(title)
     return fig, ax, artist, kind
 
 
 def stress_component(h5):
-    """The analysed node-stress component (group /analysis/node_stress_<c>), else yy."""
+    """The analysed node-stress component (group /analysis/node_stress_<c>), else the vertical
+    one (yy in 2D, zz in 3D)."""
     if h5 is not None and "/analysis" in h5:
         for name in h5["/analysis"]:
             if name.startswith("node_stress_"):
                 return name[len("node_stress_"):]
-    return "yy"
+    three = h5 is not None and "/lem/node_stress" in h5 and h5["/lem/node_stress"].shape[-1] == 3
+    return "zz" if three else "yy"
 
 
 def node_stress_map(h5, summary, path):
@@ -430,7 +501,7 @@ def node_stress_map(h5, summary, path):
     ratio = s / mean
     lo, hi = np.percentile(ratio, [1, 99])
     norm = TwoSlopeNorm(0.0, lo, hi) if lo < 0 < hi else Normalize(lo, hi)
-    fig, ax, artist, kind = _node_map(h5, ratio, "RdBu_r", norm,
+    fig, ax, artist, kind = _node_map(h5, summary, ratio, "RdBu_r", norm,
                                       f"σ_{comp}/⟨σ_{comp}⟩, ⟨σ_{comp}⟩ = {fmt(mean)} Pa", path)
     ax.set_facecolor("0.75")  # pores: no lattice node
     bar = fig.colorbar(artist, ax=ax, extend="both", shrink=0.85,
@@ -451,7 +522,7 @@ def node_phase_map(h5, summary, path):
     phase = need(h5, "/lattice/node_phase")[()].astype(int)
     codes = sorted(PHASES)
     cmap = ListedColormap([PHASES[c][1] for c in codes])
-    fig, ax, _, kind = _node_map(h5, phase, cmap, Normalize(-0.5, len(codes) - 0.5),
+    fig, ax, _, kind = _node_map(h5, summary, phase, cmap, Normalize(-0.5, len(codes) - 0.5),
                                  "node phases", path)
     ax.legend(handles=[Patch(color=PHASES[c][1], label=f"{PHASES[c][0]} ({np.sum(phase == c)})")
                        for c in codes if np.any(phase == c)] +

@@ -63,6 +63,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"fem-composite-on-box.prm", "needs the packing"},
                       BadInput{"fem-phases-without-lem.prm", "lem stage"},
                       BadInput{"lattice-disk-too-large.prm", "Radius"},
+                      BadInput{"report-bad-cut-plane.prm", "Cut plane"},
                       BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
 
 TEST(Command, UsageErrorsExitWithCodeTwo) {
