@@ -54,6 +54,8 @@ OutputStage<dim>::OutputStage(dealii::ParameterHandler& prm, const std::string& 
   compression_level_ = prm.get_integer("VTK compression level");
   writer_threads_ = prm.get_integer("Writer threads");
   prm.leave_subsection();
+  // Before any stage runs: the md stage's series are written with it too.
+  io::set_vtk_compression(compression_, compression_level_);
 }
 
 template <int dim>
@@ -69,7 +71,6 @@ void OutputStage<dim>::run(RunContext<dim>& ctx) const {
   }
   if (!ctx.is_root()) return;  // every rank holds the same data: rank 0 writes it once
   ScopedTimer timer(ctx.timings, "output");
-  io::set_vtk_compression(compression_, compression_level_);
   const LatticeSolution<dim>* solution = ctx.lem ? &*ctx.lem : nullptr;
   // Each file is one task; the tasks only read the context, so they run on writer threads.
   std::vector<std::pair<std::string, std::function<void()>>> files;

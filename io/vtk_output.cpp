@@ -29,9 +29,9 @@ namespace forcechain::io {
 
 namespace {
 
-// The process's VTK compression (set_vtk_compression): written by the output stage before any
-// file, read by writers that may run on several threads at once.
-std::atomic<int> vtk_compressor{int(VtkCompression::zlib)};
+// The process's VTK compression (set_vtk_compression): set from the scene before any stage
+// runs, read by writers that may run on several threads at once. The default is the scene's.
+std::atomic<int> vtk_compressor{int(VtkCompression::lz4)};
 std::atomic<int> vtk_compression_level{5};
 
 template <int dim>
