@@ -1,6 +1,8 @@
 #include "lattice/bond_stiffness.h"
 
+#include <Eigen/Eigenvalues>
 #include <stdexcept>
+#include <string>
 
 #include "core/errors.h"
 
@@ -50,6 +52,73 @@ std::vector<BondPiece> series_pieces(const LatticeGeometry<dim>& lattice, std::s
   return bond_pieces(L, in_particle, lattice.bond_particle_length[bond], model, crossings);
 }
 
+// 3D: the facet's second-moment tensor, which the facet springs and the beams of the facet's
+// own section need.
+const Mat<3>& facet_second_moment(const LatticeGeometry<3>& lattice, std::size_t bond) {
+  if (lattice.bond_facet_second_moment.size() != lattice.bonds())
+    throw InputError(
+        "lem: this 3D lattice lacks its facets' second-moment tensors "
+        "(bond_facet_second_moment holds " +
+        std::to_string(lattice.bond_facet_second_moment.size()) + " for " +
+        std::to_string(lattice.bonds()) +
+        " bonds), which facet springs and beams of the facet's own section (Beam "
+        "height ratio = 0) need: build the lattice with the lattice stage, or give "
+        "beams a Beam height ratio > 0");
+  return lattice.bond_facet_second_moment[bond];
+}
+
+template <int dim>
+FacetSpring<dim> facet_spring(const LatticeGeometry<dim>& lattice, std::size_t bond,
+                              double youngs_modulus, double shear_ratio) {
+  if constexpr (dim == 2) {
+    const double t = lattice.thickness;
+    return {lattice.bond_facet_center.at(bond), lattice.bond_area.at(bond) / t, t, youngs_modulus,
+            shear_ratio};
+  } else {
+    return {lattice.bond_facet_center.at(bond), lattice.bond_area.at(bond),
+            facet_second_moment(lattice, bond), youngs_modulus, shear_ratio};
+  }
+}
+
+// A beam bond's section (bond_stiffness.h): A, I (3D: I_z) and, in 3D, I_y, J and the axis y.
+struct BeamGeometry {
+  double area;
+  double inertia;
+  BeamSectionAxes axes;
+  double height = 0;  // 2D: h, A = h·t
+};
+
+// Saint-Venant torsion constant of a square of side h: 0.1406 h^4 (Roark's Formulas for Stress
+// and Strain, table 10.7).
+constexpr double square_torsion_factor = 0.1406;
+
+template <int dim>
+BeamGeometry beam_geometry(const LatticeGeometry<dim>& lattice, std::size_t bond, double L,
+                           const LemModel& model) {
+  if constexpr (dim == 2) {
+    const double t = lattice.thickness;
+    const double h =
+        model.beam_height_ratio > 0 ? model.beam_height_ratio * L : lattice.bond_area.at(bond) / t;
+    return {h * t, t * h * h * h / 12, {}, h};
+  } else {
+    if (model.beam_height_ratio > 0) {
+      const double h = model.beam_height_ratio * L, h4 = h * h * h * h;
+      return {h * h, h4 / 12, {h4 / 12, square_torsion_factor * h4, Vec<3>::Zero()}};
+    }
+    // The facet's own section: its principal second moments, the first principal direction
+    // (that of the smaller one, I_z = ∫y² dA) as the axis y. The normal n is lifted above
+    // both in-plane values (by 2J) so that it is the eigen-solver's last vector.
+    const auto [ia, ib] = lattice.bond_nodes[bond];
+    const Vec<3> n =
+        (lattice.node_position[std::size_t(ib)] - lattice.node_position[std::size_t(ia)]) / L;
+    const Mat<3> P = Mat<3>::Identity() - n * n.transpose();
+    const Mat<3> S = P * facet_second_moment(lattice, bond) * P;
+    const Eigen::SelfAdjointEigenSolver<Mat<3>> eigen(S + 2 * S.trace() * n * n.transpose());
+    const double I_z = eigen.eigenvalues()[0], I_y = eigen.eigenvalues()[1];
+    return {lattice.bond_area.at(bond), I_z, {I_y, I_y + I_z, eigen.eigenvectors().col(0)}};
+  }
+}
+
 }  // namespace
 
 template <int dim>
@@ -60,8 +129,6 @@ BondMatrix<dim> bond_stiffness(const LatticeGeometry<dim>& lattice, std::size_t 
   const Vec<dim>& a = lattice.node_position[ia];
   const Vec<dim>& b = lattice.node_position[ib];
   const double L = (b - a).norm();
-  const double t = lattice.thickness;
-  const double facet_length = lattice.bond_area.at(bond) / t;
   const bool series = model.interface_bonds == InterfaceBonds::series &&
                       lattice.bond_kind[bond] == BondKind::interface;
   int crossings = 0;
@@ -71,31 +138,41 @@ BondMatrix<dim> bond_stiffness(const LatticeGeometry<dim>& lattice, std::size_t 
   if (model.element == BondElement::facet_spring) {
     const double E = series ? series_youngs_modulus(pieces, crossings, model.interface_stiffness)
                             : phase.youngs_modulus;
-    const FacetSpring<dim> facet{lattice.bond_facet_center.at(bond), facet_length, t, E,
-                                 model.shear_ratio};
-    return facet_spring_stiffness<dim>(a, b, facet);
+    return facet_spring_stiffness<dim>(a, b, facet_spring(lattice, bond, E, model.shear_ratio));
   }
-  const double h = model.beam_height_ratio > 0 ? model.beam_height_ratio * L : facet_length;
+  const BeamGeometry beam = beam_geometry(lattice, bond, L, model);
   const bool timoshenko = model.element == BondElement::timoshenko_beam;
   if (series) {
     std::vector<BeamSegment> segments;
-    for (const BondPiece& p : pieces)
-      segments.push_back({p.length, p.youngs_modulus,
-                          timoshenko ? shear_modulus(p.youngs_modulus, p.poisson_ratio) : 0.0});
+    for (const BondPiece& p : pieces) {
+      const double G = shear_modulus(p.youngs_modulus, p.poisson_ratio);
+      segments.push_back({p.length, p.youngs_modulus, timoshenko ? G : 0.0, G});
+    }
     std::vector<BeamJoint> joints;
     if (model.interface_stiffness > 0) {
       // The adherence layer: k_i per unit area normally, k_i/(2(1+ν)) tangentially.
-      const double axial = model.interface_stiffness * h * t;
+      // k_i·A (2D evaluated as k_i·h·t).
+      const double axial = dim == 2 ? model.interface_stiffness * beam.height * lattice.thickness
+                                    : model.interface_stiffness * beam.area;
       joints.assign(std::size_t(crossings),
                     {axial, shear_modulus(axial, model.interface.poisson_ratio)});
     }
-    return piecewise_frame_beam_stiffness<dim>(a, b, h * t, t * h * h * h / 12, shear_coefficient,
-                                               segments, joints);
+    return piecewise_frame_beam_stiffness<dim>(a, b, beam.area, beam.inertia, shear_coefficient,
+                                               segments, joints, beam.axes);
   }
-  BeamSection section{phase.youngs_modulus, h * t, t * h * h * h / 12, 0};
+  const double E = phase.youngs_modulus, G = shear_modulus(E, phase.poisson_ratio);
+  BeamSection section{E, beam.area, beam.inertia, 0};
   if (timoshenko)
-    section.shear_parameter = timoshenko_shear_parameter(
-        section, L, shear_modulus(phase.youngs_modulus, phase.poisson_ratio), shear_coefficient);
+    section.shear_parameter = timoshenko_shear_parameter(section, L, G, shear_coefficient);
+  if constexpr (dim == 3) {
+    section.inertia_y = beam.axes.inertia_y;
+    section.torsion_constant = beam.axes.torsion_constant;
+    section.torsion_shear_modulus = G;
+    section.principal_axis = beam.axes.principal_axis;
+    if (timoshenko)
+      section.shear_parameter_z =
+          timoshenko_shear_parameter({E, beam.area, beam.axes.inertia_y}, L, G, shear_coefficient);
+  }
   return frame_beam_stiffness<dim>(a, b, section);
 }
 

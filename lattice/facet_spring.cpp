@@ -4,15 +4,24 @@
 
 namespace forcechain::lattice {
 
+namespace {
+
+// [r]×, so that [r]× θ = r × θ.
+Mat<3> cross_matrix(const Vec<3>& r) {
+  Mat<3> m;
+  m << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+  return m;
+}
+
+}  // namespace
+
 template <int dim>
 BondMatrix<dim> facet_spring_stiffness(const Vec<dim>& a, const Vec<dim>& b,
                                        const FacetSpring<dim>& facet) {
-  if constexpr (dim != 2) {
-    throw std::logic_error("facet_spring_stiffness: the 3D facet spring is not yet implemented");
-  } else {
-    const Vec<2> d = b - a;
-    const double L = d.norm();
-    if (!(L > 0)) throw std::invalid_argument("facet_spring_stiffness: zero-length bond");
+  const Vec<dim> d = b - a;
+  const double L = d.norm();
+  if (!(L > 0)) throw std::invalid_argument("facet_spring_stiffness: zero-length bond");
+  if constexpr (dim == 2) {
     const Vec<2> n = d / L, s(-n.y(), n.x());
     const double ell = facet.facet_length, t = facet.thickness, E = facet.youngs_modulus;
     const double kn = E * ell * t / L;
@@ -36,6 +45,25 @@ BondMatrix<dim> facet_spring_stiffness(const Vec<dim>& a, const Vec<dim>& b,
     B(2, 2) = -1;
     B(2, 5) = 1;
     return B.transpose() * D.asDiagonal() * B;
+  } else {
+    const Vec<3> n = d / L;
+    const Mat<3> nn = n * n.transpose(), P = Mat<3>::Identity() - nn;
+    const Mat<3> S = P * facet.facet_second_moment * P;
+    const double E = facet.youngs_modulus, alpha = facet.shear_ratio, J = S.trace();
+    Eigen::Matrix<double, 6, 6> D = Eigen::Matrix<double, 6, 6>::Zero();
+    D.topLeftCorner<3, 3>() = E * facet.facet_area / L * (nn + alpha * P);
+    D.bottomRightCorner<3, 3>() = E / L * ((J * P - S) + alpha * J * nn);
+
+    // θ×(c − x) = −[c − x]× θ: B = [−I, [r_a]×, I, −[r_b]×; 0, −I, 0, I], r = c − x.
+    const Mat<3> I3 = Mat<3>::Identity();
+    Eigen::Matrix<double, 6, 12> B = Eigen::Matrix<double, 6, 12>::Zero();
+    B.block<3, 3>(0, 0) = -I3;
+    B.block<3, 3>(0, 3) = cross_matrix(facet.facet_center - a);
+    B.block<3, 3>(0, 6) = I3;
+    B.block<3, 3>(0, 9) = -cross_matrix(facet.facet_center - b);
+    B.block<3, 3>(3, 3) = -I3;
+    B.block<3, 3>(3, 9) = I3;
+    return B.transpose() * D * B;
   }
 }
 

@@ -7,6 +7,7 @@ forcechain_test(NAME test_solver_mpi SOURCES test_solver_mpi.cpp test_solver_mai
                 LIBS forcechain_lattice LABEL mpi NP 2 NO_GTEST_MAIN)
 # Elements, moduli, post-processing and contact forces (Eigen reference solver: reference_solver.h).
 forcechain_test(NAME test_elements SOURCES test_elements.cpp LIBS forcechain_lattice LABEL unit)
+forcechain_test(NAME test_elements_3d SOURCES test_elements_3d.cpp LIBS forcechain_lattice LABEL unit)
 forcechain_test(NAME test_node_block_matrix SOURCES test_node_block_matrix.cpp LIBS forcechain_lattice
                 LABEL unit)
 forcechain_test(NAME test_moduli SOURCES test_moduli.cpp LIBS forcechain_lattice LABEL verification)

@@ -1,4 +1,5 @@
-// Element stiffnesses against their closed forms (physics.md §2; frame_beam.h, facet_spring.h).
+// 2D element stiffnesses against their closed forms (physics.md §2; frame_beam.h, facet_spring.h);
+// the 3D ones: test_elements_3d.cpp.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -102,11 +103,6 @@ TEST(FrameBeam, RotatedBarIsRotatedStiffness) {
   }
 }
 
-TEST(FrameBeam, ThreeDimensionalIsNotYetImplemented) {
-  EXPECT_THROW(fl::frame_beam_stiffness<3>(Vec<3>::Zero(), Vec<3>::UnitX(), {E, A, I, 0}),
-               std::logic_error);
-}
-
 TEST(FacetSpring, LocalEntriesMatchRigidBodySpringClosedForm) {
   // Facet at the midpoint (regular lattice): k_n = EA/L on u, k_s = αEA/L on v,
   // θθ: k_s L²/4 ± k_θ, vθ: ±k_s L/2, with A = ℓt, k_θ = E(tℓ³/12)/L (physics.md §2).
@@ -153,12 +149,6 @@ TEST(FacetSpring, RotatedBondIsRotatedStiffness) {
     EXPECT_LE((k - R.transpose() * k0 * R).norm(), 1e-13 * k0.norm()) << "angle " << phi;
     expect_element_properties(k, a, b);
   }
-}
-
-TEST(FacetSpring, ThreeDimensionalIsNotYetImplemented) {
-  EXPECT_THROW(
-      fl::facet_spring_stiffness<3>(Vec<3>::Zero(), Vec<3>::UnitX(), {Vec<3>::Zero(), 1, 1, E, 1}),
-      std::logic_error);
 }
 
 TEST(BondStiffness, DispatchesOnElementAndPhase) {
