@@ -39,7 +39,7 @@ double timoshenko_shear_parameter(const BeamSection& section, double length, dou
 ///   on (v_a, θ_a, v_b, θ_b) — the exact static stiffness of an Euler–Bernoulli (φ = 0) or
 ///   Timoshenko beam (Przemieniecki, Theory of Matrix Structural Analysis, 1968, ch. 5).
 /// 3D (DOFs u_x, u_y, u_z, θ_x, θ_y, θ_z at a then b): in the local frame (x, y, z) of
-/// BeamSection, the 12×12 of Przemieniecki (1968) §5.6, four uncoupled parts:
+/// BeamSection, the 12×12 of Przemieniecki (1968) ch. 5, four uncoupled parts:
 ///   axial   EA/L·[1 −1; −1 1] on (u_a, u_b);
 ///   torsion GJ/L·[1 −1; −1 1] on (θx_a, θx_b);
 ///   x–y plane: the 2D bending block above with I = I_z, φ = φ_y on (v_a, θz_a, v_b, θz_b);

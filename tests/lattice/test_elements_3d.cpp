@@ -31,7 +31,7 @@ namespace {
 
 constexpr double E = 2.5e9, nu = 0.25, G = E / (2 * (1 + nu)), kappa = 5.0 / 6.0;
 constexpr double A = 0.02, Iz = 1.7e-5, Iy = 3e-5, J = 4e-5, L = 0.7;
-// Timoshenko's parameters written out (Przemieniecki 1968 §5.6).
+// Timoshenko's parameters written out (Przemieniecki 1968, ch. 5).
 const double phi_y = 12 * E * Iz / (kappa * G * A * L * L);
 const double phi_z = 12 * E * Iy / (kappa * G * A * L * L);
 
@@ -83,9 +83,9 @@ Eigen::Matrix<double, 12, 6> rigid_modes(const Vec<3>& a, const Vec<3>& b) {
 }
 
 // Symmetric (1e-14: the products Bᵀ D B and Qᵀ K Q round), the six rigid-body modes carry no
-// force (1e-10 of ‖K‖‖u‖: the arms' cancellation at coordinates of order 1), positive
-// semidefinite and of rank 6 (eigenvalues counted above 1e-10 of the largest; the smallest
-// elastic one is above 1e-4 of it for these sections).
+// force (1e-10 of ‖K‖‖u‖, as the arms' products cancel at coordinates of order 1), positive
+// semidefinite and of rank 6 (eigenvalues counted above 1e-10 of the largest: the rigid modes'
+// round to 1e-16 of it, the elastic ones of these sections are above 1e-4 of it).
 void expect_element_properties(const K12& k, const Vec<3>& a, const Vec<3>& b) {
   EXPECT_LE((k - k.transpose()).norm(), 1e-14 * k.norm());
   const auto modes = rigid_modes(a, b);
@@ -99,7 +99,7 @@ void expect_element_properties(const K12& k, const Vec<3>& a, const Vec<3>& b) {
   EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-10 * top);
 }
 
-// Przemieniecki (1968) §5.6, entry by entry, on (u, v, w, θx, θy, θz) of a then b, local frame.
+// Przemieniecki (1968) ch. 5, entry by entry, on (u, v, w, θx, θy, θz) of a then b, local frame.
 K12 przemieniecki(double shear_y, double shear_z) {
   K12 k = K12::Zero();
   const auto set = [&](int i, int j, double value) { k(i, j) = k(j, i) = value; };
@@ -279,7 +279,8 @@ TEST(FrameBeam3d, CantileverMatchesBeamTheory) {
   // Node a clamped, b loaded, on a bond in a general direction: tip deflection P L³/(3EI)
   // (+ P L/(κGA) Timoshenko) along y and z, tip rotation P L²/(2EI) (θ_y = −dw/dx: −),
   // the end moment's rotation M L/(EI), the twist T L/(GJ), the stretch N L/(EA). Each entry to
-  // 1e-12 of its scale √(F_ii F_jj) (K_bb's inverse rounds at cond of order 10).
+  // 1e-12 of its scale √(F_ii F_jj) (inverting K_bb loses a few digits to the spread of its
+  // entries, axial EA/L against bending EI/L³).
   for (bool timoshenko : {false, true}) {
     const double sy = timoshenko ? phi_y : 0, sz = timoshenko ? phi_z : 0;
     const double shear = timoshenko ? L / (kappa * G * A) : 0;
