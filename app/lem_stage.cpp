@@ -56,7 +56,9 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Poisson ratio", "0.25", Double(-1, 0.5),
                     "Of the bond material: sets the Timoshenko shear modulus G = E/(2(1+ν)).");
   prm.declare_entry("Beam height ratio", "0", Double(0),
-                    "Beams: section height h = ratio·L; 0 takes the Voronoi facet width.");
+                    "Beams: section height h = ratio·L (2D: h × t; 3D: a square h × h); 0 takes "
+                    "the Voronoi facet's (2D: its width; 3D: the facet polygon's area and "
+                    "principal second moments, torsion from their sum).");
   prm.declare_entry("Shear ratio", "1", Double(0), "Facet springs: shear stiffness α·E·A/L.");
   prm.declare_entry("Particle strength", "0", Double(0), "Normal-force threshold [N]; 0: none.");
   prm.declare_entry("Matrix strength", "0", Double(0), "Normal-force threshold [N]; 0: none.");
