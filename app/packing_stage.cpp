@@ -34,9 +34,14 @@ void PackingStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Minimum diameter", "1e-3", Double(0), "d_min [m].");
   prm.declare_entry("Maximum diameter", "3e-3", Double(0), "d_max [m] (≥ d_min).");
   prm.declare_entry("Width", "0", Double(0),
-                    "Deposition: box width [m]; 0 chooses a roughly square heap.");
+                    "Deposition: box width W along x [m]; 0 chooses it from the expected solid "
+                    "fraction (0.8 for disks, 0.58 for spheres) so the heap is as high as wide.");
+  prm.declare_entry("Depth", "0", Double(0),
+                    "Deposition in 3D: box depth D along z [m]; 0 chooses it likewise (Width "
+                    "and Depth both 0: a cubic heap). Must stay 0 in 2D.");
   prm.declare_entry("Trim top", "1", Double(0),
-                    "Deposition: the rough top layer is cut this many d_max below the heap top.");
+                    "Deposition: the rough top layer is cut this many d_max below the lowest point "
+                    "of the heap's surface (0: no cut).");
   prm.declare_entry("Box size", dim == 2 ? "0.05, 0.05" : "0.05, 0.05, 0.05", Anything(),
                     "Random sequential addition: box extent [m], one number per axis; 0 on "
                     "every axis: a cube that holds Particles at Solid fraction.");
@@ -67,6 +72,7 @@ PackingStage<dim>::PackingStage(dealii::ParameterHandler& prm, const std::string
   sizes_.d_min = prm.get_double("Minimum diameter");
   sizes_.d_max = prm.get_double("Maximum diameter");
   width_ = prm.get_double("Width");
+  depth_ = prm.get_double("Depth");
   trim_top_ = prm.get_double("Trim top");
   const std::string box_size = prm.get("Box size");
   box_size_ = parse_vector<dim>(box_size, entry_name("packing", "Box size"));
@@ -95,6 +101,8 @@ PackingStage<dim>::PackingStage(dealii::ParameterHandler& prm, const std::string
                   "positive extents, or 0 on every axis (a cube for Particles at Solid fraction)");
   require_entry(!(periodic_ && source_ == "deposition"), entry_name("packing", "Periodic"), "true",
                 "false with Source = deposition (a heap on a floor)");
+  require_entry(dim == 3 || depth_ == 0, entry_name("packing", "Depth"), std::to_string(depth_),
+                "0 in 2D (the depth is the z extent of a 3D heap)");
 }
 
 template <int dim>
@@ -105,6 +113,7 @@ Packing<dim> PackingStage<dim>::make(RunContext<dim>& ctx) const {
     p.sizes = sizes_;
     p.particles = particles_;
     p.width = width_;
+    p.depth = depth_;
     p.trim_top = trim_top_;
     return sequential_deposition<dim>(p, random, ctx.reporter);
   }

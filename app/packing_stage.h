@@ -29,6 +29,7 @@ class PackingStage {
   std::size_t particles_ = 0;
   SizeDistribution sizes_;
   double width_ = 0;
+  double depth_ = 0;
   double trim_top_ = 0;
   Vec<dim> box_size_;
   double solid_fraction_ = 0;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/sphere_deposition.h"
 
 // Hand-written on purpose: the listed libraries (CGAL, Eigen) have no sequential-addition
 // or deposition generator; the cell grids below are the few lines those need.
@@ -228,7 +229,7 @@ Packing<dim> random_sequential_addition(const Box<dim>& box,
 }
 
 // ---------------------------------------------------------------------------------------
-// Sequential deposition (2D)
+// Sequential deposition (2D here; spheres in core/sphere_deposition.cpp)
 // ---------------------------------------------------------------------------------------
 
 namespace {
@@ -428,16 +429,23 @@ bool holds(const V2& n_a, const V2& n_b) {
   return alpha >= -tolerance && beta >= -tolerance;
 }
 
-// Lowest point of a heap's surface: the minimum over columns `column` wide across [0, width]
-// of the highest disk top (y + r) whose centre lies in the column; empty columns are skipped.
-double heap_surface_minimum(const std::vector<Eigen::Vector2d>& center,
-                            const std::vector<double>& radius, double width, double column) {
-  const std::size_t columns = std::max<std::size_t>(1, std::size_t(width / column));
-  std::vector<double> top(columns, -std::numeric_limits<double>::infinity());
+// Lowest point of a heap's surface: the minimum over columns `column` wide (in x, and in z
+// for spheres) of the highest particle top (y + r) whose centre lies in the column; empty
+// columns are skipped.
+template <int dim>
+double heap_surface_minimum(const std::vector<Vec<dim>>& center, const std::vector<double>& radius,
+                            const Vec<dim>& extent, double column) {
+  const std::size_t nx = std::max<std::size_t>(1, std::size_t(extent[0] / column));
+  const std::size_t nz =
+      dim == 3 ? std::max<std::size_t>(1, std::size_t(extent[dim - 1] / column)) : 1;
+  auto index = [&](double x, double length, std::size_t columns) {
+    return std::min(columns - 1, std::size_t(std::max(0.0, x) / length * columns));
+  };
+  std::vector<double> top(nx * nz, -std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < center.size(); ++i) {
-    const std::size_t k =
-        std::min(columns - 1, std::size_t(std::max(0.0, center[i].x()) / width * columns));
-    top[k] = std::max(top[k], center[i].y() + radius[i]);
+    std::size_t k = index(center[i][0], extent[0], nx);
+    if (dim == 3) k += nx * index(center[i][dim - 1], extent[dim - 1], nz);
+    top[k] = std::max(top[k], center[i][1] + radius[i]);
   }
   double lowest = std::numeric_limits<double>::infinity();
   for (double t : top)
@@ -445,139 +453,190 @@ double heap_surface_minimum(const std::vector<Eigen::Vector2d>& center,
   return lowest;
 }
 
+// The packing of a deposited heap: box [0, W] × [0, top] (× [0, D]), or the top trimmed
+// below the LOWEST point of the heap's surface (the minimum over columns d_max wide of the
+// highest particle top), so the top face lies in the packing everywhere: a deposited heap is
+// mounded, several d_max higher in the middle than at the walls.
+template <int dim>
+Packing<dim> heap_packing(const std::vector<Vec<dim>>& center, const std::vector<double>& radius,
+                          Vec<dim> extent, double top, const SequentialDepositionParameters& p,
+                          const std::string& who) {
+  const double d_max = p.sizes.d_max;
+  double box_top = top;
+  if (p.trim_top > 0)
+    box_top = heap_surface_minimum<dim>(center, radius, extent, d_max) - p.trim_top * d_max;
+  require_input(box_top > 0, who + ": trim top " + std::to_string(p.trim_top) +
+                                 "·d_max exceeds the heap height " + std::to_string(top));
+  Packing<dim> packing;
+  extent[1] = box_top;
+  packing.box.min.setZero();
+  packing.box.max = extent;
+  packing.center.reserve(center.size());
+  packing.radius.reserve(center.size());
+  for (std::size_t i = 0; i < center.size(); ++i)
+    if (center[i][1] <= box_top) packing.add(center[i], radius[i]);
+  return packing;
+}
+
+// The 2D deposition of physics.md §1 (core/packing_generation.h): the disks in placement
+// order and the heap's top.
+struct DiskHeapResult {
+  std::vector<V2> center;
+  std::vector<double> radius;
+  double top = 0;
+};
+
+DiskHeapResult deposit_disks(const SequentialDepositionParameters& p, double width,
+                             RandomStream& random, const Reporter& reporter,
+                             const std::string& who) {
+  const double d_max = p.sizes.d_max;
+  Heap heap(width, d_max, p.particles);
+  Progress progress(reporter, "packing: sequential deposition", p.particles);
+  constexpr int max_moves = 10000;
+  const double wall_tolerance = 1e-12 * width;
+  double top = 0;
+
+  for (std::size_t n = 0; n < p.particles; ++n) {
+    const double r = 0.5 * p.sizes.sample_diameter(2, random);
+    V2 x(random.uniform(r, width - r), 0);
+    std::vector<Support> contacts;
+    auto add_walls = [&]() {
+      if (x.x() - r <= wall_tolerance) contacts.push_back({SupportKind::left_wall, -1});
+      if (width - r - x.x() <= wall_tolerance) contacts.push_back({SupportKind::right_wall, -1});
+    };
+    auto fall = [&](double y_from) {
+      x.x() = std::clamp(x.x(), r, width - r);
+      const auto landing = heap.fall(x.x(), r, y_from, contacts);
+      x.y() = landing.y;
+      contacts = {landing.support};
+      add_walls();
+    };
+    auto roll = [&](const Support& on, const Support& leaving) {
+      const V2 n_on = heap.normal(x, on);
+      int side = n_on.x() > 0 ? 1 : n_on.x() < 0 ? -1 : 0;
+      if (side == 0) {
+        const V2 n_leaving = heap.normal(x, leaving);
+        side = n_leaving.x() < 0 ? -1 : 1;
+      }
+      const auto event = heap.roll(on.disk, side, x, r, leaving);
+      x = event.position;
+      if (event.hit) {
+        contacts = {on, event.support};
+      } else {
+        contacts = {on};
+        fall(x.y());
+      }
+    };
+
+    fall(std::numeric_limits<double>::infinity());
+    int moves = 0;
+    while (true) {
+      if (++moves > max_moves) {
+        std::ostringstream text;
+        text << who << ": disk " << n << " (radius " << r << ") found no stable position after "
+             << max_moves << " moves, at (" << x.x() << ", " << x.y() << ")";
+        throw NumericalError(text.str());
+      }
+      if (std::any_of(contacts.begin(), contacts.end(),
+                      [](const Support& s) { return s.kind == SupportKind::floor; }))
+        break;
+      if (contacts.size() == 1) {
+        const Support a = contacts[0];
+        if (a.kind == SupportKind::disk && heap.normal(x, a).y() > 0)
+          roll(a, Support{});
+        else
+          fall(x.y());
+        continue;
+      }
+      // Two contacts (a third, at the same instant, has measure zero: keep the last two).
+      const Support a = contacts[contacts.size() - 2], b = contacts.back();
+      const V2 n_a = heap.normal(x, a), n_b = heap.normal(x, b);
+      if (holds(n_a, n_b)) break;
+      // Downhill motions that keep one contact and leave the other (gravity g = −e_y
+      // projected on the tangent of the kept contact): t = g − (g·n) n.
+      auto can_roll = [&](const Support& on, const V2& n_on, const V2& n_other) {
+        if (on.kind != SupportKind::disk || n_on.y() <= 0) return false;
+        const V2 t = V2(0, -1) + n_on.y() * n_on;
+        return t.dot(n_other) > 0;
+      };
+      const bool roll_a = can_roll(a, n_a, n_b), roll_b = can_roll(b, n_b, n_a);
+      if (roll_a && (!roll_b || n_a.y() >= n_b.y()))
+        roll(a, b);  // the lower support when both allow it (larger n_y: lower contact point)
+      else if (roll_b)
+        roll(b, a);
+      else if (n_a.y() <= 0 && n_b.y() <= 0)
+        fall(x.y());
+      else
+        break;  // no downhill motion: held (within the tolerance of `holds`)
+    }
+    heap.add(x, r);
+    top = std::max(top, x.y() + r);
+    progress.update(n + 1);
+  }
+  progress.finish();
+  return {std::move(heap.center), std::move(heap.radius), top};
+}
+
 }  // namespace
 
 template <int dim>
 Packing<dim> sequential_deposition(const SequentialDepositionParameters& p, RandomStream& random,
                                    const Reporter& reporter) {
-  if constexpr (dim != 2) {
-    throw InputError("sequential deposition: 3D deposition not available yet");
-  } else {
-    const std::string who = "sequential deposition";
-    check_sizes(p.sizes, who);
-    require_input(p.particles > 0, who + ": the number of particles must be positive");
-    require_input(std::isfinite(p.trim_top) && p.trim_top >= 0,
-                  who + ": trim top " + std::to_string(p.trim_top) + ", expected a number ≥ 0");
-    const double d_max = p.sizes.d_max;
-    double width = p.width;
+  const std::string who = "sequential deposition";
+  check_sizes(p.sizes, who);
+  require_input(p.particles > 0, who + ": the number of particles must be positive");
+  require_input(std::isfinite(p.trim_top) && p.trim_top >= 0,
+                who + ": trim top " + std::to_string(p.trim_top) + ", expected a number ≥ 0");
+  require_input(std::isfinite(p.depth) && p.depth >= 0 && (dim == 3 || p.depth == 0),
+                who + ": depth " + std::to_string(p.depth) +
+                    (dim == 3 ? ", expected a number ≥ 0" : ", expected 0 for disks (2D)"));
+  const double d_max = p.sizes.d_max;
+  double width = p.width, depth = p.depth;
+  if constexpr (dim == 2) {
     if (width == 0) {
       // A square heap: W² ≈ N π⟨d²⟩/4 / 0.8 (sequential deposition gives ρ ≈ 0.8).
       const double area = p.particles * M_PI * p.sizes.mean_diameter_power(2, 2) / 4 / 0.8;
       width = std::max(std::sqrt(area), 2 * d_max);
     }
-    require_input(std::isfinite(width) && width >= d_max,
-                  who + ": width " + std::to_string(width) +
+  } else {
+    // An unset horizontal extent is the expected height of the heap, from N π⟨d³⟩/6 / 0.58
+    // (deposited spheres give ρ ≈ 0.58, Visscher & Bolsterli 1972): both unset, a cube.
+    const double volume = p.particles * M_PI * p.sizes.mean_diameter_power(3, 3) / 6 / 0.58;
+    if (width == 0 && depth == 0)
+      width = depth = std::max(std::cbrt(volume), 2 * d_max);
+    else if (width == 0)
+      width = std::max(std::sqrt(volume / depth), 2 * d_max);
+    else if (depth == 0)
+      depth = std::max(std::sqrt(volume / width), 2 * d_max);
+    require_input(std::isfinite(depth) && depth >= d_max,
+                  who + ": depth " + std::to_string(depth) +
                       ", expected at least d_max = " + std::to_string(d_max));
-
-    const auto start = std::chrono::steady_clock::now();
-    Heap heap(width, d_max, p.particles);
-    Progress progress(reporter, "packing: sequential deposition", p.particles);
-    constexpr int max_moves = 10000;
-    const double wall_tolerance = 1e-12 * width;
-    double top = 0;
-
-    for (std::size_t n = 0; n < p.particles; ++n) {
-      const double r = 0.5 * p.sizes.sample_diameter(2, random);
-      V2 x(random.uniform(r, width - r), 0);
-      std::vector<Support> contacts;
-      auto add_walls = [&]() {
-        if (x.x() - r <= wall_tolerance) contacts.push_back({SupportKind::left_wall, -1});
-        if (width - r - x.x() <= wall_tolerance) contacts.push_back({SupportKind::right_wall, -1});
-      };
-      auto fall = [&](double y_from) {
-        x.x() = std::clamp(x.x(), r, width - r);
-        const auto landing = heap.fall(x.x(), r, y_from, contacts);
-        x.y() = landing.y;
-        contacts = {landing.support};
-        add_walls();
-      };
-      auto roll = [&](const Support& on, const Support& leaving) {
-        const V2 n_on = heap.normal(x, on);
-        int side = n_on.x() > 0 ? 1 : n_on.x() < 0 ? -1 : 0;
-        if (side == 0) {
-          const V2 n_leaving = heap.normal(x, leaving);
-          side = n_leaving.x() < 0 ? -1 : 1;
-        }
-        const auto event = heap.roll(on.disk, side, x, r, leaving);
-        x = event.position;
-        if (event.hit) {
-          contacts = {on, event.support};
-        } else {
-          contacts = {on};
-          fall(x.y());
-        }
-      };
-
-      fall(std::numeric_limits<double>::infinity());
-      int moves = 0;
-      while (true) {
-        if (++moves > max_moves) {
-          std::ostringstream text;
-          text << who << ": disk " << n << " (radius " << r << ") found no stable position after "
-               << max_moves << " moves, at (" << x.x() << ", " << x.y() << ")";
-          throw NumericalError(text.str());
-        }
-        if (std::any_of(contacts.begin(), contacts.end(),
-                        [](const Support& s) { return s.kind == SupportKind::floor; }))
-          break;
-        if (contacts.size() == 1) {
-          const Support a = contacts[0];
-          if (a.kind == SupportKind::disk && heap.normal(x, a).y() > 0)
-            roll(a, Support{});
-          else
-            fall(x.y());
-          continue;
-        }
-        // Two contacts (a third, at the same instant, has measure zero: keep the last two).
-        const Support a = contacts[contacts.size() - 2], b = contacts.back();
-        const V2 n_a = heap.normal(x, a), n_b = heap.normal(x, b);
-        if (holds(n_a, n_b)) break;
-        // Downhill motions that keep one contact and leave the other (gravity g = −e_y
-        // projected on the tangent of the kept contact): t = g − (g·n) n.
-        auto can_roll = [&](const Support& on, const V2& n_on, const V2& n_other) {
-          if (on.kind != SupportKind::disk || n_on.y() <= 0) return false;
-          const V2 t = V2(0, -1) + n_on.y() * n_on;
-          return t.dot(n_other) > 0;
-        };
-        const bool roll_a = can_roll(a, n_a, n_b), roll_b = can_roll(b, n_b, n_a);
-        if (roll_a && (!roll_b || n_a.y() >= n_b.y()))
-          roll(a, b);  // the lower support when both allow it (larger n_y: lower contact point)
-        else if (roll_b)
-          roll(b, a);
-        else if (n_a.y() <= 0 && n_b.y() <= 0)
-          fall(x.y());
-        else
-          break;  // no downhill motion: held (within the tolerance of `holds`)
-      }
-      heap.add(x, r);
-      top = std::max(top, x.y() + r);
-      progress.update(n + 1);
-    }
-    progress.finish();
-
-    Packing<2> packing;
-    // Trimming cuts below the LOWEST point of the heap's surface (the minimum over columns
-    // d_max wide of the highest disk top), so the top face lies in the packing everywhere: a
-    // deposited heap is mounded, several d_max higher in the middle than at the walls.
-    double box_top = top;
-    if (p.trim_top > 0)
-      box_top = heap_surface_minimum(heap.center, heap.radius, width, d_max) - p.trim_top * d_max;
-    require_input(box_top > 0, who + ": trim top " + std::to_string(p.trim_top) +
-                                   "·d_max exceeds the heap height " + std::to_string(top));
-    packing.box.min = V2(0, 0);
-    packing.box.max = V2(width, box_top);
-    packing.center.reserve(heap.center.size());
-    packing.radius.reserve(heap.center.size());
-    for (std::size_t i = 0; i < heap.center.size(); ++i)
-      if (heap.center[i].y() <= box_top) packing.add(heap.center[i], heap.radius[i]);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::ostringstream text;
-    text << who << ": " << packing.size() << " disks in " << seconds << " s, box " << width << " × "
-         << box_top << ", solid fraction " << packing.solid_fraction();
-    reporter.message("packing", text.str());
-    return packing;
   }
+  require_input(std::isfinite(width) && width >= d_max,
+                who + ": width " + std::to_string(width) +
+                    ", expected at least d_max = " + std::to_string(d_max));
+
+  const auto start = std::chrono::steady_clock::now();
+  Packing<dim> packing;
+  if constexpr (dim == 2) {
+    const auto heap = deposit_disks(p, width, random, reporter, who);
+    packing = heap_packing<2>(heap.center, heap.radius, V2(width, 0), heap.top, p, who);
+  } else {
+    Progress progress(reporter, "packing: sequential deposition", p.particles);
+    const auto heap =
+        deposition::deposit_spheres(p.sizes, p.particles, width, depth, random, progress);
+    progress.finish();
+    packing = heap_packing<3>(heap.center, heap.radius, Vec<3>(width, 0, depth), heap.top, p, who);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::ostringstream text;
+  text << who << ": " << packing.size() << (dim == 2 ? " disks in " : " spheres in ") << seconds
+       << " s, box " << width << " × " << packing.box.max[1];
+  if (dim == 3) text << " × " << depth;
+  text << ", solid fraction " << packing.solid_fraction();
+  reporter.message("packing", text.str());
+  return packing;
 }
 
 template Packing<2> random_sequential_addition(const Box<2>&,

@@ -63,6 +63,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"fem-composite-on-box.prm", "needs the packing"},
                       BadInput{"fem-phases-without-lem.prm", "lem stage"},
                       BadInput{"lattice-disk-too-large.prm", "Radius"},
+                      BadInput{"depth-in-2d.prm", "Depth"},
                       BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
 
 TEST(Command, UsageErrorsExitWithCodeTwo) {
@@ -134,6 +135,26 @@ TEST(Quickstart, RunsAndItsStressesBalanceTheBoundaryReactions) {
               1e-9 * std::abs(s.number("lem.boundary_stress_yy")));
   fs::remove_all(out);
   fs::remove_all(again);
+}
+
+TEST(Packing, SequentialDepositionOfSpheresRunsInThreeDimensions) {
+  const fs::path out = fresh_dir("deposition-3d");
+  const auto r = run("run " + std::string(TEST_SCENES) + "/deposition-3d.prm --output " +
+                     out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = forcechain::Summary::from_json(read(out / "summary.json"));
+  EXPECT_EQ(s.number("dim"), 3);
+  EXPECT_EQ(s.text("packing.source"), "deposition");
+  EXPECT_EQ(s.number("packing.particles"), 300);  // untrimmed: every sphere
+  // Width = Depth = (N⟨V⟩/0.58)^(1/3) (core/packing_generation.h), with ⟨d³⟩ = 2 d_min² d_max² /
+  // (d_min + d_max) for P(d) ∝ d⁻³ on [1, 2] mm: 8.97 mm.
+  const double mean_d3 = 2 * 1e-6 * 4e-6 / 3e-3;
+  const double side = std::cbrt(300 * M_PI / 6 * mean_d3 / 0.58);
+  const auto box_max = s.numbers("packing.box_max");
+  ASSERT_EQ(box_max.size(), 3u);
+  EXPECT_NEAR(box_max[0], side, 1e-12 * side);
+  EXPECT_NEAR(box_max[2], side, 1e-12 * side);
+  fs::remove_all(out);
 }
 
 TEST(Pipeline, ALatticeFromAnEarlierRunSolvesToTheSameStresses) {

@@ -9,3 +9,8 @@ forcechain_test(NAME test_core_packing_generation
   SOURCES packing_generation_test.cpp
   LIBS forcechain_core
   LABEL unit)
+
+forcechain_test(NAME test_core_sphere_deposition
+  SOURCES sphere_deposition_test.cpp
+  LIBS forcechain_core
+  LABEL unit)

@@ -1,5 +1,6 @@
-// Random sequential addition and sequential deposition (core/packing_generation.h), checked
-// against brute-force geometry computed here from the final packings only.
+// Random sequential addition and sequential deposition of disks (core/packing_generation.h),
+// checked against brute-force geometry computed here from the final packings only; the
+// deposition of spheres is tested in sphere_deposition_test.cpp.
 #include "core/packing_generation.h"
 
 #include <gtest/gtest.h>
@@ -368,12 +369,6 @@ TEST(SequentialDeposition, SameSeedSamePacking) {
     EXPECT_EQ(a.radius[i], b.radius[i]);
   }
   EXPECT_NE(a.center[0], c.center[0]);
-}
-
-TEST(SequentialDeposition, ThreeDimensionsIsNotAvailableYet) {
-  SequentialDepositionParameters p;
-  RandomStream random(1, "packing");
-  EXPECT_THROW(sequential_deposition<3>(p, random, quiet), InputError);
 }
 
 TEST(SequentialDeposition, RejectsBadParameters) {
