@@ -36,9 +36,10 @@ void PackingStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Width", "0", Double(0),
                     "Deposition: box width W along x [m]; 0 chooses it from the expected solid "
                     "fraction (0.8 for disks, 0.58 for spheres) so the heap is as high as wide.");
-  prm.declare_entry("Depth", "0", Double(0),
-                    "Deposition in 3D: box depth D along z [m]; 0 chooses it likewise (Width "
-                    "and Depth both 0: a cubic heap). Must stay 0 in 2D.");
+  prm.declare_entry(
+      "Depth", "0", Double(0),
+      "Deposition in 3D: box depth D along y [m] (z is vertical); 0 chooses it likewise (Width "
+      "and Depth both 0: a cubic heap). Must stay 0 in 2D.");
   prm.declare_entry("Trim top", "1", Double(0),
                     "Deposition: the rough top layer is cut this many d_max below the lowest point "
                     "of the heap's surface (0: no cut).");

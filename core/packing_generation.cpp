@@ -627,13 +627,19 @@ Packing<dim> sequential_deposition(const SequentialDepositionParameters& p, Rand
         deposition::deposit_spheres(p.sizes, p.particles, width, depth, random, progress);
     progress.finish();
     packing = heap_packing<3>(heap.center, heap.radius, Vec<3>(width, 0, depth), heap.top, p, who);
+    // The heap is built growing along y; forcechain's vertical in 3D is z (the last axis: the
+    // lattice's bottom and top, MD's gravity and axial direction), so y and z trade places:
+    // width along x, depth along y, height along z.
+    for (auto& c : packing.center) std::swap(c[1], c[2]);
+    std::swap(packing.box.min[1], packing.box.min[2]);
+    std::swap(packing.box.max[1], packing.box.max[2]);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::ostringstream text;
   text << who << ": " << packing.size() << (dim == 2 ? " disks in " : " spheres in ") << seconds
        << " s, box " << width << " × " << packing.box.max[1];
-  if (dim == 3) text << " × " << depth;
+  if (dim == 3) text << " × " << packing.box.max[2];
   text << ", solid fraction " << packing.solid_fraction();
   reporter.message("packing", text.str());
   return packing;

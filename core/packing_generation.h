@@ -38,7 +38,7 @@ struct SequentialDepositionParameters {
   std::size_t particles = 1000;
   double width = 0;     // box width W (x) [m]; 0: chosen from the expected solid fraction
                         // (0.8 for disks, 0.58 for spheres) so the heap is as high as wide
-  double depth = 0;     // 3D: box depth D (z) [m]; 0: chosen likewise (W and D both 0: a
+  double depth = 0;     // 3D: box depth D (y) [m]; 0: chosen likewise (W and D both 0: a
                         // cubic heap; one given: the other is the expected height). 2D: 0.
   double trim_top = 0;  // cut the rough, mounded top: box top at S − trim_top·d_max, with S the
                         // LOWEST point of the heap's surface (minimum over columns d_max wide of
@@ -47,7 +47,8 @@ struct SequentialDepositionParameters {
                         // the box top is the heap's highest point.
 };
 
-/// Dense packing by sequential deposition (physics.md §1), with gravity along −y.
+/// Dense packing by sequential deposition (physics.md §1), with gravity along the last axis
+/// (−y in 2D, −z in 3D: forcechain's vertical, that of the lattice's bottom and top and of MD).
 /// 2D: each disk, of a diameter drawn from the distribution, enters at a random
 /// x ∈ [r, W − r] above the heap, falls along −y to its first contact (a placed disk, the
 /// floor y = 0, or a side wall x = 0, x = W), then rolls downhill keeping that contact until
@@ -56,8 +57,8 @@ struct SequentialDepositionParameters {
 /// points; the floor alone holds a disk; a wall holds it with a disk on the other side).
 /// Otherwise it rolls on (or falls from) the support that lets it move downhill, the lower one
 /// when both do, until stable.
-/// 3D: each sphere enters at a random (x, z) ∈ [r, W − r] × [r, D − r], falls to its first
-/// contact (a placed sphere, the floor, a side wall x = 0, W or z = 0, D), rolls down the
+/// 3D: each sphere enters at a random (x, y) ∈ [r, W − r] × [r, D − r], falls to its first
+/// contact (a placed sphere, the floor, a side wall x = 0, W or y = 0, D), rolls down the
 /// great circle of that support, then about the axis of two supports, until it rests on
 /// three whose normals' cone holds gravity (supports below the centre: its vertical pierces
 /// the triangle of support points; the floor alone holds it; walls are supports). At every
@@ -65,8 +66,8 @@ struct SequentialDepositionParameters {
 /// (core/sphere_deposition.h), so it rolls on from a pair or falls when unstable.
 /// Exact circle–circle (circle–sphere) tangency in closed form, no dynamics; a column grid of
 /// the placed particles keeps it O(N). The result is in placement order, box [0, W] × [0, H]
-/// (× [0, D]), H the heap's top or the trimmed top. Throws InputError for an invalid
-/// distribution, a width or depth below d_max, a negative trim, or a depth in 2D.
+/// in 2D, [0, W] × [0, D] × [0, H] in 3D, H the heap's top or the trimmed top. Throws InputError
+/// for an invalid distribution, a width or depth below d_max, a negative trim, or a depth in 2D.
 template <int dim>
 Packing<dim> sequential_deposition(const SequentialDepositionParameters& p, RandomStream& random,
                                    const Reporter& reporter = Reporter(true));

@@ -154,7 +154,8 @@ TEST(Packing, SequentialDepositionOfSpheresRunsInThreeDimensions) {
   const auto box_max = s.numbers("packing.box_max");
   ASSERT_EQ(box_max.size(), 3u);
   EXPECT_NEAR(box_max[0], side, 1e-12 * side);
-  EXPECT_NEAR(box_max[2], side, 1e-12 * side);
+  EXPECT_NEAR(box_max[1], side, 1e-12 * side);  // the depth: z is the heap's height
+  EXPECT_GT(box_max[2], side);                  // untrimmed: its highest top
   fs::remove_all(out);
 }
 

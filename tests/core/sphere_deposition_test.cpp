@@ -274,6 +274,15 @@ TEST(SphereRoll, FirstContactIsTheFirstTouchAlongTheArc) {
 // Deposited heaps
 // ---------------------------------------------------------------------------------------
 
+// The heap in the frame it is built in, y up: sequential_deposition<3> hands it over with z up
+// (forcechain's vertical), y and z traded; the checks below read it y up.
+Packing<3> y_up(Packing<3> p) {
+  for (auto& c : p.center) std::swap(c[1], c[2]);
+  std::swap(p.box.min[1], p.box.min[2]);
+  std::swap(p.box.max[1], p.box.max[2]);
+  return p;
+}
+
 Packing<3> deposit(SizeDistribution sizes, std::size_t n, std::uint64_t seed, double width = 0,
                    double depth = 0) {
   SequentialDepositionParameters p;
@@ -282,7 +291,7 @@ Packing<3> deposit(SizeDistribution sizes, std::size_t n, std::uint64_t seed, do
   p.width = width;
   p.depth = depth;
   RandomStream random(seed, "packing");
-  return sequential_deposition<3>(p, random, quiet);
+  return y_up(sequential_deposition<3>(p, random, quiet));
 }
 
 // Smallest gap / d over all pairs (d the smaller diameter), brute force O(N²).
@@ -491,7 +500,7 @@ TEST(SphereDeposition, CubicHeapAndTrimmedTop) {
   params.sizes = {SizeDistributionKind::uniform_by_volume, 1, 2};
   params.particles = 4000;
   RandomStream a(9, "packing"), b(9, "packing");
-  const auto full = sequential_deposition<3>(params, a, quiet);
+  const auto full = y_up(sequential_deposition<3>(params, a, quiet));
   double top = 0;
   for (std::size_t i = 0; i < full.size(); ++i)
     top = std::max(top, full.center[i].y() + full.radius[i]);
@@ -509,7 +518,7 @@ TEST(SphereDeposition, CubicHeapAndTrimmedTop) {
               side, full.box.max.y());
 
   params.trim_top = 1.5;
-  const auto trimmed = sequential_deposition<3>(params, b, quiet);
+  const auto trimmed = y_up(sequential_deposition<3>(params, b, quiet));
   const double surface = surface_minimum(full, 2);
   EXPECT_LT(surface, full.box.max.y());
   EXPECT_NEAR(trimmed.box.max.y(), surface - 1.5 * 2, 1e-12);
@@ -519,6 +528,25 @@ TEST(SphereDeposition, CubicHeapAndTrimmedTop) {
   EXPECT_EQ(trimmed.size(), kept);
   EXPECT_LT(trimmed.size(), full.size());
   EXPECT_GT(trimmed.solid_fraction(), full.solid_fraction());
+}
+
+TEST(SphereDeposition, TheHeapGrowsAlongZ) {
+  // z is vertical in 3D: every sphere above the floor z = 0, the box's top the heap's, the
+  // depth along y.
+  SequentialDepositionParameters params;
+  params.sizes = {SizeDistributionKind::monodisperse, 1, 1};
+  params.particles = 500;
+  params.depth = 5;
+  RandomStream random(3, "packing");
+  const auto p = sequential_deposition<3>(params, random, quiet);
+  double top = 0, lowest = 1e300;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    top = std::max(top, p.center[i].z() + p.radius[i]);
+    lowest = std::min(lowest, p.center[i].z() - p.radius[i]);
+  }
+  EXPECT_DOUBLE_EQ(p.box.max.z(), top);
+  EXPECT_NEAR(lowest, 0.0, 1e-9);  // the first sphere rests on the floor
+  EXPECT_EQ(p.box.max.y(), 5.0);
 }
 
 TEST(SphereDeposition, DepthAloneSetsTheWidthToTheExpectedHeight) {
