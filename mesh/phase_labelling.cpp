@@ -1,9 +1,5 @@
 #include "mesh/phase_labelling.h"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Regular_triangulation_2.h>
-#include <CGAL/Triangulation_vertex_base_with_info_2.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,66 +13,28 @@ namespace forcechain::mesh {
 
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using WeightedPoint = K::Weighted_point_2;
-using RVb =
-    CGAL::Triangulation_vertex_base_with_info_2<int, K,
-                                                CGAL::Regular_triangulation_vertex_base_2<K>>;
-using RFb = CGAL::Regular_triangulation_face_base_2<K>;
-using RTds = CGAL::Triangulation_data_structure_2<RVb, RFb>;
-using Regular = CGAL::Regular_triangulation_2<K, RTds>;
-
-struct Pair {
-  int i, j;
-};
-
-// Eligible neighbour pairs (i < j): edges of the regular triangulation of the centres with
-// weights r² (the power diagram separates disks at their radical line, so every pair that a
-// bridge could join without crossing a third particle is an edge), with gap below
-// ratio·min(d_i, d_j). Particles hidden in the regular triangulation (inside the union of
-// others) get no bridge.
-std::vector<Pair> neighbour_pairs(const Packing<2>& packing, double max_gap_ratio) {
-  std::vector<Pair> pairs;
-  if (packing.size() < 2) return pairs;
-  std::vector<std::pair<WeightedPoint, int>> sites;
-  sites.reserve(packing.size());
-  for (std::size_t i = 0; i < packing.size(); ++i) {
-    const auto& c = packing.center[i];
-    const double r = packing.radius[i];
-    sites.emplace_back(WeightedPoint(K::Point_2(c[0], c[1]), r * r), int(i));
-  }
-  Regular rt;
-  rt.insert(sites.begin(), sites.end());
-  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
-    int i = e->first->vertex(Regular::cw(e->second))->info();
-    int j = e->first->vertex(Regular::ccw(e->second))->info();
-    if (i > j) std::swap(i, j);
-    const double ri = packing.radius[std::size_t(i)], rj = packing.radius[std::size_t(j)];
-    const double gap =
-        (packing.center[std::size_t(j)] - packing.center[std::size_t(i)]).norm() - ri - rj;
-    if (gap < max_gap_ratio * 2 * std::min(ri, rj)) pairs.push_back({i, j});
-  }
-  std::sort(pairs.begin(), pairs.end(),
-            [](Pair a, Pair b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
-  return pairs;
-}
-
 // Uniform grid of node indices in compressed rows (counting sort): O(N) build, O(1) per query.
+template <int dim>
 struct NodeGrid {
-  Vec<2> origin;
+  Vec<dim> origin;
   double cell = 1;
-  std::array<long, 2> n{};
+  std::array<long, dim> n{};
   std::vector<std::size_t> start;
   std::vector<int> nodes;
 
-  NodeGrid(const std::vector<Vec<2>>& x, const Box<2>& box, double cell_size)
+  NodeGrid(const std::vector<Vec<dim>>& x, const Box<dim>& box, double cell_size)
       : origin(box.min), cell(cell_size) {
-    for (int d = 0; d < 2; ++d)
+    std::size_t cells = 1;
+    for (int d = 0; d < dim; ++d) {
       n[d] = std::max<long>(1, static_cast<long>(std::ceil(box.extent()[d] / cell)));
-    start.assign(std::size_t(n[0] * n[1]) + 1, 0);
+      cells *= std::size_t(n[d]);
+    }
+    start.assign(cells + 1, 0);
     std::vector<std::size_t> key(x.size());
     for (std::size_t k = 0; k < x.size(); ++k) {
-      key[k] = index(coord(x[k][0], 0), coord(x[k][1], 1));
+      std::array<long, dim> c;
+      for (int d = 0; d < dim; ++d) c[d] = coord(x[k][d], d);
+      key[k] = index(c);
       ++start[key[k] + 1];
     }
     std::partial_sum(start.begin(), start.end(), start.begin());
@@ -87,31 +45,46 @@ struct NodeGrid {
   long coord(double v, int d) const {
     return std::clamp<long>(static_cast<long>(std::floor((v - origin[d]) / cell)), 0, n[d] - 1);
   }
-  std::size_t index(long ix, long iy) const { return std::size_t(iy * n[0] + ix); }
-  // Calls f(node) for the nodes in the cells that meet [lo, hi].
+  // Row-major with x fastest: (iz·n_y + iy)·n_x + ix.
+  std::size_t index(const std::array<long, dim>& c) const {
+    long i = 0;
+    for (int d = dim - 1; d >= 0; --d) i = i * n[d] + c[d];
+    return std::size_t(i);
+  }
+  // Calls f(node) for the nodes in the cells that meet [lo, hi], cells in index order.
   template <class F>
-  void for_each_in(const Vec<2>& lo, const Vec<2>& hi, F&& f) const {
-    for (long iy = coord(lo[1], 1); iy <= coord(hi[1], 1); ++iy)
-      for (long ix = coord(lo[0], 0); ix <= coord(hi[0], 0); ++ix) {
-        const std::size_t c = index(ix, iy);
-        for (std::size_t k = start[c]; k < start[c + 1]; ++k) f(nodes[k]);
-      }
+  void for_each_in(const Vec<dim>& lo, const Vec<dim>& hi, F&& f) const {
+    std::array<long, dim> first, last, c;
+    for (int d = 0; d < dim; ++d) {
+      first[d] = c[d] = coord(lo[d], d);
+      last[d] = coord(hi[d], d);
+    }
+    while (true) {
+      const std::size_t i = index(c);
+      for (std::size_t k = start[i]; k < start[i + 1]; ++k) f(nodes[k]);
+      int d = 0;
+      while (d < dim && c[d] == last[d]) c[d] = first[d], ++d;
+      if (d == dim) return;
+      ++c[d];
+    }
   }
 };
 
 // Particle containing each node (−1 if none): |x − c_i| < r_i, the smallest power distance
 // |x − c|² − r² where particles overlap (the regular triangulation's rule).
-std::vector<int> particle_of_nodes(const LatticeGeometry<2>& lattice, const Packing<2>& packing) {
+template <int dim>
+std::vector<int> particle_of_nodes(const LatticeGeometry<dim>& lattice,
+                                   const Packing<dim>& packing) {
   std::vector<int> particle(lattice.nodes(), -1);
   const double r_max = packing.max_radius();
   if (packing.size() == 0 || r_max <= 0) return particle;
   std::vector<double> best(lattice.nodes(), 0.0);
-  const NodeGrid grid(lattice.node_position, lattice.box,
-                      std::max(r_max, lattice.box.extent().maxCoeff() * 1e-6));
+  const NodeGrid<dim> grid(lattice.node_position, lattice.box,
+                           std::max(r_max, lattice.box.extent().maxCoeff() * 1e-6));
   for (std::size_t i = 0; i < packing.size(); ++i) {
-    const Vec<2>& c = packing.center[i];
+    const Vec<dim>& c = packing.center[i];
     const double r = packing.radius[i];
-    const Vec<2> reach = Vec<2>::Constant(r);
+    const Vec<dim> reach = Vec<dim>::Constant(r);
     if (!lattice.box.contains(c, r)) continue;  // cannot reach a node of the box
     grid.for_each_in(c - reach, c + reach, [&](int n) {
       const double power = (lattice.node_position[std::size_t(n)] - c).squaredNorm() - r * r;
@@ -124,40 +97,14 @@ std::vector<int> particle_of_nodes(const LatticeGeometry<2>& lattice, const Pack
   return particle;
 }
 
-// Signed area of (disk of radius r at the origin) ∩ (triangle 0, a, b): the segment ab is cut
-// at its crossings with the circle; each piece inside contributes a triangle, each piece
-// outside a circular sector.
-double disk_triangle_area(const Vec<2>& a, const Vec<2>& b, double r) {
-  const Vec<2> d = b - a;
-  const double A = d.squaredNorm(), B = a.dot(d), C = a.squaredNorm() - r * r;
-  std::vector<double> t = {0.0};
-  const double disc = B * B - A * C;
-  if (A > 0 && disc > 0) {
-    const double sq = std::sqrt(disc);
-    for (double root : {(-B - sq) / A, (-B + sq) / A})
-      if (root > 0 && root < 1) t.push_back(root);
-  }
-  t.push_back(1.0);
-  double area = 0;
-  for (std::size_t k = 0; k + 1 < t.size(); ++k) {
-    const Vec<2> p = a + t[k] * d, q = a + t[k + 1] * d;
-    const double cross = p[0] * q[1] - p[1] * q[0];
-    if ((0.5 * (p + q)).squaredNorm() <= r * r)
-      area += 0.5 * cross;
-    else
-      area += 0.5 * r * r * std::atan2(cross, p.dot(q));
-  }
-  return area;
+// The node grid's cell for the bridges' queries: two mean node spacings.
+template <int dim>
+double bridge_grid_cell(double box_volume, std::size_t nodes) {
+  const double per_node = box_volume / double(nodes);
+  return 2 * (dim == 2 ? std::sqrt(per_node) : std::cbrt(per_node));
 }
 
 }  // namespace
-
-std::vector<std::array<int, 2>> bridge_candidate_pairs(const Packing<2>& packing,
-                                                       double max_gap_ratio) {
-  std::vector<std::array<int, 2>> pairs;
-  for (const Pair& p : neighbour_pairs(packing, max_gap_ratio)) pairs.push_back({p.i, p.j});
-  return pairs;
-}
 
 BridgeLayout layout_bridges(const Packing<2>& packing, const Box<2>& box,
                             const LabellingParameters& p, double row) {
@@ -211,32 +158,9 @@ BridgeLayout layout_bridges(const Packing<2>& packing, const Box<2>& box,
   return layout;
 }
 
-double segment_length_in_disk(const Vec<2>& a, const Vec<2>& b, const Vec<2>& center,
-                              double radius) {
-  // |a + t d − c|² = r² for t in [0, 1]: the chord's parameters, clipped to the segment.
-  const Vec<2> d = b - a, f = a - center;
-  const double A = d.squaredNorm(), B = f.dot(d), C = f.squaredNorm() - radius * radius;
-  const double disc = B * B - A * C;
-  if (!(A > 0) || disc <= 0) return 0;
-  const double sq = std::sqrt(disc);
-  const double t0 = std::max(0.0, (-B - sq) / A), t1 = std::min(1.0, (-B + sq) / A);
-  return t1 > t0 ? (t1 - t0) * std::sqrt(A) : 0.0;
-}
-
-double disk_box_intersection_area(const Vec<2>& center, double radius, const Box<2>& box) {
-  if (box.contains(center) && (center - box.min).minCoeff() >= radius &&
-      (box.max - center).minCoeff() >= radius)
-    return M_PI * radius * radius;
-  const Vec<2> corner[4] = {box.min - center, Vec<2>(box.max[0], box.min[1]) - center,
-                            box.max - center, Vec<2>(box.min[0], box.max[1]) - center};
-  double area = 0;
-  for (int k = 0; k < 4; ++k) area += disk_triangle_area(corner[k], corner[(k + 1) % 4], radius);
-  return area;
-}
-
-template <>
-LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& packing,
-                                const LabellingParameters& p) {
+template <int dim>
+LabellingReport label_phases(LatticeGeometry<dim>& lattice, const Packing<dim>& packing,
+                             const LabellingParameters& p) {
   {
     std::ostringstream s;
     s << "lattice: \"Matrix volume fraction\" = " << p.matrix_volume_fraction
@@ -256,31 +180,25 @@ LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& p
   lattice.node_particle = particle_of_nodes(lattice, packing);
 
   // Critical width of each free node: the smallest w at which some bridge reaches it.
-  const std::vector<Pair> pairs = neighbour_pairs(packing, p.bridge_max_gap_ratio);
+  const std::vector<std::array<int, 2>> pairs =
+      bridge_candidate_pairs(packing, p.bridge_max_gap_ratio);
   const double infinite = std::numeric_limits<double>::infinity();
   std::vector<double> critical(n_nodes, infinite);
   std::vector<int> critical_pair(n_nodes, -1);
   if (!pairs.empty() && n_nodes > 0) {
-    const NodeGrid grid(lattice.node_position, lattice.box,
-                        2 * std::sqrt(box_volume / double(n_nodes)));
+    const NodeGrid<dim> grid(lattice.node_position, lattice.box,
+                             bridge_grid_cell<dim>(box_volume, n_nodes));
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const Vec<2>& ci = packing.center[std::size_t(pairs[k].i)];
-      const Vec<2>& cj = packing.center[std::size_t(pairs[k].j)];
-      const double length = (cj - ci).norm();
-      if (length <= 0) continue;
-      const Vec<2> axis = (cj - ci) / length;
-      const Vec<2> normal(-axis[1], axis[0]);
-      const double r_min = std::min(packing.radius[std::size_t(pairs[k].i)],
-                                    packing.radius[std::size_t(pairs[k].j)]);
-      const double half_width = p.max_width_factor * r_min;
-      const Vec<2> lo = ci.cwiseMin(cj) - half_width * normal.cwiseAbs();
-      const Vec<2> hi = ci.cwiseMax(cj) + half_width * normal.cwiseAbs();
-      grid.for_each_in(lo, hi, [&](int n) {
+      const auto [i, j] = pairs[k];
+      const Vec<dim>& ci = packing.center[std::size_t(i)];
+      const Vec<dim>& cj = packing.center[std::size_t(j)];
+      const BridgeAxis<dim> bridge(
+          ci, cj, std::min(packing.radius[std::size_t(i)], packing.radius[std::size_t(j)]));
+      if (bridge.length <= 0) continue;
+      const Vec<dim> reach = bridge.cross_section_reach(p.max_width_factor * bridge.radius);
+      grid.for_each_in(ci.cwiseMin(cj) - reach, ci.cwiseMax(cj) + reach, [&](int n) {
         if (lattice.node_particle[std::size_t(n)] >= 0) return;
-        const Vec<2> d = lattice.node_position[std::size_t(n)] - ci;
-        const double s = d.dot(axis);
-        if (s < 0 || s > length) return;
-        const double w = std::abs(d.dot(normal)) / r_min;
+        const double w = bridge.width_factor_reaching(lattice.node_position[std::size_t(n)]);
         if (w <= p.max_width_factor && w < critical[std::size_t(n)]) {
           critical[std::size_t(n)] = w;
           critical_pair[std::size_t(n)] = int(k);
@@ -396,12 +314,12 @@ LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& p
   for (std::size_t k = 0; k < n_bonds; ++k) {
     if (!keep_bond[k]) continue;
     const auto [a, b] = lattice.bond_nodes[k];
-    const Vec<2>&xa = lattice.node_position[std::size_t(a)],
+    const Vec<dim>&xa = lattice.node_position[std::size_t(a)],
           &xb = lattice.node_position[std::size_t(b)];
     for (int end = 0; end < 2; ++end) {
       const int i = lattice.node_particle[std::size_t(end == 0 ? a : b)];
       if (i >= 0)
-        lattice.bond_particle_length[k][std::size_t(end)] = segment_length_in_disk(
+        lattice.bond_particle_length[k][std::size_t(end)] = segment_length_in_ball<dim>(
             xa, xb, packing.center[std::size_t(i)], packing.radius[std::size_t(i)]);
     }
   }
@@ -422,7 +340,7 @@ LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& p
   for (std::size_t k = 0; k < pairs.size(); ++k)
     if (bridge_index[k] == 0) {
       bridge_index[k] = int(lattice.bridge_pairs.size());
-      lattice.bridge_pairs.push_back({pairs[k].i, pairs[k].j});
+      lattice.bridge_pairs.push_back(pairs[k]);
     }
   for (int& b : lattice.node_bridge)
     if (b >= 0) b = bridge_index[std::size_t(b)];
@@ -442,7 +360,7 @@ LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& p
   double exact_particle_volume = 0;
   for (std::size_t i = 0; i < packing.size(); ++i)
     exact_particle_volume +=
-        disk_box_intersection_area(packing.center[i], packing.radius[i], lattice.box);
+        ball_box_intersection_volume(packing.center[i], packing.radius[i], lattice.box);
   report.matrix_volume_fraction = matrix_volume / box_volume;
   report.particle_volume_error =
       exact_particle_volume > 0 ? (particle_volume - exact_particle_volume) / exact_particle_volume
@@ -453,11 +371,10 @@ LabellingReport label_phases<2>(LatticeGeometry<2>& lattice, const Packing<2>& p
   return report;
 }
 
-template <>
-LabellingReport label_phases<3>(LatticeGeometry<3>&, const Packing<3>&,
-                                const LabellingParameters&) {
-  throw InputError("lattice: \"Dimension\" = 3: 3D lattices are not available yet");
-}
+template LabellingReport label_phases<2>(LatticeGeometry<2>&, const Packing<2>&,
+                                         const LabellingParameters&);
+template LabellingReport label_phases<3>(LatticeGeometry<3>&, const Packing<3>&,
+                                         const LabellingParameters&);
 
 template <int dim>
 ConnectivityReport<dim> find_floating_pieces(const LatticeGeometry<dim>& lattice,

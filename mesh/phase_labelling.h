@@ -1,7 +1,8 @@
 #pragma once
 // Phases of a lattice in a packing and cementing bridges (physics.md §2 "Phases and
 // labelling", "Cementing matrix"), and the detection of floating pieces (design.md
-// "Numerical rules"). No CGAL here: the regular triangulation lives in the .cpp.
+// "Numerical rules"), written once for disks and spheres over the geometry of
+// mesh/phase_geometry.h. No CGAL here.
 #include <array>
 #include <cstddef>
 #include <string>
@@ -10,6 +11,7 @@
 #include "core/lattice_geometry.h"
 #include "core/packing.h"
 #include "mesh/lattice_compaction.h"
+#include "mesh/phase_geometry.h"
 
 namespace forcechain::mesh {
 
@@ -36,8 +38,8 @@ struct LabellingReport {
   double matrix_volume_fraction = 0;   // Σ V(matrix nodes)/box volume, after the removals
   double pore_fraction_available = 0;  // the most matrix that bridges can place (w = max)
   double width_factor = 0;             // w
-  // (Σ V of particle nodes − Σ exact particle∩box area)/exact (overlaps counted twice in
-  // the exact sum).
+  // (Σ V of particle nodes − Σ exact particle∩box volume)/exact (areas in 2D; overlaps counted
+  // twice in the exact sum).
   double particle_volume_error = 0;
   std::size_t bridges = 0;  // pairs whose bridge holds at least one matrix node
   std::size_t particle_nodes = 0, matrix_nodes = 0;
@@ -46,25 +48,22 @@ struct LabellingReport {
 };
 
 /// Labels every node (particle i if |x − c_i| < r_i — the smallest power distance wins where
-/// particles overlap —, else matrix if in a bridge, else void), classifies the bonds (same
-/// particle → particle; matrix–matrix → matrix; particle–matrix → interface; particles i ≠ j
-/// → interface with bond_is_contact), measures each bond's length inside its end nodes'
-/// particles (bond_particle_length), removes the bonds that touch a void node and then the
+/// particles overlap —, else matrix if in a bridge, else void) of a 2D or 3D lattice, classifies
+/// the bonds (same particle → particle; matrix–matrix → matrix; particle–matrix → interface;
+/// particles i ≠ j → interface with bond_is_contact), measures each bond's length inside its end
+/// nodes' particles (bond_particle_length), removes the bonds that touch a void node and then the
 /// nodes left with no bond. Bridges join the pairs of the regular (weight r²) triangulation of
-/// the centres whose gap is below bridge_max_gap_ratio·min(d_i, d_j); the bridge of (i, j) is
-/// {0 ≤ s ≤ |c_j − c_i|, distance to the axis ≤ w·min(r_i, r_j)} outside both particles, with
+/// the centres whose gap is below bridge_max_gap_ratio·min(d_i, d_j) (bridge_candidate_pairs);
+/// the bridge of (i, j) is {0 ≤ s ≤ |c_j − c_i|, distance to the axis ≤ w·min(r_i, r_j)}
+/// outside both particles (a rectangle in 2D, a cylinder in 3D: BridgeAxis), with
 /// one w for all pairs chosen so that ρ^m reaches its target within `tolerance`, or the
 /// given_width_factor. Fills bridge_pairs (the bridges that hold matrix; all of them with a
 /// given width factor), node_bridge and bridge_width_factor.
-/// Throws InputError if the target exceeds pore_fraction_available or cannot be resolved on
-/// this lattice. 2D only for now (3D throws InputError).
+/// particle_volume_error is against ball_box_intersection_volume. Throws InputError if the
+/// target exceeds pore_fraction_available or cannot be resolved on this lattice.
 template <int dim>
 LabellingReport label_phases(LatticeGeometry<dim>& lattice, const Packing<dim>& packing,
                              const LabellingParameters& parameters);
-
-/// The pairs that bridges may join (i < j, sorted): as label_phases takes them.
-std::vector<std::array<int, 2>> bridge_candidate_pairs(const Packing<2>& packing,
-                                                       double max_gap_ratio);
 
 struct BridgeLayout {
   std::vector<std::array<int, 2>> pairs;  // bridge_candidate_pairs
@@ -73,20 +72,12 @@ struct BridgeLayout {
   double pore_fraction_available = 0;     // at the largest w
 };
 
-/// The bridges of label_phases on the exact geometry instead of a lattice's cells: the one w
+/// The bridges of label_phases on the exact geometry instead of a lattice's cells (2D): the one w
 /// at which the bridges' area outside the particles (SolidDomain::area, rows of height `row`)
 /// is ρ^m of the box, by bisection to `tolerance` of ρ^m; the largest w if the pores are
 /// filled. Throws InputError as label_phases does for a target beyond the pore fraction.
 BridgeLayout layout_bridges(const Packing<2>& packing, const Box<2>& box,
                             const LabellingParameters& parameters, double row);
-
-/// Length of the segment [a, b] inside the disk (center, radius): the chord of the line
-/// clipped to the segment (0 if they do not meet).
-double segment_length_in_disk(const Vec<2>& a, const Vec<2>& b, const Vec<2>& center,
-                              double radius);
-
-/// Exact area (2D, per unit thickness) of a disk ∩ box: the reference of particle_volume_error.
-double disk_box_intersection_area(const Vec<2>& center, double radius, const Box<2>& box);
 
 template <int dim>
 struct ConnectivityReport {
