@@ -11,3 +11,7 @@ target_link_libraries(bench_dem_neighbour PRIVATE forcechain_dem benchmark::benc
 # forcechain's side of the MD peer comparison (bench/md-peers, ../shared/bench/peers/).
 add_executable(bench_md_peers md_peers.cpp)
 target_link_libraries(bench_md_peers PRIVATE forcechain_dem OpenMP::OpenMP_CXX)
+
+# The 3D phase labelling on a simple cubic lattice of ~1M nodes over ~300 spheres.
+add_executable(bench_label_phases_3d label_phases_3d.cpp)
+target_link_libraries(bench_label_phases_3d PRIVATE forcechain_mesh)

@@ -5,3 +5,4 @@ forcechain_test(test_mesh_composite SOURCES test_composite_mesh.cpp LIBS forcech
 forcechain_test(test_mesh_outline_lengths SOURCES test_outline_lengths.cpp LIBS forcechain_mesh LABEL unit)
 forcechain_test(test_mesh_rsa SOURCES test_random_sequential_addition.cpp LIBS forcechain_mesh LABEL unit)
 forcechain_test(test_mesh_solid_domain SOURCES test_solid_domain.cpp LIBS forcechain_mesh forcechain_lattice LABEL unit)
+forcechain_test(test_mesh_labelling_3d SOURCES test_phase_labelling_3d.cpp LIBS forcechain_mesh LABEL unit)
