@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   rsa.max_particles = std::size_t(spheres);
   RandomStream random(1, "bench label phases 3d");
   const Packing<3> packing = random_sequential_addition<3>(box, rsa, random, Reporter(true));
-  const auto lattice = testing::cubic_lattice(box, 1.0 / cells);
+  const auto lattice = mesh::test_util::cubic_lattice(box, 1.0 / cells);
   std::printf("%zu spheres (solid fraction %.3f), %zu nodes, %zu bonds\n", packing.size(),
               packing.solid_fraction(), lattice.nodes(), lattice.bonds());
   std::printf("| ρ^m target | label s | copy s | ratio | ρ^m | w | bridges | matrix nodes |\n");

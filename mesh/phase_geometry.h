@@ -4,6 +4,7 @@
 // join, how wide a bridge must be to hold a point, a particle's exact volume inside the box,
 // and a segment's length inside a particle. The labelling is written once over these for disks
 // and spheres. No CGAL here: the regular triangulations live in phase_geometry_{2d,3d}.cpp.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -23,6 +24,23 @@ std::vector<std::array<int, 2>> bridge_candidate_pairs(const Packing<2>& packing
                                                        double max_gap_ratio);
 std::vector<std::array<int, 2>> bridge_candidate_pairs(const Packing<3>& packing,
                                                        double max_gap_ratio);
+
+/// The pairs of `edges` (i < j) whose gap is below max_gap_ratio·min(d_i, d_j), sorted: the
+/// filter of bridge_candidate_pairs on the triangulation's edges.
+template <int dim>
+std::vector<std::array<int, 2>> pairs_with_small_gap(const Packing<dim>& packing,
+                                                     const std::vector<std::array<int, 2>>& edges,
+                                                     double max_gap_ratio) {
+  std::vector<std::array<int, 2>> pairs;
+  for (const auto& [i, j] : edges) {
+    const double ri = packing.radius[std::size_t(i)], rj = packing.radius[std::size_t(j)];
+    const double gap =
+        (packing.center[std::size_t(j)] - packing.center[std::size_t(i)]).norm() - ri - rj;
+    if (gap < max_gap_ratio * 2 * std::min(ri, rj)) pairs.push_back({i, j});
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
 
 /// The axis of the bridge of a pair (i, j): from c_i, along the unit vector to c_j, over
 /// |c_j − c_i|; its half-width is w·radius with radius = min(r_i, r_j). The bridge at w is

@@ -70,8 +70,8 @@ double integrate_adaptive(const GaussLegendre& rule, F&& f, double a, double b, 
 
 std::vector<std::array<int, 2>> bridge_candidate_pairs(const Packing<3>& packing,
                                                        double max_gap_ratio) {
-  std::vector<std::array<int, 2>> pairs;
-  if (packing.size() < 2) return pairs;
+  std::vector<std::array<int, 2>> edges;
+  if (packing.size() < 2) return edges;
   std::vector<std::pair<WeightedPoint, int>> sites;
   sites.reserve(packing.size());
   for (std::size_t i = 0; i < packing.size(); ++i) {
@@ -82,16 +82,11 @@ std::vector<std::array<int, 2>> bridge_candidate_pairs(const Packing<3>& packing
   Regular rt;
   rt.insert(sites.begin(), sites.end());
   for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
-    int i = e->first->vertex(e->second)->info();
-    int j = e->first->vertex(e->third)->info();
-    if (i > j) std::swap(i, j);
-    const double ri = packing.radius[std::size_t(i)], rj = packing.radius[std::size_t(j)];
-    const double gap =
-        (packing.center[std::size_t(j)] - packing.center[std::size_t(i)]).norm() - ri - rj;
-    if (gap < max_gap_ratio * 2 * std::min(ri, rj)) pairs.push_back({i, j});
+    const int i = e->first->vertex(e->second)->info();
+    const int j = e->first->vertex(e->third)->info();
+    edges.push_back({std::min(i, j), std::max(i, j)});
   }
-  std::sort(pairs.begin(), pairs.end());
-  return pairs;
+  return pairs_with_small_gap(packing, edges, max_gap_ratio);
 }
 
 double ball_box_intersection_volume(const Vec<3>& center, double radius, const Box<3>& box) {

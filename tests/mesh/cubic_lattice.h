@@ -12,7 +12,7 @@
 
 #include "core/lattice_geometry.h"
 
-namespace forcechain::testing {
+namespace forcechain::mesh::test_util {
 
 inline LatticeGeometry<3> cubic_lattice(const Box<3>& box, double h) {
   std::array<long, 3> cells{};
@@ -93,4 +93,4 @@ inline LatticeGeometry<3> cubic_lattice(const Box<3>& box, double h) {
   return lattice;
 }
 
-}  // namespace forcechain::testing
+}  // namespace forcechain::mesh::test_util

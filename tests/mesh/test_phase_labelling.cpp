@@ -7,9 +7,11 @@
 #include "core/errors.h"
 #include "mesh/lattice_builder.h"
 #include "mesh/phase_labelling.h"
+#include "tests/mesh/mesh_test_util.h"
 
 using namespace forcechain;
 using namespace forcechain::mesh;
+using namespace forcechain::mesh::test_util;
 
 namespace {
 
@@ -41,33 +43,6 @@ Packing<2> jittered_packing(int columns, int rows, std::uint64_t seed) {
       packing.add(c, random.uniform(0.43, 0.47));
     }
   return packing;
-}
-
-void expect_consistent_bonds(const LatticeGeometry<2>& lattice) {
-  std::vector<int> degree(lattice.nodes(), 0);
-  for (std::size_t k = 0; k < lattice.bonds(); ++k) {
-    const auto [a, b] = lattice.bond_nodes[k];
-    ++degree[std::size_t(a)];
-    ++degree[std::size_t(b)];
-    const NodePhase pa = lattice.node_phase[std::size_t(a)],
-                    pb = lattice.node_phase[std::size_t(b)];
-    ASSERT_NE(pa, NodePhase::void_space);
-    ASSERT_NE(pb, NodePhase::void_space);
-    const int ia = lattice.node_particle[std::size_t(a)],
-              ib = lattice.node_particle[std::size_t(b)];
-    if (pa == NodePhase::particle && pb == NodePhase::particle) {
-      EXPECT_EQ(lattice.bond_kind[k], ia == ib ? BondKind::particle : BondKind::interface);
-      EXPECT_EQ(lattice.bond_is_contact[k], ia != ib);
-    } else {
-      EXPECT_EQ(lattice.bond_kind[k], pa == pb ? BondKind::matrix : BondKind::interface);
-      EXPECT_FALSE(lattice.bond_is_contact[k]);
-    }
-  }
-  for (std::size_t n = 0; n < lattice.nodes(); ++n) {
-    ASSERT_GT(degree[n], 0) << "node " << n << " has no bond";
-    EXPECT_EQ(lattice.node_phase[n] == NodePhase::particle, lattice.node_particle[n] >= 0);
-    EXPECT_EQ(lattice.node_phase[n] == NodePhase::matrix, lattice.node_bridge[n] >= 0);
-  }
 }
 
 }  // namespace

@@ -16,10 +16,11 @@
 #include "core/packing_generation.h"
 #include "mesh/phase_labelling.h"
 #include "tests/mesh/cubic_lattice.h"
+#include "tests/mesh/mesh_test_util.h"
 
 using namespace forcechain;
 using namespace forcechain::mesh;
-using forcechain::testing::cubic_lattice;
+using namespace forcechain::mesh::test_util;
 
 namespace {
 
@@ -67,19 +68,6 @@ double cut_cell_bound(const LatticeGeometry<3>& lattice, double h,
     if (distance(lattice.node_position[n]) <= std::sqrt(3.0) / 2 * h)
       bound += lattice.node_volume[n];
   return bound;
-}
-
-struct MeanAndError {
-  double mean = 0, standard_error = 0;
-};
-
-MeanAndError statistics(const std::vector<double>& x) {
-  double m = 0, v = 0;
-  for (double xi : x) m += xi;
-  m /= double(x.size());
-  for (double xi : x) v += (xi - m) * (xi - m);
-  v /= double(x.size() - 1);
-  return {m, std::sqrt(v / double(x.size()))};
 }
 
 double phase_volume(const LatticeGeometry<3>& lattice, NodePhase phase) {
@@ -155,33 +143,6 @@ TwoSphereBridge oblique_bridge() {
 }
 const Box<3> bridge_box = make_box(Vec<3>::Zero(), Vec<3>(0.8, 0.55, 0.5));
 constexpr double bridge_spacing = 0.0125;
-
-void expect_consistent_bonds(const LatticeGeometry<3>& lattice) {
-  std::vector<int> degree(lattice.nodes(), 0);
-  for (std::size_t k = 0; k < lattice.bonds(); ++k) {
-    const auto [a, b] = lattice.bond_nodes[k];
-    ++degree[std::size_t(a)];
-    ++degree[std::size_t(b)];
-    const NodePhase pa = lattice.node_phase[std::size_t(a)],
-                    pb = lattice.node_phase[std::size_t(b)];
-    ASSERT_NE(pa, NodePhase::void_space);
-    ASSERT_NE(pb, NodePhase::void_space);
-    const int ia = lattice.node_particle[std::size_t(a)],
-              ib = lattice.node_particle[std::size_t(b)];
-    if (pa == NodePhase::particle && pb == NodePhase::particle) {
-      EXPECT_EQ(lattice.bond_kind[k], ia == ib ? BondKind::particle : BondKind::interface);
-      EXPECT_EQ(lattice.bond_is_contact[k], ia != ib);
-    } else {
-      EXPECT_EQ(lattice.bond_kind[k], pa == pb ? BondKind::matrix : BondKind::interface);
-      EXPECT_FALSE(lattice.bond_is_contact[k]);
-    }
-  }
-  for (std::size_t n = 0; n < lattice.nodes(); ++n) {
-    ASSERT_GT(degree[n], 0) << "node " << n << " has no bond";
-    EXPECT_EQ(lattice.node_phase[n] == NodePhase::particle, lattice.node_particle[n] >= 0);
-    EXPECT_EQ(lattice.node_phase[n] == NodePhase::matrix, lattice.node_bridge[n] >= 0);
-  }
-}
 
 }  // namespace
 

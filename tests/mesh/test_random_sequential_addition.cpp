@@ -7,9 +7,11 @@
 #include <vector>
 
 #include "mesh/random_sequential_addition.h"
+#include "tests/mesh/mesh_test_util.h"
 
 using namespace forcechain;
 using namespace forcechain::mesh;
+using namespace forcechain::mesh::test_util;
 
 namespace {
 
@@ -35,19 +37,6 @@ double closest_pair(const std::vector<Vec<2>>& points) {
     for (std::size_t b = a + 1; b < points.size(); ++b)
       closest = std::min(closest, (points[a] - points[b]).norm());
   return closest;
-}
-
-struct MeanAndError {
-  double mean = 0, standard_error = 0;
-};
-
-MeanAndError statistics(const std::vector<double>& x) {
-  double m = 0, v = 0;
-  for (double xi : x) m += xi;
-  m /= double(x.size());
-  for (double xi : x) v += (xi - m) * (xi - m);
-  v /= double(x.size() - 1);
-  return {m, std::sqrt(v / double(x.size()))};
 }
 
 }  // namespace
