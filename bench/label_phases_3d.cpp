@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
       report = mesh::label_phases(labelled, packing, p);
       label.push_back(seconds_since(start));
     }
-    std::printf("| %.2f | %.3f | %.3f | %.1f | %.5f | %.4f | %zu | %zu |\n", target, median(label),
+    std::printf("| %.2f | %.3f | %.3f | %.2f | %.5f | %.4f | %zu | %zu |\n", target, median(label),
                 median(copy), median(label) / median(copy), report.matrix_volume_fraction,
                 report.width_factor, report.bridges, report.matrix_nodes);
   }
