@@ -70,6 +70,13 @@ struct NodeGrid {
   }
 };
 
+// (V/N)^(1/dim): the side of a node's share of the box.
+template <int dim>
+double mean_node_spacing(double box_volume, std::size_t nodes) {
+  const double per_node = box_volume / double(nodes);
+  return dim == 2 ? std::sqrt(per_node) : std::cbrt(per_node);
+}
+
 // Particle containing each node (−1 if none): |x − c_i| < r_i, the smallest power distance
 // |x − c|² − r² where particles overlap (the regular triangulation's rule).
 template <int dim>
@@ -79,8 +86,12 @@ std::vector<int> particle_of_nodes(const LatticeGeometry<dim>& lattice,
   const double r_max = packing.max_radius();
   if (packing.size() == 0 || r_max <= 0) return particle;
   std::vector<double> best(lattice.nodes(), 0.0);
-  const NodeGrid<dim> grid(lattice.node_position, lattice.box,
-                           std::max(r_max, lattice.box.extent().maxCoeff() * 1e-6));
+  // Cells of the largest radius, so that a particle visits at most 3^dim of them, but no more
+  // cells than nodes (spheres far smaller than the box must not cost a grid of (L/r)³).
+  const NodeGrid<dim> grid(
+      lattice.node_position, lattice.box,
+      std::max({r_max, lattice.box.extent().maxCoeff() * 1e-6,
+                mean_node_spacing<dim>(lattice.box.volume(), lattice.nodes())}));
   for (std::size_t i = 0; i < packing.size(); ++i) {
     const Vec<dim>& c = packing.center[i];
     const double r = packing.radius[i];
@@ -95,13 +106,6 @@ std::vector<int> particle_of_nodes(const LatticeGeometry<dim>& lattice,
     });
   }
   return particle;
-}
-
-// The node grid's cell for the bridges' queries: two mean node spacings.
-template <int dim>
-double bridge_grid_cell(double box_volume, std::size_t nodes) {
-  const double per_node = box_volume / double(nodes);
-  return 2 * (dim == 2 ? std::sqrt(per_node) : std::cbrt(per_node));
 }
 
 }  // namespace
@@ -187,7 +191,7 @@ LabellingReport label_phases(LatticeGeometry<dim>& lattice, const Packing<dim>& 
   std::vector<int> critical_pair(n_nodes, -1);
   if (!pairs.empty() && n_nodes > 0) {
     const NodeGrid<dim> grid(lattice.node_position, lattice.box,
-                             bridge_grid_cell<dim>(box_volume, n_nodes));
+                             2 * mean_node_spacing<dim>(box_volume, n_nodes));
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const auto [i, j] = pairs[k];
       const Vec<dim>& ci = packing.center[std::size_t(i)];
