@@ -28,8 +28,8 @@ struct LabellingParameters {
   // neighbouring pores. This bounds pore_fraction_available.
   double max_width_factor = 1;
   // ≥ 0: the bridges' width factor w, taken as given instead of searched for on the lattice's
-  // cells (a lattice built conforming to the bridges of layout_bridges); ρ^m is then reported,
-  // not imposed.
+  // cells (a 2D lattice built conforming to the bridges of layout_bridges; in 3D, where there
+  // is no conforming lattice, simply the bridges at that w); ρ^m is then reported, not imposed.
   double given_width_factor = -1;
 };
 
