@@ -99,7 +99,7 @@ std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
       p.solid ? p.solid->outline_points(random_mean_bond_over_spacing * p.spacing, outline_closest)
               : std::vector<Vec<2>>{};
   if (p.solid) chord = std::min(chord, outline_closest);
-  RandomSequentialAddition rsa(box, p.spacing, {nx, ny}, chord);
+  RandomSequentialAddition<2> rsa(box, p.spacing, {nx, ny}, chord);
   for (const auto& x : on_circle) rsa.force_insert(x);
   for (const auto& x : on_outline) rsa.force_insert(x);
   const bool faces = !circle.active || circle.hole;  // a disk has no points on the box faces
