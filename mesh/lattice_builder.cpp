@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "core/errors.h"
+#include "mesh/lattice_builder_detail.h"
 #include "mesh/random_sequential_addition.h"
 
 namespace forcechain::mesh {
@@ -31,9 +32,7 @@ using Fb = CGAL::Triangulation_face_base_with_info_2<Point, K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using detail::seconds_since;
 
 // ---------------------------------------------------------------------------------------
 // Points.
@@ -81,10 +80,8 @@ std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
   const Vec<2> lo = box.min, hi = box.max;
   // Edge points, corners included, at L/⌈L/s⌉ ≤ s: the faces are covered by the cells of
   // these points only (an interior point is ≥ s from them, hence ≥ s·√3/2 from the faces).
-  const long nx =
-      std::max<long>(1, static_cast<long>(std::ceil(box.extent()[0] / p.spacing - 1e-9)));
-  const long ny =
-      std::max<long>(1, static_cast<long>(std::ceil(box.extent()[1] / p.spacing - 1e-9)));
+  const long nx = detail::edge_segments(box.extent()[0], p.spacing);
+  const long ny = detail::edge_segments(box.extent()[1], p.spacing);
   // The circle's points at about the mean bond length of saturated RSA, not at s: a rim denser
   // than the interior is a stiff skin (at s the hoop stress of the rim nodes of a stretched
   // plate with a hole ran 14–19 % above the continuum's, at 1.45 s 3–4 %, with the lattice's
@@ -104,12 +101,12 @@ std::vector<Vec<2>> random_points(const Box<2>& box, const LatticeParameters& p,
   for (const auto& x : on_outline) rsa.force_insert(x);
   const bool faces = !circle.active || circle.hole;  // a disk has no points on the box faces
   for (long i = 0; faces && i <= nx; ++i) {
-    const double x = i == nx ? hi[0] : lo[0] + box.extent()[0] * double(i) / double(nx);
+    const double x = detail::edge_coordinate(lo[0], box.extent()[0], hi[0], i, nx);
     rsa.force_insert(Vec<2>(x, lo[1]));
     rsa.force_insert(Vec<2>(x, hi[1]));
   }
   for (long j = 1; faces && j < ny; ++j) {
-    const double y = lo[1] + box.extent()[1] * double(j) / double(ny);
+    const double y = detail::edge_coordinate(lo[1], box.extent()[1], hi[1], j, ny);
     rsa.force_insert(Vec<2>(lo[0], y));
     rsa.force_insert(Vec<2>(hi[0], y));
   }
@@ -451,43 +448,25 @@ bool triangulate(const std::vector<Vec<2>>& points, const Box<2>& box, double sp
 
 void fill_boundary_sets(LatticeGeometry<2>& lattice, double spacing, const Circle& circle,
                         double load_arc, const std::vector<char>& touches_circle) {
-  const Box<2>& box = lattice.box;
-  const double tol = 1e-12 * spacing;
   auto& sets = lattice.boundary_nodes;
   sets.clear();
-  auto lowest = [&](const std::vector<int>& set, int axis, bool largest) {
-    return *std::min_element(set.begin(), set.end(), [&](int a, int b) {
-      const double xa = lattice.node_position[std::size_t(a)][axis],
-                   xb = lattice.node_position[std::size_t(b)][axis];
-      return largest ? xa > xb : xa < xb;
-    });
-  };
   if (circle.active && !circle.hole) {  // a disk: its rim and the load arcs
     auto& rim = sets["rim"];
     for (std::size_t n = 0; n < lattice.nodes(); ++n)
       if (touches_circle[n]) rim.push_back(int(n));
-    const double half_width = circle.radius * std::sin(load_arc) + tol;
+    const double half_width = circle.radius * std::sin(load_arc) + 1e-12 * spacing;
     for (int n : rim) {
       const Vec<2> d = lattice.node_position[std::size_t(n)] - circle.center;
       if (std::abs(d[0]) <= half_width) sets[d[1] > 0 ? "top" : "bottom"].push_back(n);
     }
     sets["top"], sets["bottom"];
-    if (!rim.empty()) sets["corner"].push_back(lowest(rim, 1, false));
+    if (!rim.empty())  // the lowest rim node
+      sets["corner"].push_back(*std::min_element(rim.begin(), rim.end(), [&](int a, int b) {
+        return lattice.node_position[std::size_t(a)][1] < lattice.node_position[std::size_t(b)][1];
+      }));
     return;
   }
-  for (std::size_t n = 0; n < lattice.nodes(); ++n) {
-    const Vec<2>& x = lattice.node_position[n];
-    if (std::abs(x[1] - box.min[1]) <= tol) sets["bottom"].push_back(int(n));
-    if (std::abs(x[1] - box.max[1]) <= tol) sets["top"].push_back(int(n));
-    if (std::abs(x[0] - box.min[0]) <= tol) sets["left"].push_back(int(n));
-    if (std::abs(x[0] - box.max[0]) <= tol) sets["right"].push_back(int(n));
-  }
-  for (const char* name : {"bottom", "top", "left", "right"}) sets[name];  // present even if empty
-  const auto& bottom = sets["bottom"];
-  if (!bottom.empty()) {
-    sets["corner"].push_back(lowest(bottom, 0, false));
-    sets["corner-right"].push_back(lowest(bottom, 0, true));
-  }
+  detail::fill_box_sets(lattice, spacing);
   if (circle.active) {
     auto& hole = sets["hole"];
     for (std::size_t n = 0; n < lattice.nodes(); ++n)
@@ -502,20 +481,9 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
                                     RandomStream& random, const Reporter& reporter) {
   const auto start = std::chrono::steady_clock::now();
   const Vec<2> extent = box.extent();
-  {
-    std::ostringstream s;
-    s << "lattice: \"Spacing\" = " << p.spacing << " must be positive and finite";
-    require_input(std::isfinite(p.spacing) && p.spacing > 0, s.str());
-  }
-  require_input(
-      std::isfinite(extent[0]) && std::isfinite(extent[1]) && extent[0] > 0 && extent[1] > 0,
-      "lattice: the box must have a positive extent along every axis");
-  require_input(!box.periodic[0] && !box.periodic[1],
-                "lattice: periodic boxes are not available yet for lattices");
-  require_input(p.thickness > 0, "lattice: \"Thickness\" must be positive");
-  require_input(p.type == LatticeType::triangular || p.max_consecutive_failures > 0,
-                "lattice: \"Max consecutive failures\" must be at least 1");
-
+  detail::check_parameters(box, p);
+  require_input(p.type != LatticeType::fcc,
+                "lattice: \"Type\" = fcc is a 3D lattice; in 2D the regular lattice is triangular");
   require_input(!p.solid || (p.type == LatticeType::random && p.shape == LatticeShape::box),
                 "lattice: a lattice conforming to the pores is a random lattice of the box");
   const Circle circle = circle_of(box, p);
@@ -598,22 +566,105 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
   lattice.node_bridge.assign(n, -1);
   fill_boundary_sets(lattice, p.spacing, circle, p.load_arc, touches_circle);
 
-  if (reporter.active()) {
-    std::ostringstream s;
-    s << (p.type == LatticeType::random ? "random" : "triangular") << " lattice: " << n
-      << " nodes, " << lattice.bonds() << " bonds, mean bond length " << mean_bond_length(lattice)
-      << " m (spacing " << p.spacing << " m), points " << t_points << " s, total "
-      << seconds_since(start) << " s";
-    reporter.message("lattice", s.str());
-  }
+  detail::report_lattice(reporter, p, lattice, t_points, seconds_since(start));
   return lattice;
 }
 
-template <>
-LatticeGeometry<3> build_lattice<3>(const Box<3>&, const LatticeParameters&, RandomStream&,
-                                    const Reporter&) {
-  throw InputError("lattice: \"Dimension\" = 3: 3D lattices are not available yet");
+namespace detail {
+
+template <int dim>
+void check_parameters(const Box<dim>& box, const LatticeParameters& p) {
+  {
+    std::ostringstream s;
+    s << "lattice: \"Spacing\" = " << p.spacing << " must be positive and finite";
+    require_input(std::isfinite(p.spacing) && p.spacing > 0, s.str());
+  }
+  const Vec<dim> extent = box.extent();
+  require_input(extent.allFinite() && (extent.array() > 0).all(),
+                "lattice: the box must have a positive extent along every axis");
+  require_input(std::none_of(box.periodic.begin(), box.periodic.end(), [](bool b) { return b; }),
+                "lattice: periodic boxes are not available yet for lattices");
+  require_input(p.thickness > 0, "lattice: \"Thickness\" must be positive");
+  require_input(p.type != LatticeType::random || p.max_consecutive_failures > 0,
+                "lattice: \"Max consecutive failures\" must be at least 1");
 }
+
+template <int dim>
+void fill_box_sets(LatticeGeometry<dim>& lattice, double spacing) {
+  const Box<dim>& box = lattice.box;
+  const double tol = 1e-12 * spacing;
+  auto& sets = lattice.boundary_nodes;
+  // Per axis, the low and the high face (y vertical in 2D and 3D).
+  const char* names[3][2] = {{"left", "right"}, {"bottom", "top"}, {"back", "front"}};
+  for (int d = 0; d < dim; ++d)
+    for (const char* name : names[d]) sets[name];  // present even if empty
+  for (std::size_t n = 0; n < lattice.nodes(); ++n) {
+    const Vec<dim>& x = lattice.node_position[n];
+    for (int d = 0; d < dim; ++d) {
+      if (std::abs(x[d] - box.min[d]) <= tol) sets[names[d][0]].push_back(int(n));
+      if (std::abs(x[d] - box.max[d]) <= tol) sets[names[d][1]].push_back(int(n));
+    }
+  }
+  const auto& bottom = sets["bottom"];
+  if (!bottom.empty()) {
+    sets["corner"].push_back(corner_node(lattice, bottom));
+    sets["corner-right"].push_back(corner_node(lattice, bottom, true));
+  }
+}
+
+template <int dim>
+void report_lattice(const Reporter& reporter, const LatticeParameters& p,
+                    const LatticeGeometry<dim>& lattice, double seconds_points,
+                    double seconds_total, const std::string& extra) {
+  if (!reporter.active()) return;
+  std::ostringstream s;
+  s << (p.type == LatticeType::random       ? "random"
+        : p.type == LatticeType::triangular ? "triangular"
+                                            : "fcc")
+    << " lattice: " << lattice.nodes() << " nodes, " << lattice.bonds()
+    << " bonds, mean bond length " << mean_bond_length(lattice) << " m (spacing " << p.spacing
+    << " m), smallest facet " << smallest_relative_facet(lattice)
+    << (dim == 2 ? " of the mean bond length" : " of the mean bond length squared") << extra
+    << ", points " << seconds_points << " s, total " << seconds_total << " s";
+  reporter.message("lattice", s.str());
+}
+
+template void check_parameters<2>(const Box<2>&, const LatticeParameters&);
+template void check_parameters<3>(const Box<3>&, const LatticeParameters&);
+template void fill_box_sets<2>(LatticeGeometry<2>&, double);
+template void fill_box_sets<3>(LatticeGeometry<3>&, double);
+template void report_lattice<2>(const Reporter&, const LatticeParameters&,
+                                const LatticeGeometry<2>&, double, double, const std::string&);
+template void report_lattice<3>(const Reporter&, const LatticeParameters&,
+                                const LatticeGeometry<3>&, double, double, const std::string&);
+
+}  // namespace detail
+
+template <int dim>
+int corner_node(const LatticeGeometry<dim>& lattice, const std::vector<int>& bottom, bool right) {
+  if (bottom.empty()) return -1;
+  // Nearest the (x min, z min) edge, or with `right` the (x max, z min) edge.
+  const auto key = [&](int n) {
+    const Vec<dim>& x = lattice.node_position[std::size_t(n)];
+    const double z = dim == 3 ? x[dim - 1] : 0.0;
+    return right ? z - x[0] : x[0] + z;
+  };
+  return *std::min_element(bottom.begin(), bottom.end(),
+                           [&](int a, int b) { return key(a) < key(b); });
+}
+
+template <int dim>
+double smallest_relative_facet(const LatticeGeometry<dim>& lattice) {
+  if (lattice.bond_area.empty()) return 0;
+  const double smallest = *std::min_element(lattice.bond_area.begin(), lattice.bond_area.end());
+  const double mean = mean_bond_length(lattice);
+  return dim == 2 ? smallest / lattice.thickness / mean : smallest / (mean * mean);
+}
+
+template int corner_node<2>(const LatticeGeometry<2>&, const std::vector<int>&, bool);
+template int corner_node<3>(const LatticeGeometry<3>&, const std::vector<int>&, bool);
+template double smallest_relative_facet<2>(const LatticeGeometry<2>&);
+template double smallest_relative_facet<3>(const LatticeGeometry<3>&);
 
 template <int dim>
 double mean_bond_length(const LatticeGeometry<dim>& lattice) {

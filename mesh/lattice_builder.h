@@ -1,7 +1,8 @@
 #pragma once
-// Lattice construction (physics.md §2 "Lattice"): regular triangular or random points with a
-// rejection distance, Delaunay bonds, Voronoi volumes and facets clipped to the box.
-// No CGAL here: the triangulation lives in lattice_builder.cpp.
+// Lattice construction (physics.md §2 "Lattice"): regular (triangular in 2D, FCC in 3D) or
+// random points with a rejection distance, Delaunay bonds, Voronoi volumes and facets clipped
+// to the box. No CGAL here: the triangulations live in lattice_builder.cpp (2D) and
+// lattice_builder_3d.cpp (3D).
 #include <cstddef>
 
 #include "core/lattice_geometry.h"
@@ -12,12 +13,22 @@
 
 namespace forcechain::mesh {
 
-enum class LatticeType { triangular, random };
+/// triangular: 2D only (bond length h); fcc: 3D only (face-centred cubic, nearest-neighbour
+/// distance h, cube axes along x, y, z).
+enum class LatticeType { triangular, random, fcc };
 /// Saturated random sequential addition with rejection distance s gives Delaunay edges of
 /// mean length ≈ 1.45 s (measured 1.45 on 1M points; 1.41 on 15k, where the evenly spaced edge
 /// points weigh more): how a mean bond length asked for becomes a rejection distance, and the
 /// spacing of the points placed on a circle.
 constexpr double random_mean_bond_over_spacing = 1.45;
+/// The same in 3D (saturated RSA on the faces and in the bulk, the degenerate Delaunay edges
+/// left out): measured 1.506 on 202k points (unit cube, s = 0.0142), 1.473 on 10k (s = 0.04),
+/// where the bonds at the box's faces, shorter on average, weigh more.
+constexpr double random_mean_bond_over_spacing_3d = 1.50;
+/// The ratio for the lattice's dimension.
+template <int dim>
+constexpr double random_mean_bond_over_spacing_of =
+    dim == 2 ? random_mean_bond_over_spacing : random_mean_bond_over_spacing_3d;
 
 /// The lattice's domain inside its box (2D): the box; the box less a circular hole at its
 /// centre; the disk at the box centre.
@@ -36,8 +47,9 @@ struct LatticeParameters {
   LatticeShape shape = LatticeShape::box;
   double radius = 0;                      // of the hole or the disk [m]
   double load_arc = 0.10471975511965977;  // disk: half-angle of the top and bottom sets [rad]
-  // Random lattice in a box: the solid of a cemented packing to conform to (solid_domain.h),
-  // or none (the box's lattice, cut at the pores later by the labelling).
+  // Random lattice in a box (2D): the solid of a cemented packing to conform to
+  // (solid_domain.h), or none (the box's lattice, cut at the pores later by the labelling).
+  // Must be null in 3D.
   const SolidDomain* solid = nullptr;
 };
 
@@ -52,8 +64,22 @@ struct LatticeParameters {
 /// Boundary cells are bounded by mirroring the points near each face across the faces and
 /// corners. Nodes are in Hilbert order (locality for the assembly and the solver).
 ///
-/// boundary_nodes: "bottom", "top", "left", "right" (nodes exactly on those faces) and
-/// "corner" (the bottom node of smallest x). 3D throws InputError for now.
+/// boundary_nodes: "bottom", "top", "left", "right" (nodes exactly on those faces),
+/// "corner" (the bottom node of smallest x) and "corner-right" (the bottom node of largest x).
+///
+/// 3D (the box only; y is vertical). Random lattice: the corners, points along the 12 edges
+/// (spaced L/⌈L/spacing⌉), on each face a 2D random sequential addition seeded by its edges'
+/// points, then the interior by 3D random sequential addition, each stage until
+/// `max_consecutive_failures` consecutive rejections. FCC lattice: the sites from box.min, every
+/// site in the box. Delaunay bonds (CGAL); the points near the faces are mirrored across the
+/// faces, edges and corners, so that each cell is its Voronoi cell clipped to the box (cells of
+/// nodes on a face are cut by its plane). Facets are the polygons of the circumcentres around
+/// each Delaunay edge; Delaunay edges whose facet has an area ≤ 1e-12 spacing² (cospherical
+/// points: every octahedron of the FCC lattice) are no bonds. Each node's polyhedron is in
+/// node_cell_faces over cell_vertices; node_volume = Σ over its faces of area × distance to the
+/// face / 3; each bond has its facet's area, centroid and second-moment tensor. Sets: also
+/// "back" (z min) and "front" (z max); "corner" is the bottom node nearest the (x min, z min)
+/// edge (smallest x + z), "corner-right" the one nearest the (x max, z min) edge (largest x − z).
 ///
 /// Circular shapes (2D). Random lattice: points are first placed on the circle too (an even
 /// number, one at the top and one at the bottom, spaced ≤ 1.45 spacing: the interior's mean
@@ -83,5 +109,18 @@ LatticeGeometry<dim> build_lattice(const Box<dim>& box, const LatticeParameters&
 /// Mean of bond_length (0 for a lattice without bonds): the resolution measure of physics.md §2.
 template <int dim>
 double mean_bond_length(const LatticeGeometry<dim>& lattice);
+
+/// The smallest facet relative to the mean bond length L̄: min bond_area / L̄² in 3D, min facet
+/// length (bond_area / thickness) / L̄ in 2D; 0 without bonds. How close the lattice comes to a
+/// degenerate bond (a facet that transmits next to nothing).
+template <int dim>
+double smallest_relative_facet(const LatticeGeometry<dim>& lattice);
+
+/// The "corner" node among `bottom` (nodes of the bottom face): the one nearest the (x min,
+/// z min) edge, smallest x (2D) or x + z (3D), the first such in the set; −1 if it is empty.
+/// With `right`, the "corner-right" node: largest x (2D) or x − z (3D).
+template <int dim>
+int corner_node(const LatticeGeometry<dim>& lattice, const std::vector<int>& bottom,
+                bool right = false);
 
 }  // namespace forcechain::mesh

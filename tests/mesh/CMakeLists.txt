@@ -1,4 +1,5 @@
 forcechain_test(test_mesh_lattice SOURCES test_lattice_builder.cpp LIBS forcechain_mesh LABEL unit)
+forcechain_test(test_mesh_lattice_3d SOURCES test_lattice_builder_3d.cpp LIBS forcechain_mesh LABEL unit)
 forcechain_test(test_mesh_labelling SOURCES test_phase_labelling.cpp LIBS forcechain_mesh LABEL unit)
 forcechain_test(test_mesh_convergence SOURCES test_mesh_convergence.cpp LIBS forcechain_mesh LABEL verification)
 forcechain_test(test_mesh_composite SOURCES test_composite_mesh.cpp LIBS forcechain_mesh LABEL unit)

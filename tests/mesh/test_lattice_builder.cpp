@@ -211,9 +211,9 @@ TEST(Lattice, RejectsBadInput) {
   p.spacing = 0;
   RandomStream random(1, "lattice");
   EXPECT_THROW(build_lattice(make_box(0, 0, 1, 1), p, random), InputError);
-  Box<3> box3;
   p.spacing = 0.1;
-  EXPECT_THROW(build_lattice(box3, p, random), InputError);
+  p.type = LatticeType::fcc;  // a 3D lattice
+  EXPECT_THROW(build_lattice(make_box(0, 0, 1, 1), p, random), InputError);
 }
 
 namespace {
