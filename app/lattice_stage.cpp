@@ -20,14 +20,16 @@ using dealii::Patterns::Selection;
 template <int dim>
 void LatticeStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Lattice");
-  prm.declare_entry(
-      "Type", "random", Selection("random|triangular"),
-      "random: points with a minimum spacing, Delaunay-triangulated; triangular: regular.");
+  prm.declare_entry("Type", "random", Selection("random|triangular|fcc"),
+                    "random: points with a minimum spacing, Delaunay-triangulated (2D and 3D); "
+                    "triangular: the regular lattice in 2D; fcc: the regular lattice in 3D "
+                    "(face-centred cubic, cube axes along x, y, z), nearest neighbours one bond "
+                    "length apart.");
   prm.declare_entry(
       "Nodes per minimum diameter", "8", Double(1, 1000),
       "Resolution: the mean bond length is about d_min divided by this (random points "
-      "are drawn with a rejection distance 1/1.45 of it; lattice.resolution reports "
-      "the mean bond length / d_min achieved).");
+      "are drawn with a rejection distance 1/1.45 of it in 2D, 1/1.50 in 3D; "
+      "lattice.resolution reports the mean bond length / d_min achieved).");
   prm.declare_entry("Domain", "packing", Selection("packing|box"),
                     "packing: the packing's box (less Crop margin), labelled by its particles and "
                     "bridges; box: Box min and Box max, one homogeneous matrix phase and no "
@@ -131,22 +133,23 @@ LatticeStage<dim>::LatticeStage(dealii::ParameterHandler& prm, const std::string
   }
   require_entry(dim == 2 || shape_ == mesh::LatticeShape::box, entry_name("lattice", "Shape"),
                 shape, "box in 3D (the hole and the disk are 2D shapes)");
+  require_entry(type_ != (dim == 2 ? "fcc" : "triangular"), entry_name("lattice", "Type"), type_,
+                dim == 2 ? "random or triangular in 2D (fcc is the 3D regular lattice)"
+                         : "random or fcc in 3D (triangular is the 2D regular lattice)");
 }
 
 namespace {
 
-// After void nodes are removed the default corner node may be gone: the corner is the
-// left-most remaining bottom node (it removes the rigid-body modes in the default loading).
+// After void nodes are removed the default corner node may be gone: the corner is then the
+// remaining bottom node nearest the (x min, z min) edge (it removes the rigid-body modes in the
+// default loading).
 template <int dim>
 void restore_corner(LatticeGeometry<dim>& lattice) {
   auto& corner = lattice.boundary_nodes["corner"];
   if (!corner.empty()) return;
   const auto it = lattice.boundary_nodes.find("bottom");
   if (it == lattice.boundary_nodes.end() || it->second.empty()) return;
-  int best = it->second.front();
-  for (int n : it->second)
-    if (lattice.node_position[n][0] < lattice.node_position[best][0]) best = n;
-  corner.push_back(best);
+  corner.push_back(mesh::corner_node(lattice, it->second));
 }
 
 }  // namespace
@@ -155,9 +158,11 @@ template <int dim>
 mesh::LatticeParameters LatticeStage<dim>::lattice_parameters(double bond_length,
                                                               const Box<dim>& domain) const {
   mesh::LatticeParameters lp;
-  lp.type = type_ == "triangular" ? mesh::LatticeType::triangular : mesh::LatticeType::random;
+  lp.type = type_ == "triangular" ? mesh::LatticeType::triangular
+            : type_ == "fcc"      ? mesh::LatticeType::fcc
+                                  : mesh::LatticeType::random;
   lp.spacing = lp.type == mesh::LatticeType::random
-                   ? bond_length / mesh::random_mean_bond_over_spacing
+                   ? bond_length / mesh::random_mean_bond_over_spacing_of<dim>
                    : bond_length;
   lp.max_consecutive_failures = max_failures_;
   lp.thickness = thickness_;
@@ -166,6 +171,22 @@ mesh::LatticeParameters LatticeStage<dim>::lattice_parameters(double bond_length
   lp.radius = radius_ > 0 ? radius_ : shape_ == mesh::LatticeShape::disk ? smaller / 2 : width / 5;
   lp.load_arc = load_arc_degrees_ * M_PI / 180;
   return lp;
+}
+
+template <int dim>
+void LatticeStage<dim>::summarise(const LatticeGeometry<dim>& lattice, double spacing,
+                                  Summary& s) const {
+  s.set("lattice.type", type_);
+  s.set("lattice.pore_boundaries", std::string(conforming_ ? "conforming" : "cut"));
+  s.set("lattice.realization", static_cast<long long>(realization_));
+  s.set("lattice.nodes", lattice.nodes());
+  s.set("lattice.bonds", lattice.bonds());
+  s.set("lattice.dofs", lattice.nodes() * (dim == 2 ? 3 : 6));
+  s.set("lattice.spacing", spacing);
+  // min facet area / mean bond length² (3D), min facet length / mean bond length (2D).
+  s.set("lattice.smallest_facet_area", mesh::smallest_relative_facet(lattice));
+  s.set("lattice.domain_volume", lattice.volume());
+  s.set("lattice.domain_volume_error", lattice.domain_volume_error);
 }
 
 template <int dim>
@@ -183,17 +204,8 @@ void LatticeStage<dim>::run_box(RunContext<dim>& ctx) const {
     ctx.lattice = mesh::build_lattice<dim>(box_, lp, random, ctx.reporter);
   }
   const auto& lattice = *ctx.lattice;
-  auto& s = ctx.summary;
-  s.set("lattice.type", type_);
-  s.set("lattice.pore_boundaries", std::string(conforming_ ? "conforming" : "cut"));
-  s.set("lattice.realization", static_cast<long long>(realization_));
-  s.set("lattice.nodes", lattice.nodes());
-  s.set("lattice.bonds", lattice.bonds());
-  s.set("lattice.dofs", lattice.nodes() * (dim == 2 ? 3 : 6));
-  s.set("lattice.spacing", lp.spacing);
-  s.set("lattice.mean_bond_length", mesh::mean_bond_length(lattice));
-  s.set("lattice.domain_volume", lattice.volume());
-  s.set("lattice.domain_volume_error", lattice.domain_volume_error);
+  summarise(lattice, lp.spacing, ctx.summary);
+  ctx.summary.set("lattice.mean_bond_length", mesh::mean_bond_length(lattice));
   ctx.reporter.message("lattice", std::to_string(lattice.nodes()) + " nodes, " +
                                       std::to_string(lattice.bonds()) +
                                       " bonds, one matrix phase (Domain = box)");
@@ -213,6 +225,16 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   domain.max.array() -= crop_margin_ * d_max;
   require_entry((domain.extent().array() > 0).all(), entry_name("lattice", "Crop margin"),
                 std::to_string(crop_margin_), "a margin that leaves a non-empty domain");
+  if (type_ == "fcc" && dim == 3) {
+    // As the triangular lattice's: the FCC layers are h/√2 apart on every axis, so the faces
+    // carry nodes only if the domain holds whole layers.
+    const double step = d_min / nodes_per_d_min_ / std::sqrt(2.0);
+    for (int d = 0; d < dim; ++d)
+      domain.max[d] = domain.min[d] + std::floor(domain.extent()[d] / step + 1e-9) * step;
+    require_entry((domain.extent().array() > 0).all(),
+                  entry_name("lattice", "Nodes per minimum diameter"), figure(nodes_per_d_min_),
+                  "a resolution that fits one layer of the FCC lattice in the domain");
+  }
   if (type_ == "triangular" && dim == 2) {
     // A regular lattice has nodes on the top and right faces only if the box holds whole rows
     // (h√3/2) and whole bonds (h): shrink the domain to the last row and column (the loaded
@@ -294,14 +316,8 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   std::size_t contact_bonds = 0;
   for (bool c : lattice.bond_is_contact) contact_bonds += c;
   auto& s = ctx.summary;
-  s.set("lattice.type", type_);
-  s.set("lattice.pore_boundaries", std::string(conforming_ ? "conforming" : "cut"));
-  s.set("lattice.realization", static_cast<long long>(realization_));
+  summarise(lattice, lp.spacing, s);
   s.set("lattice.sampled_nodes", sampled_nodes);
-  s.set("lattice.nodes", lattice.nodes());
-  s.set("lattice.bonds", lattice.bonds());
-  s.set("lattice.dofs", lattice.nodes() * (dim == 2 ? 3 : 6));
-  s.set("lattice.spacing", lp.spacing);
   s.set("lattice.resolution", resolution);  // mean bond length / d_min
   s.set("lattice.nodes_per_d_min", 1.0 / resolution);
   s.set("lattice.target_matrix_volume_fraction", labels.target_matrix_volume_fraction);
@@ -316,8 +332,6 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   s.set("lattice.removed_void_nodes", labels.removed_nodes);
   s.set("lattice.floating_clusters", floating_clusters);
   s.set("lattice.floating_nodes", floating_nodes);
-  s.set("lattice.domain_volume", lattice.volume());
-  s.set("lattice.domain_volume_error", lattice.domain_volume_error);
   ctx.reporter.message("lattice", std::to_string(lattice.nodes()) + " nodes, " +
                                       std::to_string(lattice.bonds()) + " bonds, resolution " +
                                       std::to_string(resolution) + " d_min, matrix fraction " +

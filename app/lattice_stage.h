@@ -25,6 +25,8 @@ class LatticeStage {
  private:
   void run_box(RunContext<dim>& ctx) const;  // Domain = box: homogeneous, no packing
   std::string random_stream_name() const;    // of the points: Realization's own stream
+  // The keys of the built lattice that both domains record.
+  void summarise(const LatticeGeometry<dim>& lattice, double spacing, Summary& s) const;
   mesh::LatticeParameters lattice_parameters(double bond_length, const Box<dim>& domain) const;
 
   std::string type_;

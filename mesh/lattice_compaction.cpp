@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/errors.h"
+#include "mesh/lattice_builder.h"
 
 namespace forcechain::mesh {
 
@@ -91,11 +92,7 @@ CompactionCounts compact_lattice(LatticeGeometry<dim>& lattice,
   auto bottom = lattice.boundary_nodes.find("bottom");
   if (corner != lattice.boundary_nodes.end() && bottom != lattice.boundary_nodes.end()) {
     corner->second.clear();
-    const auto& set = bottom->second;
-    if (!set.empty())
-      corner->second.push_back(*std::min_element(set.begin(), set.end(), [&](int a, int b) {
-        return lattice.node_position[std::size_t(a)][0] < lattice.node_position[std::size_t(b)][0];
-      }));
+    if (!bottom->second.empty()) corner->second.push_back(corner_node(lattice, bottom->second));
   }
   return counts;
 }

@@ -63,6 +63,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"fem-composite-on-box.prm", "needs the packing"},
                       BadInput{"fem-phases-without-lem.prm", "lem stage"},
                       BadInput{"lattice-disk-too-large.prm", "Radius"},
+                      BadInput{"lattice-fcc-in-2d.prm", "Type"},
+                      BadInput{"lattice-triangular-in-3d.prm", "Type"},
                       BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
 
 TEST(Command, UsageErrorsExitWithCodeTwo) {
@@ -82,6 +84,40 @@ TEST(Command, ParamsPrintsEveryStageWithDocumentation) {
   for (const char* s : {"subsection Packing", "subsection Lattice", "subsection LEM",
                         "subsection Output", "Matrix volume fraction", "set Stages"})
     EXPECT_NE(text.find(s), std::string::npos) << s;
+  fs::remove_all(out);
+}
+
+TEST(Lattice3D, BoxDomainBuildsTheBoxLatticeThroughTheStage) {
+  // Domain = box in 3D: the random lattice's rejection distance is the bond length asked for
+  // over the 3D ratio (1.50, lattice_builder.h), its cells fill the box (Σ V = box volume to
+  // rounding), 6 DOFs per node; with Type = fcc every bond is one bond length.
+  const fs::path out = fresh_dir("lattice-box-3d");
+  const std::string scene = std::string(TEST_SCENES) + "/lattice-box-3d.prm";
+  auto r = run("run " + scene + " --output " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto s = forcechain::Summary::from_json(read(out / "summary.json"));
+  EXPECT_EQ(s.number("dim"), 3);
+  EXPECT_EQ(s.text("lattice.type"), "random");
+  EXPECT_NEAR(s.number("lattice.spacing"), 0.08 / 1.50, 1e-15);
+  EXPECT_GT(s.number("lattice.nodes"), 300);
+  EXPECT_EQ(s.number("lattice.dofs"), 6 * s.number("lattice.nodes"));
+  EXPECT_NEAR(s.number("lattice.domain_volume"), 0.6 * 0.5 * 0.4, 1e-15);
+  EXPECT_LT(std::abs(s.number("lattice.domain_volume_error")), 1e-12);
+  // No facet at or below the degenerate tolerance, 1e-12 spacing².
+  const double spacing_over_mean =
+      s.number("lattice.spacing") / s.number("lattice.mean_bond_length");
+  EXPECT_GT(s.number("lattice.smallest_facet_area"), 1e-12 * std::pow(spacing_over_mean, 2));
+  // FCC in a box of whole layers (10, 8 and 6 of h/√2), so that the faces cut the cells in half.
+  const std::string fcc = (out / "fcc.prm").string();
+  std::ofstream(fcc) << read(scene)
+                     << "subsection Lattice\n  set Type = fcc\n  set Box max = "
+                        "0.565685424949238, 0.45254833995939037, 0.3394112549695428\nend\n";
+  r = run("run " + fcc + " --output " + (out / "fcc").string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  s = forcechain::Summary::from_json(read(out / "fcc" / "summary.json"));
+  EXPECT_NEAR(s.number("lattice.mean_bond_length"), 0.08, 1e-12);
+  // The facets at the faces are half rhombi: h²/(4√2) of h².
+  EXPECT_NEAR(s.number("lattice.smallest_facet_area"), 1 / (4 * std::sqrt(2.0)), 1e-12);
   fs::remove_all(out);
 }
 
