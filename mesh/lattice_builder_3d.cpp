@@ -332,19 +332,36 @@ double smaller_in_plane_moment(const Mat<3>& second_moment, const Vec<3>& normal
   return 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
 }
 
+// A cell's faces as lists of vertex keys, one buffer for all (no allocation per node).
+struct FaceList {
+  std::vector<long> keys;
+  std::vector<std::size_t> start{0};
+  void clear() {
+    keys.clear();
+    start.assign(1, 0);
+  }
+  void add(const std::vector<long>& face) {
+    keys.insert(keys.end(), face.begin(), face.end());
+    start.push_back(keys.size());
+  }
+  std::size_t size() const { return start.size() - 1; }
+  const long* begin(std::size_t f) const { return keys.data() + start[f]; }
+  const long* end(std::size_t f) const { return keys.data() + start[f + 1]; }
+};
+
 // The cap of a node on a box plane: the polygon of its cell's vertices on the plane, counter-
 // clockwise seen from outside the box.
 // The vertices are those of the first `facets` faces (the cell's faces off the box) on the
 // plane, and `extra_vertex` if any (a corner node, which no such face reaches).
-bool cap_face(const std::vector<std::vector<long>>& faces, std::size_t facets, int plane,
-              long extra_vertex, const BoxPlanes& planes, const VertexStore& store,
-              const Tolerances& tol, std::vector<long>& keys, std::vector<long>& scratch) {
+bool cap_face(const FaceList& faces, std::size_t facets, int plane, long extra_vertex,
+              const BoxPlanes& planes, const VertexStore& store, const Tolerances& tol,
+              std::vector<long>& keys, std::vector<long>& scratch) {
   const int d = plane / 2;
   const double bound = planes.bound(plane);
   keys.clear();
   for (std::size_t f = 0; f < facets; ++f)
-    for (long key : faces[f])
-      if (store.position(key)[d] == bound) keys.push_back(key);
+    for (const long* key = faces.begin(f); key != faces.end(f); ++key)
+      if (store.position(*key)[d] == bound) keys.push_back(*key);
   if (extra_vertex >= 0) keys.push_back(extra_vertex);
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
@@ -454,10 +471,19 @@ bool triangulate(const std::vector<Vec<3>>& points, const Box<3>& box, double sp
   lattice.bond_facet_center.clear();
   lattice.bond_facet_inertia.clear();
   lattice.bond_facet_second_moment.clear();
+  // A hint, not a bound (measured 7.3 bonds per node in a saturated cube): reserved memory that
+  // is never written costs nothing, a reallocation copies and touches it all again.
+  const std::size_t bonds_hint = 8 * n_nodes;
+  lattice.bond_nodes.reserve(bonds_hint);
+  for (auto* v : {&lattice.bond_length, &lattice.bond_area, &lattice.bond_facet_inertia})
+    v->reserve(bonds_hint);
+  lattice.bond_facet_center.reserve(bonds_hint);
+  lattice.bond_facet_second_moment.reserve(bonds_hint);
+  lattice.cell_vertices.reserve(7 * n_nodes);
   counts = {};
 
   std::vector<Delaunay::Edge> edges;
-  std::vector<std::vector<long>> faces;
+  FaceList faces;
   std::vector<long> keys, scratch, clip_scratch;
   std::vector<BondRecord> around;
   double total = 0;
@@ -505,29 +531,28 @@ bool triangulate(const std::vector<Vec<3>>& points, const Box<3>& box, double sp
         r.inertia = smaller_in_plane_moment(r.second_moment, area);
         around.push_back(r);
       }
-      faces.push_back(keys);
+      faces.add(keys);
     }
     // The cell's faces on the box planes through the node (pyramids of zero height).
     const int n_planes = __builtin_popcount(on_a);
     const long corner = n_planes == 3 ? store.node_vertex(int(a), xa) : -1;
     const std::size_t facets = faces.size();
     for (int plane = 0; plane < 6; ++plane)
-      if (on_a & (1u << plane)) {
-        std::vector<long> cap;
-        if (cap_face(faces, facets, plane, corner, planes, store, tol, cap, scratch))
-          faces.push_back(std::move(cap));
-      }
+      if ((on_a & (1u << plane)) &&
+          cap_face(faces, facets, plane, corner, planes, store, tol, keys, scratch))
+        faces.add(keys);
     // Every vertex in the box: else the band left a cell unbounded by images.
-    for (const auto& face : faces)
-      for (long key : face)
-        for (int plane = 0; plane < 6; ++plane)
-          if (planes.inside(plane, store.position(key)) < -tol.outside) return false;
+    for (long key : faces.keys)
+      for (int plane = 0; plane < 6; ++plane)
+        if (planes.inside(plane, store.position(key)) < -tol.outside) return false;
 
     auto& stream = lattice.node_cell_faces[a];
+    stream.reserve(1 + faces.size() + faces.keys.size());
     stream.push_back(int(faces.size()));
-    for (const auto& face : faces) {
-      stream.push_back(int(face.size()));
-      for (long key : face) stream.push_back(store.final_index(key, lattice.cell_vertices));
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      stream.push_back(int(faces.end(f) - faces.begin(f)));
+      for (const long* key = faces.begin(f); key != faces.end(f); ++key)
+        stream.push_back(store.final_index(*key, lattice.cell_vertices));
     }
     lattice.node_volume[a] = volume;
     total += volume;
