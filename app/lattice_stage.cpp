@@ -28,7 +28,7 @@ void LatticeStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry(
       "Nodes per minimum diameter", "8", Double(1, 1000),
       "Resolution: the mean bond length is about d_min divided by this (random points "
-      "are drawn with a rejection distance 1/1.45 of it in 2D, 1/1.50 in 3D; "
+      "are drawn with a rejection distance 1/1.45 of it in 2D, 1/1.51 in 3D; "
       "lattice.resolution reports the mean bond length / d_min achieved).");
   prm.declare_entry("Domain", "packing", Selection("packing|box"),
                     "packing: the packing's box (less Crop margin), labelled by its particles and "

@@ -22,9 +22,10 @@ enum class LatticeType { triangular, random, fcc };
 /// spacing of the points placed on a circle.
 constexpr double random_mean_bond_over_spacing = 1.45;
 /// The same in 3D (saturated RSA on the faces and in the bulk, the degenerate Delaunay edges
-/// left out): measured 1.506 on 202k points (unit cube, s = 0.0142), 1.473 on 10k (s = 0.04),
-/// where the bonds at the box's faces, shorter on average, weigh more.
-constexpr double random_mean_bond_over_spacing_3d = 1.50;
+/// left out), measured in a unit cube: 1.509 on 698k points (s = 0.00933), 1.506 on 202k
+/// (s = 0.0142); 1.473 on 10k (s = 0.04), where the bonds at the box's faces, shorter on
+/// average, weigh more.
+constexpr double random_mean_bond_over_spacing_3d = 1.51;
 /// The ratio for the lattice's dimension.
 template <int dim>
 constexpr double random_mean_bond_over_spacing_of =

@@ -89,7 +89,7 @@ TEST(Command, ParamsPrintsEveryStageWithDocumentation) {
 
 TEST(Lattice3D, BoxDomainBuildsTheBoxLatticeThroughTheStage) {
   // Domain = box in 3D: the random lattice's rejection distance is the bond length asked for
-  // over the 3D ratio (1.50, lattice_builder.h), its cells fill the box (Σ V = box volume to
+  // over the 3D ratio (1.51, lattice_builder.h), its cells fill the box (Σ V = box volume to
   // rounding), 6 DOFs per node; with Type = fcc every bond is one bond length.
   const fs::path out = fresh_dir("lattice-box-3d");
   const std::string scene = std::string(TEST_SCENES) + "/lattice-box-3d.prm";
@@ -98,7 +98,7 @@ TEST(Lattice3D, BoxDomainBuildsTheBoxLatticeThroughTheStage) {
   auto s = forcechain::Summary::from_json(read(out / "summary.json"));
   EXPECT_EQ(s.number("dim"), 3);
   EXPECT_EQ(s.text("lattice.type"), "random");
-  EXPECT_NEAR(s.number("lattice.spacing"), 0.08 / 1.50, 1e-15);
+  EXPECT_NEAR(s.number("lattice.spacing"), 0.08 / 1.51, 1e-15);
   EXPECT_GT(s.number("lattice.nodes"), 300);
   EXPECT_EQ(s.number("lattice.dofs"), 6 * s.number("lattice.nodes"));
   EXPECT_NEAR(s.number("lattice.domain_volume"), 0.6 * 0.5 * 0.4, 1e-15);
