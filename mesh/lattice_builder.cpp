@@ -559,11 +559,7 @@ LatticeGeometry<2> build_lattice<2>(const Box<2>& box, const LatticeParameters& 
           "lattice: the Voronoi cells do not tile the box even with every point mirrored");
     band = std::min(2 * band, band_max);
   }
-  lattice.node_position = std::move(points);
-  const std::size_t n = lattice.nodes();
-  lattice.node_phase.assign(n, NodePhase::matrix);
-  lattice.node_particle.assign(n, -1);
-  lattice.node_bridge.assign(n, -1);
+  detail::set_matrix_nodes(lattice, std::move(points));
   fill_boundary_sets(lattice, p.spacing, circle, p.load_arc, touches_circle);
 
   detail::report_lattice(reporter, p, lattice, t_points, seconds_since(start));
@@ -613,6 +609,15 @@ void fill_box_sets(LatticeGeometry<dim>& lattice, double spacing) {
 }
 
 template <int dim>
+void set_matrix_nodes(LatticeGeometry<dim>& lattice, std::vector<Vec<dim>> points) {
+  lattice.node_position = std::move(points);
+  const std::size_t n = lattice.nodes();
+  lattice.node_phase.assign(n, NodePhase::matrix);
+  lattice.node_particle.assign(n, -1);
+  lattice.node_bridge.assign(n, -1);
+}
+
+template <int dim>
 void report_lattice(const Reporter& reporter, const LatticeParameters& p,
                     const LatticeGeometry<dim>& lattice, double seconds_points,
                     double seconds_total, const std::string& extra) {
@@ -633,6 +638,8 @@ template void check_parameters<2>(const Box<2>&, const LatticeParameters&);
 template void check_parameters<3>(const Box<3>&, const LatticeParameters&);
 template void fill_box_sets<2>(LatticeGeometry<2>&, double);
 template void fill_box_sets<3>(LatticeGeometry<3>&, double);
+template void set_matrix_nodes<2>(LatticeGeometry<2>&, std::vector<Vec<2>>);
+template void set_matrix_nodes<3>(LatticeGeometry<3>&, std::vector<Vec<3>>);
 template void report_lattice<2>(const Reporter&, const LatticeParameters&,
                                 const LatticeGeometry<2>&, double, double, const std::string&);
 template void report_lattice<3>(const Reporter&, const LatticeParameters&,

@@ -624,11 +624,8 @@ LatticeGeometry<3> build_lattice<3>(const Box<3>& box, const LatticeParameters& 
           "lattice: the Voronoi cells do not tile the box even with every point mirrored");
     band = std::min(2 * band, band_max);
   }
-  lattice.node_position = std::move(points);
+  detail::set_matrix_nodes(lattice, std::move(points));
   const std::size_t n = lattice.nodes();
-  lattice.node_phase.assign(n, NodePhase::matrix);
-  lattice.node_particle.assign(n, -1);
-  lattice.node_bridge.assign(n, -1);
   lattice.node_cell.assign(n, {});
   for (std::size_t a = 0; a < n; ++a)
     if (!(lattice.node_volume[a] > 0)) {

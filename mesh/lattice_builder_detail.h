@@ -34,6 +34,10 @@ void check_parameters(const Box<dim>& box, const LatticeParameters& p);
 template <int dim>
 void fill_box_sets(LatticeGeometry<dim>& lattice, double spacing);
 
+/// Takes the points as the lattice's nodes, every one matrix, in no particle or bridge.
+template <int dim>
+void set_matrix_nodes(LatticeGeometry<dim>& lattice, std::vector<Vec<dim>> points);
+
 /// One line through the reporter: the type, the counts, the mean bond length, the smallest
 /// facet and the times.
 template <int dim>

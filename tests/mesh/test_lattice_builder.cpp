@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/errors.h"
+#include "lattice_test_util.h"
 #include "mesh/lattice_builder.h"
 
 using namespace forcechain;
@@ -20,15 +21,7 @@ Box<2> make_box(double x0, double y0, double x1, double y1) {
   return box;
 }
 
-LatticeGeometry<2> random_lattice(const Box<2>& box, double spacing, std::uint64_t seed = 1,
-                                  std::size_t failures = 2000) {
-  LatticeParameters p;
-  p.type = LatticeType::random;
-  p.spacing = spacing;
-  p.max_consecutive_failures = failures;
-  RandomStream random(seed, "lattice");
-  return build_lattice(box, p, random);
-}
+using mesh::testing::random_lattice;
 
 double total_volume(const LatticeGeometry<2>& lattice) {
   double v = 0;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "lattice_test_util.h"
 #include "mesh/lattice_builder.h"
 #include "mesh/solid_domain.h"
 
@@ -26,15 +27,7 @@ Box<3> make_box(const Vec<3>& lo, const Vec<3>& hi) {
   return box;
 }
 
-LatticeGeometry<3> random_lattice(const Box<3>& box, double spacing, std::uint64_t seed,
-                                  std::size_t failures = 2000) {
-  LatticeParameters p;
-  p.type = LatticeType::random;
-  p.spacing = spacing;
-  p.max_consecutive_failures = failures;
-  RandomStream random(seed, "lattice");
-  return build_lattice(box, p, random);
-}
+using mesh::testing::random_lattice;
 
 // The FCC lattice of `cells` cubes of side √2 h per axis from `origin`: sites on every face.
 LatticeGeometry<3> fcc_lattice(double h, int cells, const Vec<3>& origin) {
