@@ -141,7 +141,7 @@ LatticeStage<dim>::LatticeStage(dealii::ParameterHandler& prm, const std::string
 namespace {
 
 // After void nodes are removed the default corner node may be gone: the corner is then the
-// remaining bottom node nearest the (x min, z min) edge (it removes the rigid-body modes in the
+// remaining bottom node nearest the (x min, y min) edge (it removes the rigid-body modes in the
 // default loading).
 template <int dim>
 void restore_corner(LatticeGeometry<dim>& lattice) {

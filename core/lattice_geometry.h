@@ -62,7 +62,8 @@ struct LatticeGeometry {
   std::vector<int> node_bridge;
   double bridge_width_factor = 0;
 
-  // Named sets of contour nodes: "bottom", "top", "left", "right" (and "front", "back" in 3D).
+  // Named sets of contour nodes: "bottom", "top" (the last axis: y in 2D, z in 3D), "left",
+  // "right" (x), and in 3D "front", "back" (y min, y max).
   std::map<std::string, std::vector<int>> boundary_nodes;
 
   // The domain's volume when it is not the whole box (a plate with a hole, a disk; 2D: area),

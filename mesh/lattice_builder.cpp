@@ -590,8 +590,11 @@ void fill_box_sets(LatticeGeometry<dim>& lattice, double spacing) {
   const Box<dim>& box = lattice.box;
   const double tol = 1e-12 * spacing;
   auto& sets = lattice.boundary_nodes;
-  // Per axis, the low and the high face (y vertical in 2D and 3D).
-  const char* names[3][2] = {{"left", "right"}, {"bottom", "top"}, {"back", "front"}};
+  // Per axis, the low and the high face; the last axis is vertical (y in 2D, z in 3D, as the
+  // lem stage's loading and MD's gravity and axial direction take it).
+  const char* names2[2][2] = {{"left", "right"}, {"bottom", "top"}};
+  const char* names3[3][2] = {{"left", "right"}, {"front", "back"}, {"bottom", "top"}};
+  const auto& names = dim == 2 ? names2 : names3;
   for (int d = 0; d < dim; ++d)
     for (const char* name : names[d]) sets[name];  // present even if empty
   for (std::size_t n = 0; n < lattice.nodes(); ++n) {
@@ -650,11 +653,12 @@ template void report_lattice<3>(const Reporter&, const LatticeParameters&,
 template <int dim>
 int corner_node(const LatticeGeometry<dim>& lattice, const std::vector<int>& bottom, bool right) {
   if (bottom.empty()) return -1;
-  // Nearest the (x min, z min) edge, or with `right` the (x max, z min) edge.
+  // Nearest the (x min, y min) edge of the bottom, or with `right` the (x max, y min) edge (2D:
+  // the bottom's ends).
   const auto key = [&](int n) {
     const Vec<dim>& x = lattice.node_position[std::size_t(n)];
-    const double z = dim == 3 ? x[dim - 1] : 0.0;
-    return right ? z - x[0] : x[0] + z;
+    const double y = dim == 3 ? x[1] : 0.0;
+    return right ? y - x[0] : x[0] + y;
   };
   return *std::min_element(bottom.begin(), bottom.end(),
                            [&](int a, int b) { return key(a) < key(b); });

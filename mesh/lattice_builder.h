@@ -79,8 +79,9 @@ struct LatticeParameters {
 /// points: every octahedron of the FCC lattice) are no bonds. Each node's polyhedron is in
 /// node_cell_faces over cell_vertices; node_volume = Σ over its faces of area × distance to the
 /// face / 3; each bond has its facet's area, centroid and second-moment tensor. Sets: also
-/// "back" (z min) and "front" (z max); "corner" is the bottom node nearest the (x min, z min)
-/// edge (smallest x + z), "corner-right" the one nearest the (x max, z min) edge (largest x − z).
+/// "front" (y min) and "back" (y max), "bottom" and "top" being the z faces (z is vertical in
+/// 3D); "corner" is the bottom node nearest the (x min, y min) edge (smallest x + y),
+/// "corner-right" the one nearest the (x max, y min) edge (largest x − y).
 ///
 /// Circular shapes (2D). Random lattice: points are first placed on the circle too (an even
 /// number, one at the top and one at the bottom, spaced ≤ 1.45 spacing: the interior's mean
@@ -118,8 +119,8 @@ template <int dim>
 double smallest_relative_facet(const LatticeGeometry<dim>& lattice);
 
 /// The "corner" node among `bottom` (nodes of the bottom face): the one nearest the (x min,
-/// z min) edge, smallest x (2D) or x + z (3D), the first such in the set; −1 if it is empty.
-/// With `right`, the "corner-right" node: largest x (2D) or x − z (3D).
+/// y min) edge, smallest x (2D) or x + y (3D), the first such in the set; −1 if it is empty.
+/// With `right`, the "corner-right" node: largest x (2D) or x − y (3D).
 template <int dim>
 int corner_node(const LatticeGeometry<dim>& lattice, const std::vector<int>& bottom,
                 bool right = false);

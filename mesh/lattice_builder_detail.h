@@ -28,7 +28,8 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 template <int dim>
 void check_parameters(const Box<dim>& box, const LatticeParameters& p);
 
-/// The sets of the box's faces, "bottom", "top", "left", "right" and in 3D "back", "front" (the
+/// The sets of the box's faces, "bottom", "top" (the last axis), "left", "right" (x) and in 3D
+/// "front", "back" (y) (the
 /// nodes within 1e-12 spacing of each face, present even if empty), "corner" and
 /// "corner-right" (corner_node; absent without bottom nodes).
 template <int dim>

@@ -17,7 +17,7 @@ struct CompactionCounts {
 /// Keeps bond k iff keep_bond[k] and both its nodes are kept; keeps node n iff keep_node[n]
 /// and (unless keep_isolated) it still has a bond afterwards. Order is preserved. Boundary
 /// sets lose the removed nodes; "corner" is recomputed as the remaining bottom node nearest
-/// the (x min, z min) edge (corner_node, lattice_builder.h). An empty keep_bond keeps every bond.
+/// the (x min, y min) edge (corner_node, lattice_builder.h). An empty keep_bond keeps every bond.
 template <int dim>
 CompactionCounts compact_lattice(LatticeGeometry<dim>& lattice, const std::vector<bool>& keep_node,
                                  std::vector<bool> keep_bond = {}, bool keep_isolated = false);

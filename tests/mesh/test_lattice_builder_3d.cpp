@@ -206,14 +206,14 @@ TEST(RandomLattice3D, RespectsTheRejectionDistance) {
 }
 
 TEST(RandomLattice3D, BoundarySetsHoldTheNodesOnEachFace) {
-  // Each face's set is exactly the nodes on that plane (brute force); "corner" is the bottom
-  // node nearest the (x min, z min) edge, here the box corner itself (a node), and
+  // Each face's set is exactly the nodes on that plane (brute force), z vertical; "corner" is
+  // the bottom node nearest the (x min, y min) edge, here the box corner itself (a node), and
   // "corner-right" the one at (x max, y min, z min).
   const Box<3> box = make_box(Vec<3>(0.1, -0.2, 0.3), Vec<3>(0.6, 0.2, 0.65));
   const auto lattice = random_lattice(box, 0.05, 5);
   const std::pair<const char*, std::pair<int, bool>> faces[] = {
-      {"left", {0, false}}, {"right", {0, true}}, {"bottom", {1, false}},
-      {"top", {1, true}},   {"back", {2, false}}, {"front", {2, true}}};
+      {"left", {0, false}},  {"right", {0, true}}, {"front", {1, false}},
+      {"back", {1, true}},   {"bottom", {2, false}}, {"top", {2, true}}};
   for (const auto& [name, plane] : faces) {
     const auto [d, high] = plane;
     std::vector<int> expected;
@@ -228,7 +228,7 @@ TEST(RandomLattice3D, BoundarySetsHoldTheNodesOnEachFace) {
   for (int n : bottom) {
     const auto& x = lattice.node_position[std::size_t(n)];
     const auto& y = lattice.node_position[std::size_t(nearest)];
-    if (x[0] + x[2] < y[0] + y[2]) nearest = n;
+    if (x[0] + x[1] < y[0] + y[1]) nearest = n;
   }
   ASSERT_EQ(lattice.boundary_nodes.at("corner"), std::vector<int>{nearest});
   EXPECT_EQ(lattice.node_position[std::size_t(nearest)], box.min);
