@@ -416,7 +416,8 @@ bool triangulate(const std::vector<Vec<3>>& points, const Box<3>& box, double sp
     bool any = false;
     for (int d = 0; d < 3; ++d) {
       const double dlo = x[d] - box.min[d], dhi = box.max[d] - x[d];
-      use[d] = {dlo > on_face && dlo<band, dhi> on_face && dhi < band};
+      use[d][0] = dlo > on_face && dlo < band;
+      use[d][1] = dhi > on_face && dhi < band;
       image[d] = {2 * box.min[d] - x[d], 2 * box.max[d] - x[d]};
       any = any || use[d][0] || use[d][1];
     }
