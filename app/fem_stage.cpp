@@ -15,7 +15,9 @@
 namespace forcechain::app {
 
 namespace {
-constexpr int vertical = 1;  // the axis of the bottom and top faces (lattice and FEM alike)
+// The axis of the bottom and top faces (lattice and FEM alike): the last one (y in 2D, z in 3D).
+template <int dim>
+constexpr int vertical = dim - 1;
 // The composite's material ids: NodePhase's particle (1) and matrix (2), and the contacts.
 constexpr int contact_material = 3;
 }  // namespace
@@ -170,20 +172,20 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
   p.plane = plane;
   p.thickness = thickness;
   p.solver = solver_;
-  const double height = extent[vertical];
+  const double height = extent[vertical<dim>];
   const auto constant = [](Vec<dim> v) { return [v](const Vec<dim>&) { return v; }; };
   std::array<bool, dim> only_vertical{}, all{};
-  only_vertical[vertical] = true;
+  only_vertical[vertical<dim>] = true;
   all.fill(true);
   Vec<dim> down = Vec<dim>::Zero();
-  down[vertical] = -vertical_strain_ * height;
+  down[vertical<dim>] = -vertical_strain_ * height;
   // The lattice's corner nodes: the bottom's ends, or the disk's lowest point.
   const auto corner_point = [&](const std::string& set) {
     Vec<dim> point = box.min;
     if (set == "corner-right") point[0] = box.max[0];
     if (shape.kind == coupling::FemDomainKind::disk) {
       point = 0.5 * (box.min + box.max);
-      point[vertical] -= shape.radius;
+      point[vertical<dim>] -= shape.radius;
     }
     if (shape.corner && set == "corner") point = *shape.corner;
     return point;
@@ -194,7 +196,7 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
     // corner and the bottom's far x corner along z).
     p.dirichlet.push_back({"bottom", only_vertical, constant(Vec<dim>::Zero())});
     for (int c = 0; c < dim; ++c)
-      if (c != vertical) p.point_constraints.push_back({corner_point("corner"), c, 0.0});
+      if (c != vertical<dim>) p.point_constraints.push_back({corner_point("corner"), c, 0.0});
     if (dim == 3) {
       Vec<dim> far = box.min;
       far[0] = box.max[0];

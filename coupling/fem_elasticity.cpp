@@ -104,13 +104,14 @@ class FieldFunction : public dl::Function<dim> {
   VectorField<dim> field_;
 };
 
-// Boundary ids as the generators colourise them (x−, x+, y−, y+, z−, z+; the plate's hole 4;
+// Boundary ids as the generators colourise them (x−, x+, y−, y+, z− and z+ 0…5; the plate's hole 4;
 // the disk's rim 0).
 std::map<std::string, dl::types::boundary_id> boundary_ids(const FemMesh& mesh, int dim) {
   switch (mesh.domain) {
     case FemDomainKind::box:
       if (dim == 2) return {{"left", 0}, {"right", 1}, {"bottom", 2}, {"top", 3}};
-      return {{"left", 0}, {"right", 1}, {"bottom", 2}, {"top", 3}, {"front", 4}, {"back", 5}};
+      // The last axis is vertical: bottom and top are the z faces in 3D (as the lattice's).
+      return {{"left", 0}, {"right", 1}, {"front", 2}, {"back", 3}, {"bottom", 4}, {"top", 5}};
     case FemDomainKind::plate_with_hole:
       return {{"left", 0}, {"right", 1}, {"bottom", 2}, {"top", 3}, {"hole", 4}};
     case FemDomainKind::disk:

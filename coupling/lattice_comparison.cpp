@@ -11,7 +11,7 @@ LatticeContinuumComparison<dim> compare_lattice_with_continuum(
     const LatticeGeometry<dim>& lattice, const LatticeSolution<dim>& lem,
     const FemElasticity<dim>& fem, double fem_cell_size,
     const std::vector<Vec<dim>>* evaluation_points) {
-  constexpr int vertical = 1;  // the bottom and top faces (lattice and FEM alike)
+  constexpr int vertical = dim - 1;  // the bottom and top faces (lattice and FEM alike)
   std::vector<Vec<dim>> points = evaluation_points ? *evaluation_points : lattice.node_position;
   const double radius = lattice.disk_radius > 0 ? lattice.disk_radius : lattice.hole_radius;
   if (radius > 0) {

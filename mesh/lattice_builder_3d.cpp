@@ -68,8 +68,15 @@ std::vector<Vec<3>> random_points(const Box<3>& box, const LatticeParameters& p,
         edges.push_back(x);
       }
   }
-  // Each face by 2D random sequential addition around its edges' points: a saturated face, so
-  // that the loaded faces carry nodes as densely as the bulk and its cells end on the plane.
+  // Each face by 2D random sequential addition around its edges' points, with the rejection
+  // distance s/√2: a saturated face leaves no point of its plane farther than s/√2 from its
+  // nodes, and a bulk node (≥ s from them) lies at least √(s² − s²/2) = s/√2 from the plane, so
+  // that only the face's nodes have cells on it. A bulk node whose cell reached the face would
+  // carry the face's load without being in its set: a uniform strain, exact on a lattice of
+  // facet springs with α = 1, would not be its equilibrium.
+  const double face_spacing = p.spacing / std::sqrt(2.0);
+  double closest_edge_points = p.spacing;  // L/⌈L/s⌉ ≤ s along each axis
+  for (int d = 0; d < 3; ++d) closest_edge_points = std::min(closest_edge_points, extent[d] / n[d]);
   std::vector<Vec<3>> boundary = edges;
   for (int d = 0; d < 3; ++d)
     for (int side = 0; side < 2; ++side) {
@@ -78,14 +85,16 @@ std::vector<Vec<3>> random_points(const Box<3>& box, const LatticeParameters& p,
       Box<2> face;
       face.min = Vec<2>(lo[u], lo[v]);
       face.max = Vec<2>(hi[u], hi[v]);
-      RandomSequentialAddition<2> rsa(face, p.spacing, {n[u], n[v]}, p.spacing);
+      RandomSequentialAddition<2> rsa(face, face_spacing, {n[u], n[v]}, closest_edge_points);
       std::size_t seeds = 0;
       for (const auto& x : edges)
         if (x[d] == plane) {
           rsa.force_insert(Vec<2>(x[u], x[v]));
           ++seeds;
         }
-      rsa.fill(p.max_consecutive_failures, random);
+      // Saturated whatever the bulk's stopping rule: a hole wider than s/√2 would let a bulk
+      // cell reach the face (a face is 2D and small: this costs little).
+      rsa.fill(std::max<std::size_t>(p.max_consecutive_failures, 100000), random);
       for (std::size_t k = seeds; k < rsa.points().size(); ++k) {
         Vec<3> x;
         x[d] = plane;
@@ -94,7 +103,7 @@ std::vector<Vec<3>> random_points(const Box<3>& box, const LatticeParameters& p,
         boundary.push_back(x);
       }
     }
-  RandomSequentialAddition<3> rsa(box, p.spacing, n, p.spacing);
+  RandomSequentialAddition<3> rsa(box, p.spacing, n, face_spacing);  // the faces' are closest
   for (const auto& x : boundary) rsa.force_insert(x);
   rsa.fill(p.max_consecutive_failures, random);
   return rsa.points();

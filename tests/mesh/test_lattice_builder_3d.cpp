@@ -176,33 +176,51 @@ TEST(RandomLattice3D, BondsAreTheSharedFacetsOfTheCells) {
 }
 
 TEST(RandomLattice3D, RespectsTheRejectionDistance) {
-  // Brute force over all pairs: a point off the box's edges is ≥ s from every other point (the
-  // faces' own random addition, then the bulk's); the edges' points are L/⌈L/s⌉ apart. So is
-  // every bond with a node off the edges at least s long.
+  // Brute force over all pairs: a bulk point is ≥ s from every other point; two points of the
+  // faces are ≥ s/√2 apart (the faces' own random addition, denser so that only their nodes'
+  // cells reach the faces); the edges' points are L/⌈L/s⌉ apart. So is every bond with a bulk
+  // node at least s long.
   const Box<3> box = make_box(Vec<3>(0, 0, 0), Vec<3>(0.5, 0.4, 0.3));
   const double s = 0.05;
   const auto lattice = random_lattice(box, s, 3);
-  std::vector<bool> on_edge(lattice.nodes());
-  for (std::size_t n = 0; n < lattice.nodes(); ++n)
+  std::vector<bool> on_edge(lattice.nodes()), on_face(lattice.nodes());
+  for (std::size_t n = 0; n < lattice.nodes(); ++n) {
     on_edge[n] = planes_on(box, lattice.node_position[n]) >= 2;
+    on_face[n] = planes_on(box, lattice.node_position[n]) >= 1;
+  }
   double edge_spacing = s;
   for (int d = 0; d < 3; ++d)
     edge_spacing = std::min(edge_spacing, box.extent()[d] / std::ceil(box.extent()[d] / s));
   for (std::size_t a = 0; a < lattice.nodes(); ++a)
     for (std::size_t b = a + 1; b < lattice.nodes(); ++b) {
       const double d = (lattice.node_position[a] - lattice.node_position[b]).norm();
-      ASSERT_GE(d, (on_edge[a] && on_edge[b] ? edge_spacing : s) * (1 - 1e-12)) << a << " " << b;
+      const double least = on_edge[a] && on_edge[b]   ? edge_spacing
+                           : on_face[a] && on_face[b] ? std::min(edge_spacing, s / std::sqrt(2.0))
+                                                      : s;
+      ASSERT_GE(d, least * (1 - 1e-12)) << a << " " << b;
     }
   for (std::size_t k = 0; k < lattice.bonds(); ++k) {
     const auto [a, b] = lattice.bond_nodes[k];
-    if (!on_edge[std::size_t(a)] || !on_edge[std::size_t(b)]) {
+    if (!on_face[std::size_t(a)] || !on_face[std::size_t(b)]) {
       ASSERT_GE(lattice.bond_length[k], s * (1 - 1e-12));
     }
   }
-  // Each edge holds ⌈L/s⌉ + 1 nodes, corners included: the edge along x at y = z = 0 here.
-  std::size_t along_x = 0;
-  for (const auto& x : lattice.node_position) along_x += x[1] == 0 && x[2] == 0;
-  EXPECT_EQ(along_x, std::size_t(std::ceil(0.5 / s)) + 1);
+}
+
+TEST(RandomLattice3D, OnlyAFacesNodesHaveCellsOnIt) {
+  // A bulk node's cell never reaches a face of the box (the faces' nodes are s/√2 apart and the
+  // bulk's ≥ s from them): the faces' loads go to their sets' nodes, as a uniform strain on a
+  // lattice of facet springs with α = 1 needs to be exact. Brute force over every cell face.
+  const Box<3> box = make_box(Vec<3>(0, 0, 0), Vec<3>(0.5, 0.4, 0.3));
+  const auto lattice = random_lattice(box, 0.04, 8);
+  std::size_t on_box = 0;
+  for (std::size_t a = 0; a < lattice.nodes(); ++a)
+    for (const auto& face : faces_of(lattice, a))
+      if (on_the_box(lattice, face)) {
+        ++on_box;
+        ASSERT_GE(planes_on(box, lattice.node_position[a]), 1) << "bulk node " << a;
+      }
+  EXPECT_GT(on_box, 100u);
 }
 
 TEST(RandomLattice3D, BoundarySetsHoldTheNodesOnEachFace) {
@@ -212,8 +230,8 @@ TEST(RandomLattice3D, BoundarySetsHoldTheNodesOnEachFace) {
   const Box<3> box = make_box(Vec<3>(0.1, -0.2, 0.3), Vec<3>(0.6, 0.2, 0.65));
   const auto lattice = random_lattice(box, 0.05, 5);
   const std::pair<const char*, std::pair<int, bool>> faces[] = {
-      {"left", {0, false}},  {"right", {0, true}}, {"front", {1, false}},
-      {"back", {1, true}},   {"bottom", {2, false}}, {"top", {2, true}}};
+      {"left", {0, false}}, {"right", {0, true}},   {"front", {1, false}},
+      {"back", {1, true}},  {"bottom", {2, false}}, {"top", {2, true}}};
   for (const auto& [name, plane] : faces) {
     const auto [d, high] = plane;
     std::vector<int> expected;
