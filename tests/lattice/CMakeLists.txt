@@ -3,6 +3,9 @@ forcechain_test(NAME test_solver SOURCES test_solver.cpp test_solver_main.cpp
                 LIBS forcechain_lattice LABEL unit NO_GTEST_MAIN)
 forcechain_test(NAME test_solver_verification SOURCES test_solver_verification.cpp test_solver_main.cpp
                 LIBS forcechain_lattice LABEL verification NO_GTEST_MAIN)
+# 3D: the patch test, FCC moduli and Love–Weber on the lattices of mesh/lattice_builder.h.
+forcechain_test(NAME test_solver_3d SOURCES test_solver_3d.cpp test_solver_main.cpp
+                LIBS forcechain_lattice forcechain_mesh LABEL verification NO_GTEST_MAIN)
 forcechain_test(NAME test_solver_mpi SOURCES test_solver_mpi.cpp test_solver_main.cpp
                 LIBS forcechain_lattice LABEL mpi NP 2 NO_GTEST_MAIN)
 # Elements, moduli, post-processing and contact forces (Eigen reference solver: reference_solver.h).
