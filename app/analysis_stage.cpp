@@ -38,9 +38,10 @@ void AnalysisStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Active threshold", "1e-9", Double(0),
                     "Contacts with |f_n| below this fraction of ⟨|f_n|⟩ are inactive (rattlers, "
                     "coordination, pressure phases).");
-  prm.declare_entry("Stress component", "yy",
+  prm.declare_entry("Stress component", dim == 2 ? "yy" : "zz",
                     dealii::Patterns::Selection(dim == 2 ? "xx|xy|yy" : "xx|xy|xz|yy|yz|zz"),
-                    "Node-stress component whose PDF is computed per phase.");
+                    "Node-stress component whose PDF is computed per phase (default: the "
+                    "vertical one, yy in 2D, zz in 3D).");
   prm.declare_entry("Particle network", "", Anything(),
                     "Network whose forces give the particle stresses and pressure phases; empty: "
                     "lem, else md, else cd.");

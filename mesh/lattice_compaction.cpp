@@ -14,7 +14,12 @@ void keep_where(std::vector<T>& values, const std::vector<bool>& keep) {
   if (values.size() != keep.size()) return;  // optional arrays that are not filled stay empty
   std::size_t out = 0;
   for (std::size_t k = 0; k < values.size(); ++k)
-    if (keep[k]) values[out++] = std::move(values[k]);
+    if (keep[k]) {
+      // Not onto itself: a vector moved onto itself is left empty (a cell's polygon or
+      // polyhedron before the first removed node would be lost).
+      if (out != k) values[out] = std::move(values[k]);
+      ++out;
+    }
   values.resize(out);
 }
 

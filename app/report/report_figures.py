@@ -406,12 +406,23 @@ def _cut_cells(h5, axis, position):
     nodes, polygons = [], []
     for a in np.nonzero(np.abs(position_of[:, axis] - position) < 4 * spacing)[0]:
         stream = streams[offsets[a]:offsets[a + 1]]
-        points, k = [], 1
+        faces, k = [], 1
         for _ in range(int(stream[0]) if len(stream) else 0):
             n = int(stream[k])
-            face = vertices[stream[k + 1:k + 1 + n]]
+            faces.append(stream[k + 1:k + 1 + n])
             k += n + 1
+        if not faces:
+            continue
+        # Half-open, so that a face lying in the plane belongs to one of its two cells: the one
+        # below it.
+        heights = vertices[np.concatenate(faces), axis] - position
+        if not (heights.min() < 0 <= heights.max()):
+            continue
+        points = []
+        for ids in faces:
+            face = vertices[ids]
             h = face[:, axis] - position
+            n = len(ids)
             for i in range(n):
                 j = (i + 1) % n
                 if h[i] == 0:

@@ -48,26 +48,24 @@ TEST_P(BadScene, ExitsWithCodeTwoNamingTheEntryAndWritesNoResults) {
 
 INSTANTIATE_TEST_SUITE_P(
     Scenes, BadScene,
-    ::testing::Values(BadInput{"unknown-entry.prm", "Particels"},
-                      BadInput{"bad-value.prm", "Nodes per minimum diameter"},
-                      BadInput{"missing-file.prm", "does-not-exist.csv"},
-                      BadInput{"bad-diameters.prm", "Maximum diameter"},
-                      BadInput{"missing-stage-input.prm", "lattice"},
-                      BadInput{"matrix-too-large.prm", "Matrix volume fraction"},
-                      BadInput{"overlapping-packing.prm", "overlapping"},
-                      BadInput{"fem-no-lattice.prm", "needs a lattice"},
-                      BadInput{"fem-bad-degree.prm", "Degree"},
-                      BadInput{"fem-rotation-condition.prm", "Boundary conditions"},
-                      BadInput{"fem-calibration-missing.prm", "calibration stage"},
-                      BadInput{"fem-composite-quadrilaterals.prm", "Cell shape"},
-                      BadInput{"fem-composite-on-box.prm", "needs the packing"},
-                      BadInput{"fem-phases-without-lem.prm", "lem stage"},
-                      BadInput{"lattice-disk-too-large.prm", "Radius"},
-                      BadInput{"report-bad-cut-plane.prm", "Cut plane"},
-                      BadInput{"depth-in-2d.prm", "Depth"},
-                      BadInput{"lattice-fcc-in-2d.prm", "Type"},
-                      BadInput{"lattice-triangular-in-3d.prm", "Type"},
-                      BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
+    ::testing::Values(
+        BadInput{"unknown-entry.prm", "Particels"},
+        BadInput{"bad-value.prm", "Nodes per minimum diameter"},
+        BadInput{"missing-file.prm", "does-not-exist.csv"},
+        BadInput{"bad-diameters.prm", "Maximum diameter"},
+        BadInput{"missing-stage-input.prm", "lattice"},
+        BadInput{"matrix-too-large.prm", "Matrix volume fraction"},
+        BadInput{"overlapping-packing.prm", "overlapping"},
+        BadInput{"fem-no-lattice.prm", "needs a lattice"}, BadInput{"fem-bad-degree.prm", "Degree"},
+        BadInput{"fem-rotation-condition.prm", "Boundary conditions"},
+        BadInput{"fem-calibration-missing.prm", "calibration stage"},
+        BadInput{"fem-composite-quadrilaterals.prm", "Cell shape"},
+        BadInput{"fem-composite-on-box.prm", "needs the packing"},
+        BadInput{"fem-phases-without-lem.prm", "lem stage"},
+        BadInput{"lattice-disk-too-large.prm", "Radius"},
+        BadInput{"report-bad-cut-plane.prm", "Cut plane"}, BadInput{"depth-in-2d.prm", "Depth"},
+        BadInput{"lattice-fcc-in-2d.prm", "Type"}, BadInput{"lattice-triangular-in-3d.prm", "Type"},
+        BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
 
 TEST(Command, UsageErrorsExitWithCodeTwo) {
   EXPECT_EQ(run("").exit_code, 2);
@@ -120,6 +118,31 @@ TEST(Lattice3D, BoxDomainBuildsTheBoxLatticeThroughTheStage) {
   EXPECT_NEAR(s.number("lattice.mean_bond_length"), 0.08, 1e-12);
   // The facets at the faces are half rhombi: h²/(4√2) of h².
   EXPECT_NEAR(s.number("lattice.smallest_facet_area"), 1 / (4 * std::sqrt(2.0)), 1e-12);
+  fs::remove_all(out);
+}
+
+TEST(Quickstart, The3DSceneRunsThroughEveryStage) {
+  // A packing of deposited spheres, its lattice cut at the pores with cylindrical bridges,
+  // solved on 6 DOF per node: the matrix fraction reached, the node stresses' mean equal to the
+  // top reaction over its area (Love–Weber, to the solver's tolerance), a compressive top, every
+  // node's Voronoi polyhedron in cells.vtu (the node volumes tile the solid).
+  const fs::path out = fresh_dir("quickstart-3d");
+  const auto r = run("run " + std::string(SHIPPED_SCENES) + "/quickstart-lem3d.prm --output " +
+                     out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f :
+       {"summary.json", "results.h5", "lattice.vtu", "cells.vtu", "particles.vtp", "contacts.vtp"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto s = forcechain::Summary::from_json(read(out / "summary.json"));
+  EXPECT_EQ(s.number("dim"), 3);
+  EXPECT_EQ(s.number("lattice.dofs"), 6 * s.number("lattice.nodes"));
+  EXPECT_NEAR(s.number("lattice.matrix_volume_fraction"), 0.10, 1e-3 * 0.10);  // its tolerance
+  EXPECT_GT(s.number("lattice.contact_bonds"), 0);
+  EXPECT_TRUE(s.boolean("lem.converged"));
+  // CG to 1e-8: the unbalanced forces leave the identity at about that level.
+  EXPECT_LT(s.number("lem.mean_vs_boundary_stress_error"), 1e-6);
+  EXPECT_LT(s.number("lem.mean_stress.zz"), 0);
+  EXPECT_GT(s.number("lem.contacts"), 0);
   fs::remove_all(out);
 }
 

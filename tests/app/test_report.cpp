@@ -146,6 +146,33 @@ TEST(Report, WritesPlotsAndEveryFigureOfTheRun) {
   fs::remove_all(out);
 }
 
+TEST(Report, The3DStressMapIsTheCellsCutByThePlane) {
+  // In 3D the maps are drawn on the sections of the Voronoi polyhedra by Report/Cut plane: on a
+  // lattice of the whole box they tile the plane's section of the box exactly (the caption
+  // states the fraction covered), here through a plane where faces of cells lie (y = 0.5 on a
+  // box whose edge points are symmetric about it), each counted once.
+  const fs::path out =
+      fs::temp_directory_path() / ("forcechain-report-3d-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const fs::path scene = out / "box3d.prm";
+  std::ofstream(scene) << "set Dimension = 3\nset Stages = lattice, lem, output\n"
+                          "subsection Lattice\n  set Domain = box\n  set Bond length = 0.15\n"
+                          "end\nsubsection LEM\n  set Element = facet spring\nend\n"
+                          "subsection Report\n  set Cut plane = y = 0.5\nend\n";
+  const std::string bin = FORCECHAIN_BIN;
+  ASSERT_EQ(exit_code(bin + " run " + scene.string() + " --quiet --output " + out.string()), 0);
+  ASSERT_EQ(exit_code(bin + " report " + out.string()), 0);
+  const std::string markdown = read_all(out / "report.md");
+  const std::regex caption(R"(by the plane y = 0.5 m \((\d+) cells covering ([0-9.]+) of the box)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(markdown, m, caption)) << markdown.substr(0, 2000);
+  EXPECT_GT(std::stoi(m[1]), 50);
+  EXPECT_NEAR(std::stod(m[2]), 1.0, 1e-6);  // printed to 6 decimals
+  EXPECT_TRUE(fs::is_regular_file(out / "node_stress_map.png"));
+  fs::remove_all(out);
+}
+
 TEST(Report, FolderWithoutSummaryIsBadInput) {
   const fs::path out =
       fs::temp_directory_path() / ("forcechain-report-empty-" + std::to_string(::getpid()));

@@ -13,6 +13,7 @@
 #include "core/errors.h"
 #include "lattice_test_util.h"
 #include "mesh/lattice_builder.h"
+#include "mesh/lattice_compaction.h"
 #include "mesh/solid_domain.h"
 
 using namespace forcechain;
@@ -222,6 +223,34 @@ TEST(RandomLattice3D, OnlyAFacesNodesHaveCellsOnIt) {
       }
   EXPECT_GT(on_box, 100u);
 }
+
+// Removing a node keeps every other node's cell: the 2D polygon and the 3D polyhedron (in the
+// compacted order), which cells.vtu and the report draw.
+template <int dim>
+void compaction_keeps_the_cells() {
+  Box<dim> box;
+  box.max = Vec<dim>::Constant(0.3);
+  auto lattice = random_lattice<dim>(box, 0.05, 4);
+  const auto before = lattice;
+  const std::size_t removed = lattice.nodes() / 2;
+  std::vector<bool> keep(lattice.nodes(), true);
+  keep[removed] = false;
+  compact_lattice(lattice, keep, {}, true);
+  ASSERT_EQ(lattice.nodes(), before.nodes() - 1);
+  for (std::size_t a = 0; a < lattice.nodes(); ++a) {
+    const std::size_t old = a < removed ? a : a + 1;
+    if constexpr (dim == 2) {
+      ASSERT_GE(lattice.node_cell[a].size(), 3u) << "node " << a;
+      ASSERT_EQ(lattice.node_cell[a], before.node_cell[old]) << "node " << a;
+    } else {
+      ASSERT_GE(lattice.node_cell_faces[a].size(), 17u) << "node " << a;  // ≥ 4 triangles
+      ASSERT_EQ(lattice.node_cell_faces[a], before.node_cell_faces[old]) << "node " << a;
+    }
+  }
+}
+
+TEST(LatticeCompaction, KeepsTheCellsOfTheNodesItKeeps2D) { compaction_keeps_the_cells<2>(); }
+TEST(LatticeCompaction, KeepsTheCellsOfTheNodesItKeeps3D) { compaction_keeps_the_cells<3>(); }
 
 TEST(RandomLattice3D, BoundarySetsHoldTheNodesOnEachFace) {
   // Each face's set is exactly the nodes on that plane (brute force), z vertical; "corner" is
