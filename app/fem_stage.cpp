@@ -193,14 +193,14 @@ coupling::FemProblem<dim> FemStage<dim>::problem(const Box<dim>& box, double thi
   if (loading_ == "vertical compression") {
     // The LEM's supports: the bottom held vertically, its first corner in every other
     // direction (a statically determinate rest of the rigid-body modes in 2D; in 3D the
-    // corner and the bottom's far x corner along z).
+    // corner and the bottom's far x corner along y).
     p.dirichlet.push_back({"bottom", only_vertical, constant(Vec<dim>::Zero())});
     for (int c = 0; c < dim; ++c)
       if (c != vertical<dim>) p.point_constraints.push_back({corner_point("corner"), c, 0.0});
     if (dim == 3) {
       Vec<dim> far = box.min;
       far[0] = box.max[0];
-      p.point_constraints.push_back({far, dim - 1, 0.0});
+      p.point_constraints.push_back({far, 1, 0.0});  // y: the rotation about the vertical z
     }
     p.dirichlet.push_back({"top", only_vertical, constant(down)});
   } else if (loading_ == "bonded platens") {

@@ -87,12 +87,14 @@ void OutputStage<dim>::run(RunContext<dim>& ctx) const {
       std::map<std::string, std::vector<double>> fem_fields;
       if (ctx.fem_comparison && solution) {
         const auto& c = *ctx.fem_comparison;
-        auto& fem_yy = fem_fields["fem_stress_yy"];
-        auto& diff_yy = fem_fields["stress_yy_minus_fem"];
+        const int v = dim - 1;  // the vertical: yy in 2D, zz in 3D
+        const std::string vv = dim == 2 ? "yy" : "zz";
+        auto& fem_yy = fem_fields["fem_stress_" + vv];
+        auto& diff_yy = fem_fields["stress_" + vv + "_minus_fem"];
         auto& diff_u = fem_fields["displacement_minus_fem"];
         for (std::size_t a = 0; a < c.fem_stress.size(); ++a) {
-          fem_yy.push_back(c.fem_stress[a](1, 1));
-          diff_yy.push_back(solution->node_stress[a](1, 1) - c.fem_stress[a](1, 1));
+          fem_yy.push_back(c.fem_stress[a](v, v));
+          diff_yy.push_back(solution->node_stress[a](v, v) - c.fem_stress[a](v, v));
           diff_u.push_back((solution->displacement[a] - c.fem_displacement[a]).norm());
         }
       }
