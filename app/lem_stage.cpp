@@ -103,6 +103,14 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
                     "on level 0; with another smoother in the Parameter file MueLu's is used, and "
                     "the solver line of the log says why.");
   prm.declare_entry(
+      "Particle coarse space", "auto", Selection("auto|on|off"),
+      "Deflate the multigrid preconditioner by each particle's rigid-body motions, an exact "
+      "coarse space (one rank; the balancing form, two more products per iteration): a "
+      "particle held by one or two thin bridges turns at almost no energy, and those "
+      "near-mechanisms are where CG stalls. auto: on in 3D (61 to 43 iterations on the "
+      "reference 3D sample), off in 2D, whose hierarchy keeps the particles apart to its "
+      "coarse level (19 against 20 iterations at 2000 disks).");
+  prm.declare_entry(
       "Stress balance tolerance", "1e-4", Double(0, 1),
       "After the solve, |mean node σ_yy − top reaction/area|/|reaction/area| must be below "
       "this, else the solve is repeated with a tolerance tightened by the ratio (twice at "
@@ -183,6 +191,7 @@ LemStage<dim>::LemStage(dealii::ParameterHandler& prm, const std::string& scene_
   solver_.allow_unconverged = prm.get_bool("Allow unconverged");
   solver_.initial_guess = prm.get("Initial guess");
   solver_.muelu_fine_level = prm.get("Fine level") == "muelu";
+  solver_.particle_coarse_space = prm.get("Particle coarse space");
   stress_balance_tolerance_ = prm.get_double("Stress balance tolerance");
   prm.leave_subsection();
   prm.leave_subsection();

@@ -3,7 +3,7 @@
 find_package(Trilinos 13.2 REQUIRED COMPONENTS Tpetra Belos MueLu Amesos2 Teuchos)
 
 add_library(forcechain_lattice lem_solver.cpp trilinos_solve.cpp muelu_preconditioner.cpp
-            fine_level.cpp node_block_matrix.cpp)
+            fine_level.cpp node_block_matrix.cpp particle_coarse_space.cpp)
 # Element and post-processing sources (a colleague's), added once they exist.
 foreach(source bond_stiffness.cpp series_bond.cpp frame_beam.cpp facet_spring.cpp postprocess.cpp contact_forces.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})

@@ -81,6 +81,10 @@ struct SolverParameters {
   /// forcechain's on node blocks, 3 × 3 in 2D and 6 × 6 in 3D (the same preconditioner, slower:
   /// lattice/detail/fine_level.h); for checking the two against each other.
   bool muelu_fine_level = false;
+  /// MueLu's V-cycle deflated by the particles' rigid-body motions, an exact coarse space
+  /// (lattice/detail/particle_coarse_space.h), on one rank: "on", "off", or "auto" (on in 3D,
+  /// where it halves the iterations; in 2D the hierarchy already holds the particles' motions).
+  std::string particle_coarse_space = "auto";
 };
 
 }  // namespace forcechain::lattice

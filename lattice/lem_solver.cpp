@@ -372,6 +372,9 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
     constexpr int rotations = dim == 2 ? 1 : 3;
     system.near_nullspace.assign(dim + rotations, std::vector<double>(rows, 0.0));
     system.node_coordinates.assign(dim, std::vector<double>(block.count));
+    if (!lattice.node_particle.empty())
+      system.node_particle.assign(lattice.node_particle.begin() + block.first,
+                                  lattice.node_particle.begin() + block.first + block.count);
     for (long long i = 0; i < block.count; ++i) {
       const Vec<dim> r = lattice.node_position[block.first + i] - centroid;
       for (int d = 0; d < dim; ++d) system.node_coordinates[d][i] = r[d];

@@ -155,6 +155,9 @@ struct DistributedSystem {
   /// Optional: each axis's coordinate of this rank's nodes (rows / dofs_per_node of them), for
   /// moving the coarse levels to one rank in parallel runs (see muelu_parameters).
   std::vector<std::vector<double>> node_coordinates;
+  /// Optional: the particle of each of this rank's nodes, or −1 (the solver's particle coarse
+  /// space, SolverParameters::particle_coarse_space).
+  std::vector<int> node_particle;
   std::string label = "lem";  // prefix of the timer names (label.setup, label.solve)
 };
 

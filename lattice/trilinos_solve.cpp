@@ -23,6 +23,7 @@
 #include "core/errors.h"
 #include "lattice/detail/fine_level.h"
 #include "lattice/detail/muelu_preconditioner.h"
+#include "lattice/detail/particle_coarse_space.h"
 #include "lattice/lem_solver.h"
 
 namespace forcechain::lattice {
@@ -165,6 +166,47 @@ Teuchos::RCP<Matrix> build_matrix(DistributedSystem& system, const RCP<const Map
   return A;
 }
 
+/// The balancing (BNN) form of a preconditioner B with the exact coarse space Q = Z E⁻¹ Zᵀ:
+/// M⁻¹ = Q + (I − Q A) B (I − A Q), symmetric positive definite with B, for CG. The
+/// eigenvalues that B leaves small on Z (near-mechanisms of particles) go to one; two products
+/// with A and two coarse solves per application.
+class DeflatedPreconditioner : public OP {
+ public:
+  DeflatedPreconditioner(RCP<const OP> B, RCP<const OP> A,
+                         std::shared_ptr<const ParticleCoarseSpace> coarse)
+      : B_(std::move(B)), A_(std::move(A)), coarse_(std::move(coarse)) {}
+  RCP<const Map> getDomainMap() const override { return A_->getDomainMap(); }
+  RCP<const Map> getRangeMap() const override { return A_->getRangeMap(); }
+  void apply(const MV& X, MV& Y, Teuchos::ETransp mode = Teuchos::NO_TRANS,
+             Scalar alpha = Teuchos::ScalarTraits<Scalar>::one(),
+             Scalar beta = Teuchos::ScalarTraits<Scalar>::zero()) const override {
+    if (mode != Teuchos::NO_TRANS || alpha != 1.0 || beta != 0.0)
+      throw std::logic_error("DeflatedPreconditioner: only Y = M⁻¹ X");
+    const std::size_t columns = X.getNumVectors();
+    if (y_.is_null() || y_->getNumVectors() != 1) {
+      y_ = rcp(new MV(getRangeMap(), 1));
+      t_ = rcp(new MV(getRangeMap(), 1));
+      z_ = rcp(new MV(getRangeMap(), 1));
+    }
+    for (std::size_t j = 0; j < columns; ++j) {
+      const auto x = X.getVector(j);
+      auto out = Y.getVectorNonConst(j);
+      coarse_->apply(x->getData().getRawPtr(), y_->getDataNonConst(0).getRawPtr());  // y = Q x
+      A_->apply(*y_, *t_);
+      t_->update(1.0, *x, -1.0);  // t = x − A y
+      B_->apply(*t_, *z_);        // z = B t
+      A_->apply(*z_, *t_);
+      coarse_->apply(t_->getData(0).getRawPtr(), out->getDataNonConst().getRawPtr());
+      out->update(1.0, *y_, 1.0, *z_, -1.0);  // y + z − Q A z
+    }
+  }
+
+ private:
+  RCP<const OP> B_, A_;
+  std::shared_ptr<const ParticleCoarseSpace> coarse_;
+  mutable RCP<MV> y_, t_, z_;
+};
+
 RCP<MV> to_vector(const std::vector<double>& values, const RCP<const Map>& map) {
   auto v = rcp(new MV(map, 1));
   auto data = v->getDataNonConst(0);
@@ -276,6 +318,13 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // 1.11 of the estimate; 1.8 (1.5 of it) took the fewest iterations of the values tried
     // (bench/README.md, "LEM solver defaults").
     p.sublist("level 2").set("sa: damping factor", 1.8);
+    // In 3D the smoothed level-2 prolongator fills its level up (470 nonzeros a row on the
+    // reference 3D sample, 40 % of the fine level's): its smoothing and Galerkin product cost
+    // most of the setup and its sweeps as much as the fine level's. Unsmoothed there, the
+    // iterations the weaker coarse space costs are the particles' near-mechanisms, which the
+    // particle coarse space (ParticleCoarseSpace) takes exactly (bench/README.md, "LEM solver
+    // defaults").
+    if (dofs_per_node == 6) p.sublist("level 2").set("sa: damping factor", 0.0);
     // A tentative (unsmoothed) prolongator on level 1 too: the smoothed one costs most of the
     // setup (its smoothing and the level-1 Galerkin product) and doubles level 1's nonzeros
     // per row. With the drop tolerance of 0.15 above, the aggregates stay inside particles and
@@ -679,6 +728,26 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
           throw InputError(
               std::string("lem: MueLu parameters (defaults and XML \"MueLu\" sublist): ") +
               e.what());
+        }
+        const bool deflate =
+            parameters.particle_coarse_space == "on" ||
+            (parameters.particle_coarse_space == "auto" && system.dofs_per_node == 6);
+        if (deflate && size == 1 && !system.node_particle.empty() &&
+            *std::max_element(system.node_particle.begin(), system.node_particle.end()) >= 0) {
+          ScopedTimer coarse_timer(timings, system.label + ".setup.particle_coarse_space");
+          std::vector<std::vector<double>> modes(system.near_nullspace);
+          for (auto& mode : modes)
+            for (std::size_t i = 0; i < mode.size(); ++i) mode[i] /= s[i];
+          const auto local = As->getLocalMatrixHost();
+          auto coarse = std::make_shared<const ParticleCoarseSpace>(
+              system.dofs_per_node, system.node_particle, modes, system.rhs.size(),
+              local.graph.row_map.data(), local.graph.entries.data(), local.values.data());
+          preconditioner = rcp(new DeflatedPreconditioner(
+              preconditioner,
+              fine_blocks.is_null() ? RCP<const OP>(As) : RCP<const OP>(fine_blocks), coarse));
+          preconditioner_text += ", deflated by the particles' rigid motions (" +
+                                 std::to_string(coarse->dimension()) + " modes of " +
+                                 std::to_string(coarse->regions()) + " particles, exact)";
         }
       } else {
         preconditioner_text =

@@ -17,3 +17,5 @@ forcechain_test(NAME test_moduli SOURCES test_moduli.cpp LIBS forcechain_lattice
 forcechain_test(NAME test_postprocess SOURCES test_postprocess.cpp LIBS forcechain_lattice LABEL verification)
 forcechain_test(NAME test_contact_forces SOURCES test_contact_forces.cpp LIBS forcechain_lattice LABEL unit)
 forcechain_test(NAME test_series_bond SOURCES test_series_bond.cpp LIBS forcechain_lattice LABEL unit)
+forcechain_test(NAME test_particle_coarse_space SOURCES test_particle_coarse_space.cpp
+                LIBS forcechain_lattice LABEL unit)

@@ -1,0 +1,159 @@
+#include "lattice/detail/particle_coarse_space.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "core/errors.h"
+
+namespace forcechain::lattice::detail {
+
+struct ParticleCoarseSpace::Factor {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+};
+
+ParticleCoarseSpace::~ParticleCoarseSpace() = default;
+
+ParticleCoarseSpace::ParticleCoarseSpace(int dofs_per_node, const std::vector<int>& node_region,
+                                         const std::vector<std::vector<double>>& modes,
+                                         std::size_t rows, const std::size_t* row_start,
+                                         const int* column, const double* value)
+    : modes_(static_cast<int>(modes.size())),
+      dofs_per_node_(dofs_per_node),
+      rows_(rows),
+      region_(node_region),
+      factor_(std::make_unique<Factor>()) {
+  if (dofs_per_node <= 0 || rows % std::size_t(dofs_per_node) != 0 ||
+      node_region.size() != rows / std::size_t(dofs_per_node))
+    throw std::invalid_argument("ParticleCoarseSpace: regions do not match the rows");
+  for (const auto& m : modes)
+    if (m.size() != rows) throw std::invalid_argument("ParticleCoarseSpace: a mode's size");
+  const int m = modes_;
+  for (int r : region_) regions_ = std::max<std::size_t>(regions_, std::size_t(r + 1));
+
+  // Each region's modes orthonormalised on its rows (Z_R V Λ^{-1/2} from the eigenpairs of
+  // G = Z_Rᵀ Z_R): rotations about a far centroid are nearly translations on a small particle,
+  // and a particle of one or two nodes has fewer independent modes (λ ≤ 1e-10 λ_max dropped).
+  std::vector<std::vector<std::size_t>> rows_of(regions_);
+  for (std::size_t row = 0; row < rows; ++row) {
+    const int r = region_[row / std::size_t(dofs_per_node)];
+    if (r >= 0) rows_of[std::size_t(r)].push_back(row);
+  }
+  z_.assign(rows * std::size_t(m), 0.0);
+  first_coarse_.assign(regions_ + 1, 0);
+  for (std::size_t r = 0; r < regions_; ++r) {
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(m, m);
+    for (std::size_t row : rows_of[r])
+      for (int a = 0; a < m; ++a)
+        for (int b = 0; b < m; ++b) gram(a, b) += modes[a][row] * modes[b][row];
+    int kept = 0;
+    if (!rows_of[r].empty()) {
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
+      const Eigen::VectorXd& lambda = eigen.eigenvalues();
+      Eigen::MatrixXd transform = Eigen::MatrixXd::Zero(m, m);
+      for (int k = m - 1; k >= 0; --k)
+        if (lambda[k] > 1e-10 * lambda[m - 1])
+          transform.col(kept++) = eigen.eigenvectors().col(k) / std::sqrt(lambda[k]);
+      for (std::size_t row : rows_of[r])
+        for (int k = 0; k < kept; ++k) {
+          double sum = 0;
+          for (int a = 0; a < m; ++a) sum += modes[a][row] * transform(a, k);
+          z_[row * std::size_t(m) + std::size_t(k)] = sum;
+        }
+    }
+    first_coarse_[r + 1] = first_coarse_[r] + kept;
+  }
+  dimension_ = std::size_t(first_coarse_[regions_]);
+  coarse_.assign(dimension_, 0.0);
+
+  // E = Zᵀ A Z by region pairs: per row, t_q(R') = Σ_j a_ij z_jq over the row's columns in
+  // region R', then block(R, R') += z_i tᵀ (the rows' few neighbouring regions keep it to about
+  // m flops per nonzero).
+  const auto key = [](int a, int b) {
+    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+  };
+  std::unordered_map<std::uint64_t, std::size_t> block_of;
+  std::vector<double> blocks;  // m × m per region pair, row-major
+  std::vector<std::pair<int, std::vector<double>>> sums;
+  for (std::size_t row = 0; row < rows; ++row) {
+    const int ri = region_[row / std::size_t(dofs_per_node)];
+    if (ri < 0) continue;
+    sums.clear();
+    for (std::size_t e = row_start[row]; e < row_start[row + 1]; ++e) {
+      const std::size_t col = std::size_t(column[e]);
+      const int rj = region_[col / std::size_t(dofs_per_node)];
+      if (rj < 0) continue;
+      auto it =
+          std::find_if(sums.begin(), sums.end(), [rj](const auto& s) { return s.first == rj; });
+      if (it == sums.end()) {
+        sums.emplace_back(rj, std::vector<double>(std::size_t(m), 0.0));
+        it = sums.end() - 1;
+      }
+      const double* zj = &z_[col * std::size_t(m)];
+      for (int q = 0; q < m; ++q) it->second[std::size_t(q)] += value[e] * zj[q];
+    }
+    const double* zi = &z_[row * std::size_t(m)];
+    for (const auto& [rj, t] : sums) {
+      auto [it, fresh] = block_of.try_emplace(key(ri, rj), blocks.size());
+      if (fresh) blocks.resize(blocks.size() + std::size_t(m * m), 0.0);
+      double* block = &blocks[it->second];
+      for (int p = 0; p < m; ++p)
+        for (int q = 0; q < m; ++q) block[p * m + q] += zi[p] * t[std::size_t(q)];
+    }
+  }
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(blocks.size());
+  for (const auto& [k, offset] : block_of) {
+    const int ri = int(k >> 32), rj = int(k & 0xffffffffu);
+    const int ni = first_coarse_[std::size_t(ri) + 1] - first_coarse_[std::size_t(ri)];
+    const int nj = first_coarse_[std::size_t(rj) + 1] - first_coarse_[std::size_t(rj)];
+    for (int p = 0; p < ni; ++p)
+      for (int q = 0; q < nj; ++q)
+        triplets.emplace_back(first_coarse_[std::size_t(ri)] + p,
+                              first_coarse_[std::size_t(rj)] + q,
+                              blocks[offset + std::size_t(p * m + q)]);
+  }
+  const auto n = static_cast<Eigen::Index>(dimension_);
+  Eigen::SparseMatrix<double> E(n, n);
+  E.setFromTriplets(triplets.begin(), triplets.end());
+  factor_->ldlt.compute(E);
+  bool positive = factor_->ldlt.info() == Eigen::Success;
+  if (positive)
+    for (Eigen::Index i = 0; i < factor_->ldlt.vectorD().size(); ++i)
+      positive = positive && factor_->ldlt.vectorD()[i] > 0;
+  if (!positive)
+    throw NumericalError("lem: the particles' coarse space Zᵀ A Z (" + std::to_string(dimension_) +
+                         " rigid modes of " + std::to_string(regions_) +
+                         " particles) is not positive definite: a particle is free (no support)");
+}
+
+void ParticleCoarseSpace::apply(const double* r, double* y) const {
+  const std::size_t m = std::size_t(modes_);
+  std::fill(coarse_.begin(), coarse_.end(), 0.0);
+  for (std::size_t row = 0; row < rows_; ++row) {
+    const int region = region_[row / std::size_t(dofs_per_node_)];
+    if (region < 0) continue;
+    const std::size_t first = std::size_t(first_coarse_[std::size_t(region)]);
+    const std::size_t kept = std::size_t(first_coarse_[std::size_t(region) + 1]) - first;
+    for (std::size_t k = 0; k < kept; ++k) coarse_[first + k] += z_[row * m + k] * r[row];
+  }
+  Eigen::Map<Eigen::VectorXd> c(coarse_.data(), Eigen::Index(dimension_));
+  c = factor_->ldlt.solve(c).eval();
+  for (std::size_t row = 0; row < rows_; ++row) {
+    const int region = region_[row / std::size_t(dofs_per_node_)];
+    double sum = 0;
+    if (region >= 0) {
+      const std::size_t first = std::size_t(first_coarse_[std::size_t(region)]);
+      const std::size_t kept = std::size_t(first_coarse_[std::size_t(region) + 1]) - first;
+      for (std::size_t k = 0; k < kept; ++k) sum += z_[row * m + k] * coarse_[first + k];
+    }
+    y[row] = sum;
+  }
+}
+
+}  // namespace forcechain::lattice::detail
