@@ -1,45 +1,60 @@
-// Two disks joined by a cementing bridge under vertical compression (issue: the spine's tests):
-// every bond that crosses the contact plane belongs to the pair, so the coarse-grained contact
-// force must carry the whole applied load — normal force = −(top reaction)_y, tangential
-// force = 0 (the only horizontal support is one node) — to the solver's tolerance.
+// Two particles joined by a cementing bridge under vertical compression (issue: the spine's
+// tests), disks in 2D and spheres in 3D: every bond that crosses the contact plane belongs to
+// the pair, so the coarse-grained contact force must carry the whole applied load — normal
+// force = −(top reaction) along the vertical (y in 2D, z in 3D), tangential force = 0 (the only
+// horizontal support is one node) — to the solver's tolerance.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <string>
 
+#include "command_runner.h"
 #include "core/summary.h"
 #include "io/hdf5_file.h"
 
 namespace fs = std::filesystem;
 
-TEST(TwoParticles, ContactForceOfTheBridgeEqualsTheAppliedLoad) {
-  const fs::path out = fs::temp_directory_path() / ("forcechain-two-" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  const std::string command = std::string(FORCECHAIN_BIN) + " run " + TEST_SCENES +
-                              "/two-particles.prm --quiet --output " + out.string();
-  ASSERT_EQ(std::system(command.c_str()), 0);
-  std::ifstream in(out / "summary.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  const auto s = forcechain::Summary::from_json(text.str());
+namespace {
+
+void expect_the_bridge_carries_the_load(const std::string& scene, int dim) {
+  const fs::path out = forcechain::test::fresh_test_dir(scene);
+  const auto r = forcechain::test::run_forcechain("run " + std::string(TEST_SCENES) + "/" + scene +
+                                                  ".prm --quiet --output " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = forcechain::Summary::from_json(forcechain::test::read_text(out / "summary.json"));
   ASSERT_EQ(s.number("lattice.bridges"), 1);
   EXPECT_EQ(s.number("lattice.floating_clusters"), 0);
 
+  const int vertical = dim - 1;
   const auto top = s.numbers("lem.reaction_force.top");
   const auto bottom = s.numbers("lem.reaction_force.bottom");
-  ASSERT_EQ(top.size(), 2u);
-  ASSERT_LT(top[1], 0);  // the platen pushes down
-  EXPECT_NEAR(bottom[1], -top[1], 1e-8 * std::abs(top[1]));
+  ASSERT_EQ(top.size(), std::size_t(dim));
+  ASSERT_LT(top[vertical], 0);  // the platen pushes down
+  // The scenes solve to a relative residual of 1e-10: the reactions and the bond forces that
+  // sum to the contact force balance to a few orders above it (measured 2.6e-10 in 3D).
+  EXPECT_NEAR(bottom[vertical], -top[vertical], 1e-8 * std::abs(top[vertical]));
 
   const auto file = forcechain::io::H5File::open_read((out / "results.h5").string());
   const auto fn = file.read<double>("/contacts/lem/normal_force");
   const auto ft = file.read<double>("/contacts/lem/tangential_force");
   ASSERT_EQ(fn.values.size(), 1u);
-  EXPECT_NEAR(fn.values[0], -top[1], 1e-7 * std::abs(top[1]));
-  EXPECT_LT(std::hypot(ft.values[0], ft.values[1]), 1e-7 * std::abs(top[1]));
+  ASSERT_EQ(ft.values.size(), std::size_t(dim));  // one contact, C × dim
+  EXPECT_NEAR(fn.values[0], -top[vertical], 1e-7 * std::abs(top[vertical]));
+  double tangential = 0;
+  for (double f : ft.values) tangential += f * f;
+  EXPECT_LT(std::sqrt(tangential), 1e-7 * std::abs(top[vertical]));
   fs::remove_all(out);
+}
+
+}  // namespace
+
+TEST(TwoParticles, ContactForceOfTheBridgeEqualsTheAppliedLoad) {
+  expect_the_bridge_carries_the_load("two-particles", 2);
+}
+
+// Two spheres one above the other (10 lattice nodes per d_min, about 2400 nodes after
+// labelling), the bridge's 0.1 mm gap crossed by its matrix and by a few direct contact bonds.
+TEST(TwoParticles, ContactForceOfTheBridgeBetweenTwoSpheresEqualsTheAppliedLoad) {
+  expect_the_bridge_carries_the_load("two-spheres", 3);
 }
