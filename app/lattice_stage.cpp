@@ -286,6 +286,13 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   std::size_t floating_nodes = 0, floating_clusters = 0;
   {
     ScopedTimer timer(ctx.timings, "lattice.connectivity");
+    const bool corner_moved = mesh::anchor_corner_in_loaded_piece(lattice);
+    if (corner_moved)
+      ctx.reporter.message("lattice",
+                           "the corner node nearest the (x min, y min) edge lies in a piece that "
+                           "does not reach the top: the corner is the nearest bottom node of one "
+                           "that does");
+    ctx.summary.set("lattice.corner_moved_to_loaded_piece", corner_moved);
     const auto connectivity = mesh::find_floating_pieces(lattice, anchored_sets_);
     floating_nodes = connectivity.floating_nodes;
     floating_clusters = connectivity.floating_clusters;
@@ -296,6 +303,7 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
       require_input(remove_floating_,
                     "lattice: " + text + "; set Floating pieces = remove to drop them");
       mesh::remove_floating_pieces(lattice, connectivity);
+      mesh::anchor_corner_in_loaded_piece(lattice);  // compaction set it on the bottom anew
       ctx.reporter.message("lattice", "removed " + text);
     }
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "mesh/lattice_builder.h"
 #include "mesh/solid_domain.h"
 
 namespace forcechain::mesh {
@@ -429,6 +430,26 @@ ConnectivityReport<dim> find_floating_pieces(const LatticeGeometry<dim>& lattice
     }
   return report;
 }
+
+template <int dim>
+bool anchor_corner_in_loaded_piece(LatticeGeometry<dim>& lattice) {
+  auto& sets = lattice.boundary_nodes;
+  const auto corner = sets.find("corner"), bottom = sets.find("bottom"), top = sets.find("top");
+  if (corner == sets.end() || bottom == sets.end() || top == sets.end() || top->second.empty())
+    return false;
+  const ConnectivityReport<dim> reaching_top = find_floating_pieces(lattice, {"top"});
+  if (corner->second.size() == 1 && !reaching_top.node_is_floating[std::size_t(corner->second[0])])
+    return false;
+  std::vector<int> loaded_bottom;
+  for (int n : bottom->second)
+    if (!reaching_top.node_is_floating[std::size_t(n)]) loaded_bottom.push_back(n);
+  if (loaded_bottom.empty()) return false;
+  corner->second = {corner_node(lattice, loaded_bottom)};
+  return true;
+}
+
+template bool anchor_corner_in_loaded_piece<2>(LatticeGeometry<2>&);
+template bool anchor_corner_in_loaded_piece<3>(LatticeGeometry<3>&);
 
 template <int dim>
 CompactionCounts remove_floating_pieces(LatticeGeometry<dim>& lattice,

@@ -95,6 +95,16 @@ template <int dim>
 ConnectivityReport<dim> find_floating_pieces(const LatticeGeometry<dim>& lattice,
                                              const std::vector<std::string>& anchored_sets);
 
+/// Moves the "corner" node (the default loading's horizontal and rotational support) to the
+/// bottom node nearest the (x min, y min) edge (corner_node) among those whose piece of the bond
+/// graph reaches the "top" set, if the corner there now lies in a piece that does not: a cap of
+/// a particle cut by the box's edge and bonded to nothing else, or a particle without a bridge
+/// at a low ρ^m. Anchored there, every piece that carries the load would float. Returns whether
+/// it moved the corner; a no-op without the bottom, top and corner sets or without a piece from
+/// bottom to top.
+template <int dim>
+bool anchor_corner_in_loaded_piece(LatticeGeometry<dim>& lattice);
+
 /// Removes the floating nodes and their bonds (compact_lattice).
 template <int dim>
 CompactionCounts remove_floating_pieces(LatticeGeometry<dim>& lattice,

@@ -216,3 +216,39 @@ TEST(Connectivity, ParticleWithoutABridgeToTheBottomFloatsAndIsRemoved) {
               lattice.node_position[std::size_t(lattice.boundary_nodes.at("corner")[0])][0]);
   EXPECT_THROW(find_floating_pieces(lattice, {"floor"}), InputError);
 }
+
+TEST(Connectivity, CornerInAPieceThatMissesTheTopMovesToTheLoadedPiece) {
+  // Particle 0 is a cap cut by the box's (x min, y min) corner, bonded to nothing else: the
+  // bottom node nearest that edge, the default corner, lies in it. Particles 1–3 are a column
+  // from the bottom to the top (bridged, gap 0.05, then touching). Anchored at the cap, the
+  // column would float; the corner must move to the column's bottom node nearest x min.
+  auto lattice = random_lattice(make_box(0, 0, 4, 3), 0.04, 9);
+  Packing<2> packing;
+  packing.box = lattice.box;
+  packing.add(Vec<2>(0.1, 0.1), 0.3);
+  packing.add(Vec<2>(2, 0.4), 0.5);
+  packing.add(Vec<2>(2, 1.45), 0.5);
+  packing.add(Vec<2>(2, 2.5), 0.55);
+  LabellingParameters p;
+  p.matrix_volume_fraction = 0.005;
+  p.tolerance = 0.1;  // a node is ~4% of this small matrix volume at this spacing
+  label_phases(lattice, packing, p);
+  const auto corner = [&] { return std::size_t(lattice.boundary_nodes.at("corner").at(0)); };
+  ASSERT_EQ(lattice.node_particle[corner()], 0);
+
+  ASSERT_TRUE(anchor_corner_in_loaded_piece(lattice));
+  EXPECT_EQ(lattice.node_particle[corner()], 1);
+  // The nearest to x min of the bottom nodes outside the cap.
+  for (int n : lattice.boundary_nodes.at("bottom"))
+    if (lattice.node_particle[std::size_t(n)] != 0) {
+      EXPECT_GE(lattice.node_position[std::size_t(n)][0], lattice.node_position[corner()][0]);
+    }
+  // Anchored at it, the top carries no floating node and the cap is the one floating piece.
+  const auto report = find_floating_pieces(lattice, {"corner"});
+  for (int n : lattice.boundary_nodes.at("top"))
+    EXPECT_FALSE(report.node_is_floating[std::size_t(n)]);
+  EXPECT_EQ(report.floating_clusters, 1u);
+  for (std::size_t n = 0; n < lattice.nodes(); ++n)
+    EXPECT_EQ(report.node_is_floating[n], lattice.node_particle[n] == 0);
+  EXPECT_FALSE(anchor_corner_in_loaded_piece(lattice));  // already in the loaded piece
+}
