@@ -56,3 +56,9 @@ add_dependencies(test_app_extreme_cases forcechain)
 target_compile_definitions(test_app_extreme_cases PRIVATE
   FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" SHIPPED_SCENES="${PROJECT_SOURCE_DIR}/scenes"
   TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+
+forcechain_test(NAME test_app_extreme_cases_3d SOURCES test_extreme_cases_3d.cpp
+  LIBS forcechain_core LABEL verification)
+add_dependencies(test_app_extreme_cases_3d forcechain)
+target_compile_definitions(test_app_extreme_cases_3d PRIVATE
+  FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" SHIPPED_SCENES="${PROJECT_SOURCE_DIR}/scenes")

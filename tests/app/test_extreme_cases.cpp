@@ -15,6 +15,7 @@
 
 #include "command_runner.h"
 #include "core/summary.h"
+#include "extreme_case.h"
 
 namespace fs = std::filesystem;
 
@@ -22,38 +23,21 @@ class ExtremeCase : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ExtremeCase, ConvergesAndBalancesTheTopReaction) {
   const std::string scene = GetParam();
-  const fs::path out = forcechain::test::fresh_test_dir("extreme-" + scene);
-  const auto r =
-      forcechain::test::run_forcechain("run " + std::string(SHIPPED_SCENES) + "/verify/" + scene +
-                                       ".prm --output " + out.string() + " --quiet");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto s = forcechain::Summary::from_json(forcechain::test::read_text(out / "summary.json"));
-  EXPECT_GE(s.number("lem.iterations"), 1);
-  EXPECT_LE(s.number("lem.relative_residual"), s.number("lem.final_tolerance"));
-  EXPECT_LT(s.number("lem.mean_vs_boundary_stress_error"), 1e-4);
-  std::printf(
-      "%s: %g iterations, relative residual %.2e (tolerance %.2e after %g re-solves), "
-      "stress balance %.1e\n",
-      scene.c_str(), s.number("lem.iterations"), s.number("lem.relative_residual"),
-      s.number("lem.final_tolerance"), s.number("lem.stress_balance_resolves"),
-      s.number("lem.mean_vs_boundary_stress_error"));
+  forcechain::Summary s;
+  forcechain::test::expect_converged_and_balanced(scene, s);
+  if (HasFatalFailure()) return;
   // The wide size span cuts one bridge-less piece of 14 nodes loose at the crop: removed.
-  if (scene == "size-span-0.96") EXPECT_GE(s.number("lattice.floating_clusters"), 1);
-  fs::remove_all(out);
+  if (scene == "size-span-0.96") {
+    EXPECT_GE(s.number("lattice.floating_clusters"), 1);
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(Suite, ExtremeCase,
-                         ::testing::Values("stiff-contrast-1", "stiff-contrast-1e2",
-                                           "stiff-contrast-1e4", "stiff-contrast-1e6",
-                                           "matrix-0.001", "matrix-0.01", "matrix-0.1",
-                                           "matrix-fill", "lattice-regular", "lattice-unsaturated",
-                                           "size-span-0.96"),
-                         [](const auto& info) {
-                           std::string name = info.param;
-                           for (char& c : name)
-                             if (c == '-' || c == '.') c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Suite, ExtremeCase,
+    ::testing::Values("stiff-contrast-1", "stiff-contrast-1e2", "stiff-contrast-1e4",
+                      "stiff-contrast-1e6", "matrix-0.001", "matrix-0.01", "matrix-0.1",
+                      "matrix-fill", "lattice-regular", "lattice-unsaturated", "size-span-0.96"),
+    [](const auto& info) { return forcechain::test::test_name_of(info.param); });
 
 TEST(ExtremeCaseResolve, TightStressBalanceIsReachedFromTheFirstSolution) {
   // Contrast 10^6 with a Stress balance tolerance of 1e-6: the 1e-8 solve leaves 3e-5, so the
