@@ -37,7 +37,7 @@ void FemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Box max", dim == 2 ? "1, 1" : "1, 1, 1", Anything(),
                     "Upper corner of the box domain [m] (Domain = box).");
   prm.declare_entry("Thickness", "1", Double(0),
-                    "2D, Domain = box: thickness for reactions and energy [m].");
+                    "2D, Domain = box: thickness for reactions and energy [m] (stays 1 in 3D).");
   prm.declare_entry("Cell shape", "hypercube", Selection("hypercube|simplex"),
                     "hypercube: Q_k on quadrilaterals/hexahedra; simplex: P_k on "
                     "triangles/tetrahedra (each box cell split into 2 or 5).");
@@ -50,7 +50,8 @@ void FemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
                     "E of the homogeneous continuum [Pa] (the lattice's effective modulus for "
                     "the homogeneous-limit comparison).");
   prm.declare_entry("Poisson ratio", "0.25", Double(-0.999, 0.499), "ν of the continuum.");
-  prm.declare_entry("Plane", "strain", Selection("strain|stress"), "2D: plane strain or stress.");
+  prm.declare_entry("Plane", "strain", Selection("strain|stress"),
+                    "2D: plane strain or stress (stays strain, the default, in 3D).");
   prm.declare_entry(
       "Material", "given", Selection("given|lattice calibration|lattice phases"),
       "given: Young's modulus, Poisson ratio and Plane above. lattice calibration: "
@@ -114,6 +115,13 @@ FemStage<dim>::FemStage(dealii::ParameterHandler& prm, const std::string&) {
     for (int d = 0; d < dim; ++d)
       require_entry(box_.max[d] > box_.min[d], entry_name("fem", "Box max"), figure(box_.max[d]),
                     "above Box min on every axis");
+  // The 2D-only entries, set to other than their defaults in 3D, would be silently ignored.
+  if constexpr (dim == 3) {
+    require_entry(thickness_ == 1, entry_name("fem", "Thickness"), figure(thickness_),
+                  "1, its default, in 3D (the out-of-plane thickness is 2D-only)");
+    require_entry(plane_ == coupling::PlaneModel::strain, entry_name("fem", "Plane"), "stress",
+                  "strain, its default, in 3D (plane stress and strain are 2D-only models)");
+  }
   if (domain_ == "composite") {
     require_entry(dim == 2, entry_name("fem", "Domain"), domain_, "lattice or box in 3D");
     require_entry(mesh_.shape == coupling::FemCellShape::simplex, entry_name("fem", "Cell shape"),

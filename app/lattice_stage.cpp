@@ -59,7 +59,8 @@ void LatticeStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
                     "resolution).");
   prm.declare_entry("Maximum consecutive failures", "2000", Integer(1),
                     "Random points: stop after this many consecutive rejected tries.");
-  prm.declare_entry("Thickness", "1", Double(0), "Out-of-plane thickness t [m] (2D).");
+  prm.declare_entry("Thickness", "1", Double(0),
+                    "Out-of-plane thickness t [m] (2D only: stays 1 in 3D).");
   prm.declare_entry("Crop margin", "0", Double(0),
                     "The lattice domain is the packing box shrunk by this many d_max on each side "
                     "(cuts particles flat at the faces where the load is applied).");
@@ -73,9 +74,10 @@ void LatticeStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
                     "Fill all the pore space the bridges can reach (voidless, embedded packing); "
                     "Matrix volume fraction is then ignored.");
   prm.declare_entry(
-      "Pore boundaries", "conforming", Selection("conforming|cut"),
-      "conforming (2D random lattices over a packing; the others are cut): nodes on the "
-      "solid's outline and mirror images beyond it, cells and facets cut at it, and the "
+      "Pore boundaries", "auto", Selection("auto|conforming|cut"),
+      "auto: conforming where a lattice can conform (a 2D random lattice over a packing), "
+      "else cut. conforming (2D, Type = random; asked for elsewhere it is an error): nodes on "
+      "the solid's outline and mirror images beyond it, cells and facets cut at it, and the "
       "bridges' width set on the exact geometry (lattice.exact_matrix_volume_fraction) so "
       "that the lattice and the continuum (FEM/Domain = composite) share one solid; cut: the "
       "box's lattice less its pores' nodes and bonds, the bridges' width set on its cells "
@@ -115,8 +117,8 @@ LatticeStage<dim>::LatticeStage(dealii::ParameterHandler& prm, const std::string
   matrix_fraction_tolerance_ = prm.get_double("Matrix fraction tolerance");
   fill_pores_ = prm.get_bool("Fill pores");
   bridge_gap_ = prm.get_double("Bridge maximum gap");
-  conforming_ = prm.get("Pore boundaries") == "conforming" && dim == 2 && type_ == "random" &&
-                prm.get("Domain") == "packing";
+  const std::string pore_boundaries = prm.get("Pore boundaries");
+  conforming_ = pore_boundaries != "cut" && dim == 2 && type_ == "random" && !box_domain_;
   remove_floating_ = prm.get("Floating pieces") == "remove";
   anchored_sets_ = split_list(prm.get("Anchored sets"));
   prm.leave_subsection();
@@ -133,6 +135,24 @@ LatticeStage<dim>::LatticeStage(dealii::ParameterHandler& prm, const std::string
   }
   require_entry(dim == 2 || shape_ == mesh::LatticeShape::box, entry_name("lattice", "Shape"),
                 shape, "box in 3D (the hole and the disk are 2D shapes)");
+  // The 2D-only entries, set to other than their defaults in 3D, would be silently ignored.
+  if constexpr (dim == 3) {
+    require_entry(thickness_ == 1, entry_name("lattice", "Thickness"), figure(thickness_),
+                  "1, its default, in 3D (the out-of-plane thickness is 2D-only)");
+    require_entry(radius_ == 0, entry_name("lattice", "Radius"), figure(radius_),
+                  "0, its default, in 3D (the hole's and the disk's radius are 2D-only)");
+    require_entry(load_arc_degrees_ == 6, entry_name("lattice", "Load arc"),
+                  figure(load_arc_degrees_),
+                  "6, its default, in 3D (the disk's load arc is 2D-only)");
+  }
+  // A conforming lattice asked for where none can be built (auto, the default, falls back to
+  // cut); on a box there are no pores to conform to.
+  require_entry(pore_boundaries != "conforming" || conforming_ || box_domain_,
+                entry_name("lattice", "Pore boundaries"), pore_boundaries,
+                dim == 3 ? "auto or cut in 3D (the conforming lattice is 2D-only: a 3D lattice is "
+                           "cut at the pores)"
+                         : "auto or cut with Type = " + type_ +
+                               " (only a random lattice conforms to the pores)");
   require_entry(type_ != (dim == 2 ? "fcc" : "triangular"), entry_name("lattice", "Type"), type_,
                 dim == 2 ? "random or triangular in 2D (fcc is the 3D regular lattice)"
                          : "random or fcc in 3D (triangular is the 2D regular lattice)");

@@ -109,6 +109,25 @@ std::vector<int> particle_of_nodes(const LatticeGeometry<dim>& lattice,
   return particle;
 }
 
+// The message for a target ρ^m beyond what the bridges can fill: the entry, the value, the
+// limit and why it is one (above the whole pore space 1 − ρ^p, or within it but out of the
+// bridges' reach).
+std::string matrix_fraction_beyond_bridges(double target, double available, double pore_space,
+                                           double gap_ratio) {
+  std::ostringstream s;
+  s << "lattice: \"Matrix volume fraction\" = " << target << " exceeds the pore fraction "
+    << available << " that bridges can fill in this packing (";
+  if (target > pore_space)
+    s << "it exceeds even the whole pore space, 1 − ρ^p = " << pore_space
+      << " of the lattice's box";
+  else
+    s << "the pores are 1 − ρ^p = " << pore_space << " of the lattice's box, but a bridge "
+      << "joins only a pair closer than \"Bridge maximum gap\" = " << gap_ratio
+      << " of the smaller diameter and is at most as wide as the smaller particle";
+  s << "): expected at most " << available << ", or \"Fill pores\" = true";
+  return s.str();
+}
+
 }  // namespace
 
 BridgeLayout layout_bridges(const Packing<2>& packing, const Box<2>& box,
@@ -126,12 +145,10 @@ BridgeLayout layout_bridges(const Packing<2>& packing, const Box<2>& box,
     layout.width_factor = p.max_width_factor;
   } else if (p.matrix_volume_fraction > 0) {
     const double target = p.matrix_volume_fraction;
-    if (target - layout.pore_fraction_available > p.tolerance * target) {
-      std::ostringstream s;
-      s << "lattice: \"Matrix volume fraction\" = " << target << " exceeds the pore fraction "
-        << layout.pore_fraction_available << " that bridges can fill in this packing";
-      throw InputError(s.str());
-    }
+    if (target - layout.pore_fraction_available > p.tolerance * target)
+      throw InputError(matrix_fraction_beyond_bridges(target, layout.pore_fraction_available,
+                                                      1 - particles / box_volume,
+                                                      p.bridge_max_gap_ratio));
     // ρ^m(w) is continuous and non-decreasing: regula falsi with the Illinois step (a dozen
     // evaluations of the area where bisection takes forty), to 1e-12 of the target (the
     // bridges then match it to round-off, not to the tolerance).
@@ -254,11 +271,12 @@ LabellingReport label_phases(LatticeGeometry<dim>& lattice, const Packing<dim>& 
   } else if (p.matrix_volume_fraction > 0) {
     const double target = p.matrix_volume_fraction * box_volume;
     if (target - available > p.tolerance * target) {
-      std::ostringstream s;
-      s << "lattice: \"Matrix volume fraction\" = " << p.matrix_volume_fraction
-        << " exceeds the pore fraction " << report.pore_fraction_available
-        << " that bridges can fill in this packing";
-      throw InputError(s.str());
+      double particle_volume = 0;  // the lattice's own: its pores are what its cells can fill
+      for (std::size_t n = 0; n < n_nodes; ++n)
+        if (lattice.node_particle[n] >= 0) particle_volume += lattice.node_volume[n];
+      throw InputError(
+          matrix_fraction_beyond_bridges(p.matrix_volume_fraction, report.pore_fraction_available,
+                                         1 - particle_volume / box_volume, p.bridge_max_gap_ratio));
     }
     // First step whose cumulative volume reaches the target, or the one before if closer.
     std::size_t g = std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), target) -

@@ -29,7 +29,8 @@ std::string read(const fs::path& p) { return forcechain::test::read_text(p); }
 
 struct BadInput {
   const char* scene;
-  const char* must_mention;  // the entry or file the message names
+  const char* must_mention;       // the entry or file the message names
+  const char* also_mention = "";  // and, where it matters, the value or limit
 };
 
 class BadScene : public ::testing::TestWithParam<BadInput> {};
@@ -41,8 +42,10 @@ TEST_P(BadScene, ExitsWithCodeTwoNamingTheEntryAndWritesNoResults) {
                      out.string() + " --quiet");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(c.must_mention), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out / "results.h5"));
-  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_NE(r.err.find(c.also_mention), std::string::npos) << r.err;
+  // Nothing written: the scene's entries are checked before the folder is made, and a stage
+  // that fails later leaves it empty (every file is written whole at the end).
+  EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out)) << out;
   fs::remove_all(out);
 }
 
@@ -65,6 +68,22 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"lattice-disk-too-large.prm", "Radius"},
         BadInput{"report-bad-cut-plane.prm", "Cut plane"}, BadInput{"depth-in-2d.prm", "Depth"},
         BadInput{"lattice-fcc-in-2d.prm", "Type"}, BadInput{"lattice-triangular-in-3d.prm", "Type"},
+        // A target ρ^m beyond the pore space 1 − ρ^p of a 3D sample, or within it but beyond
+        // what its bridges reach: the entry, its value and the limit.
+        BadInput{"matrix-too-large-in-3d.prm", "\"Matrix volume fraction\" = 0.9 exceeds",
+                 "the whole pore space, 1 − ρ^p ="},
+        BadInput{"matrix-beyond-bridges-in-3d.prm", "\"Matrix volume fraction\" = 0.25 exceeds",
+                 "\"Bridge maximum gap\" = 0 of the smaller diameter"},
+        // The 2D-only entries set in 3D (at their defaults they are not errors: every resolved
+        // 3D scene holds them), and a conforming lattice where none can be built.
+        BadInput{"thickness-in-3d.prm", "lattice: \"Thickness\" = 0.01", "2D-only"},
+        BadInput{"radius-in-3d.prm", "lattice: \"Radius\" = 0.3", "2D-only"},
+        BadInput{"load-arc-in-3d.prm", "lattice: \"Load arc\" = 10", "2D-only"},
+        BadInput{"conforming-in-3d.prm", "lattice: \"Pore boundaries\" = conforming", "2D-only"},
+        BadInput{"conforming-triangular.prm", "lattice: \"Pore boundaries\" = conforming",
+                 "only a random lattice"},
+        BadInput{"fem-plane-stress-in-3d.prm", "fem: \"Plane\" = stress", "2D-only"},
+        BadInput{"fem-thickness-in-3d.prm", "fem: \"Thickness\" = 0.01", "2D-only"},
         BadInput{"no-such-scene.prm", "no-such-scene.prm"}));
 
 TEST(Command, UsageErrorsExitWithCodeTwo) {
@@ -118,6 +137,26 @@ TEST(Lattice3D, BoxDomainBuildsTheBoxLatticeThroughTheStage) {
   EXPECT_NEAR(s.number("lattice.mean_bond_length"), 0.08, 1e-12);
   // The facets at the faces are half rhombi: h²/(4√2) of h².
   EXPECT_NEAR(s.number("lattice.smallest_facet_area"), 1 / (4 * std::sqrt(2.0)), 1e-12);
+  fs::remove_all(out);
+}
+
+TEST(Lattice3D, TheResolvedSceneWithEvery2dOnlyEntryAtItsDefaultRunsAgain) {
+  // scene.resolved.prm sets every entry, Thickness, Radius, Load arc, Plane and Pore boundaries
+  // (auto) included: at their defaults they are not the 2D-only errors, and the run repeats.
+  const fs::path out = fresh_dir("lattice-fem-box-3d");
+  auto r = run("run " + std::string(TEST_SCENES) + "/lattice-fem-box-3d.prm --output " +
+               out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string resolved = read(out / "scene.resolved.prm");
+  for (const char* entry : {"Thickness", "Radius", "Load arc", "Plane", "Pore boundaries"})
+    EXPECT_NE(resolved.find(std::string("  set ") + entry), std::string::npos) << entry;
+  r = run("run " + (out / "scene.resolved.prm").string() + " --output " + (out / "again").string() +
+          " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = forcechain::Summary::from_json(read(out / "summary.json"));
+  const auto again = forcechain::Summary::from_json(read(out / "again" / "summary.json"));
+  EXPECT_EQ(again.number("lattice.nodes"), s.number("lattice.nodes"));
+  EXPECT_EQ(again.number("fem.dofs"), s.number("fem.dofs"));
   fs::remove_all(out);
 }
 
