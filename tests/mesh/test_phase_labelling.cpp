@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "core/errors.h"
 #include "mesh/lattice_builder.h"
@@ -173,19 +175,29 @@ TEST(PhaseLabelling, TargetAbovePoreFractionThrows) {
   }
 }
 
-TEST(Connectivity, ParticleWithoutABridgeToTheBottomFloatsAndIsRemoved) {
-  // Particles 0 (crossing the bottom face) and 1 are bridged (gap 0.05 < 0.1·d); particle 2
-  // is far from both: its nodes form the only cluster without a bottom node.
+namespace {
+
+// The random lattice of the box [0, 4] × [0, 3] (spacing 0.04) labelled by these disks (centre,
+// radius) with a small matrix fraction.
+LatticeGeometry<2> labelled_box_lattice(const std::vector<std::pair<Vec<2>, double>>& disks) {
   auto lattice = random_lattice(make_box(0, 0, 4, 3), 0.04, 9);
   Packing<2> packing;
   packing.box = lattice.box;
-  packing.add(Vec<2>(1, 0.4), 0.5);
-  packing.add(Vec<2>(1, 1.45), 0.5);
-  packing.add(Vec<2>(3, 2.0), 0.5);
+  for (const auto& [centre, radius] : disks) packing.add(centre, radius);
   LabellingParameters p;
   p.matrix_volume_fraction = 0.005;
   p.tolerance = 0.1;  // a node is ~4% of this small matrix volume at this spacing
   label_phases(lattice, packing, p);
+  return lattice;
+}
+
+}  // namespace
+
+TEST(Connectivity, ParticleWithoutABridgeToTheBottomFloatsAndIsRemoved) {
+  // Particles 0 (crossing the bottom face) and 1 are bridged (gap 0.05 < 0.1·d); particle 2
+  // is far from both: its nodes form the only cluster without a bottom node.
+  auto lattice =
+      labelled_box_lattice({{Vec<2>(1, 0.4), 0.5}, {Vec<2>(1, 1.45), 0.5}, {Vec<2>(3, 2.0), 0.5}});
   ASSERT_EQ(lattice.bridge_pairs.size(), 1u);
   EXPECT_EQ(lattice.bridge_pairs[0], (std::array<int, 2>{0, 1}));
 
@@ -222,17 +234,10 @@ TEST(Connectivity, CornerInAPieceThatMissesTheTopMovesToTheLoadedPiece) {
   // bottom node nearest that edge, the default corner, lies in it. Particles 1–3 are a column
   // from the bottom to the top (bridged, gap 0.05, then touching). Anchored at the cap, the
   // column would float; the corner must move to the column's bottom node nearest x min.
-  auto lattice = random_lattice(make_box(0, 0, 4, 3), 0.04, 9);
-  Packing<2> packing;
-  packing.box = lattice.box;
-  packing.add(Vec<2>(0.1, 0.1), 0.3);
-  packing.add(Vec<2>(2, 0.4), 0.5);
-  packing.add(Vec<2>(2, 1.45), 0.5);
-  packing.add(Vec<2>(2, 2.5), 0.55);
-  LabellingParameters p;
-  p.matrix_volume_fraction = 0.005;
-  p.tolerance = 0.1;  // a node is ~4% of this small matrix volume at this spacing
-  label_phases(lattice, packing, p);
+  auto lattice = labelled_box_lattice({{Vec<2>(0.1, 0.1), 0.3},
+                                       {Vec<2>(2, 0.4), 0.5},
+                                       {Vec<2>(2, 1.45), 0.5},
+                                       {Vec<2>(2, 2.5), 0.55}});
   const auto corner = [&] { return std::size_t(lattice.boundary_nodes.at("corner").at(0)); };
   ASSERT_EQ(lattice.node_particle[corner()], 0);
 
