@@ -13,6 +13,11 @@ void CalibrationStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Strain", "1e-4", dealii::Patterns::Double(0, 0.1),
                     "Magnitude of each uniform strain state imposed on the contour nodes "
                     "(u = ε x; the answer is linear in it).");
+  prm.declare_entry("Contour rotations", "free", dealii::Patterns::Selection("free|held"),
+                    "free: the contour nodes' rotations are unknowns (the sample's apparent "
+                    "stiffness, with the surface effect its lattice BVPs share); held: they are "
+                    "held at the strain's rotation, zero (a stiffer bound; exact on a "
+                    "centrosymmetric lattice, e.g. FCC, and for facet springs with α = 1).");
   prm.leave_subsection();
 }
 
@@ -21,6 +26,7 @@ CalibrationStage<dim>::CalibrationStage(dealii::ParameterHandler& prm, const std
     : lem_(prm, scene_dir) {
   prm.enter_subsection("Calibration");
   strain_ = prm.get_double("Strain");
+  hold_contour_rotations_ = prm.get("Contour rotations") == "held";
   prm.leave_subsection();
   require_entry(strain_ > 0, entry_name("calibration", "Strain"), figure(strain_),
                 "a positive strain");
@@ -31,8 +37,9 @@ void CalibrationStage<dim>::run(RunContext<dim>& ctx) const {
   require_input(ctx.lattice.has_value(),
                 "stage calibration needs a lattice: add lattice before calibration in Stages");
   const auto& model = lem_.model();
-  const auto c = coupling::calibrate_lattice(*ctx.lattice, model, lem_.solver(), ctx.comm,
-                                             ctx.timings, ctx.reporter, strain_);
+  const auto c =
+      coupling::calibrate_lattice(*ctx.lattice, model, lem_.solver(), ctx.comm, ctx.timings,
+                                  ctx.reporter, strain_, hold_contour_rotations_);
   auto& summary = ctx.summary;
   summary.set("calibration.youngs_modulus", c.youngs_modulus);
   summary.set("calibration.poisson_ratio", c.poisson_ratio);
@@ -42,6 +49,8 @@ void CalibrationStage<dim>::run(RunContext<dim>& ctx) const {
   summary.set("calibration.iterations", c.iterations);
   summary.set("calibration.max_relative_residual", c.max_relative_residual);
   summary.set("calibration.strain", c.strain);
+  summary.set("calibration.contour_rotations",
+              std::string(c.contour_rotations_held ? "held" : "free"));
   std::vector<double> voigt;  // row by row, Voigt order xx, yy, (zz), xy, (yz, xz)
   for (int i = 0; i < c.stiffness.rows(); ++i)
     for (int j = 0; j < c.stiffness.cols(); ++j) voigt.push_back(c.stiffness(i, j));

@@ -26,6 +26,7 @@ class CalibrationStage {
  private:
   LemStage<dim> lem_;  // the bond model and solver
   double strain_ = 1e-4;
+  bool hold_contour_rotations_ = false;
 };
 
 }  // namespace forcechain::app

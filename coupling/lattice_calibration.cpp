@@ -39,8 +39,8 @@ template <int dim>
 LatticeCalibration<dim> calibrate_lattice(const LatticeGeometry<dim>& lattice,
                                           const lattice::LemModel& model,
                                           const lattice::SolverParameters& solver, MPI_Comm comm,
-                                          Timings& timings, const Reporter& reporter,
-                                          double strain) {
+                                          Timings& timings, const Reporter& reporter, double strain,
+                                          bool hold_contour_rotations) {
   constexpr int n = LatticeCalibration<dim>::components;
   require_input(std::isfinite(strain) && strain > 0 && strain < 0.1,
                 "calibration: the strain must lie in (0, 0.1), not " + std::to_string(strain));
@@ -55,6 +55,7 @@ LatticeCalibration<dim> calibrate_lattice(const LatticeGeometry<dim>& lattice,
 
   LatticeCalibration<dim> c;
   c.strain = strain;
+  c.contour_rotations_held = hold_contour_rotations;
   c.stiffness.setZero();
   Timings own;  // the patch solves are not the lem stage's solve
   for (int J = 0; J < n; ++J) {
@@ -69,6 +70,11 @@ LatticeCalibration<dim> calibrate_lattice(const LatticeGeometry<dim>& lattice,
         for (int m = 0; m < dim; ++m) bc.gradient.push_back(eps(i, m));
         conditions.push_back(bc);
       }
+    // The strain states are symmetric: the affine field's rotation is zero.
+    if (hold_contour_rotations)
+      for (const auto& set : contour)
+        for (int r = dim; r < lattice::dofs_per_node<dim>; ++r)
+          conditions.push_back({set, r, lattice::LoadKind::displacement, 0.0, {}});
     const auto s = lattice::solve_lem(lattice, model, conditions, solver, comm, own,
                                       Reporter(true, reporter.is_root()));
     c.iterations += s.iterations;
@@ -120,10 +126,10 @@ template void isotropic_moduli<3>(double, double, double&, double&);
 template LatticeCalibration<2> calibrate_lattice<2>(const LatticeGeometry<2>&,
                                                     const lattice::LemModel&,
                                                     const lattice::SolverParameters&, MPI_Comm,
-                                                    Timings&, const Reporter&, double);
+                                                    Timings&, const Reporter&, double, bool);
 template LatticeCalibration<3> calibrate_lattice<3>(const LatticeGeometry<3>&,
                                                     const lattice::LemModel&,
                                                     const lattice::SolverParameters&, MPI_Comm,
-                                                    Timings&, const Reporter&, double);
+                                                    Timings&, const Reporter&, double, bool);
 
 }  // namespace forcechain::coupling

@@ -28,22 +28,27 @@ struct LatticeCalibration {
   double shear_modulus = 0;  // μ [Pa]
   // ‖C − C_iso‖/‖C‖ (Frobenius, over the fourth-order tensors): 0 for an isotropic lattice.
   double anisotropy = 0;
-  double strain = 0;   // magnitude of each imposed strain state
-  int iterations = 0;  // summed over the solves
+  double strain = 0;                    // magnitude of each imposed strain state
+  bool contour_rotations_held = false;  // the contour nodes' rotations held at zero
+  int iterations = 0;                   // summed over the solves
   double max_relative_residual = 0;
   double seconds = 0;
 };
 
 /// Imposes each of the `components` unit strain states (times `strain`) on the nodes of the
 /// sets bottom, top, left, right (front, back), hole and rim that the lattice has, and solves
-/// with `solver`. Throws as solve_lem
+/// with `solver`. The contour's rotations are free, or with `hold_contour_rotations` held at
+/// zero (the strain states' rotation): that can only stiffen C (more constraints, Clapeyron:
+/// C_II = 2W/(V ε²)), and makes u = ε x exact where θ = 0 is the interior's equilibrium (a
+/// centrosymmetric lattice; facet springs with α = 1 on any lattice). Throws as solve_lem
 /// (InputError, NumericalError); collective over comm.
 template <int dim>
 LatticeCalibration<dim> calibrate_lattice(const LatticeGeometry<dim>& lattice,
                                           const lattice::LemModel& model,
                                           const lattice::SolverParameters& solver, MPI_Comm comm,
                                           Timings& timings, const Reporter& reporter,
-                                          double strain = 1e-4);
+                                          double strain = 1e-4,
+                                          bool hold_contour_rotations = false);
 
 /// E and ν of the isotropic tensor with these bulk (2D: λ + μ; 3D: λ + 2μ/3) and shear moduli.
 template <int dim>

@@ -121,6 +121,55 @@ TEST(Lattice3D, BoxDomainBuildsTheBoxLatticeThroughTheStage) {
   fs::remove_all(out);
 }
 
+TEST(Calibration3D, PatchTestsGiveTheSixBySixStiffness) {
+  // Stages = lattice, calibration in 3D: six strain states, calibration.stiffness_voigt 6 × 6
+  // (xx, yy, zz, xy, yz, xz). Facet springs with α = 1 and the contour's rotations held: u = ε x
+  // is exact, C = diag(E, E, E, E/2, E/2, E/2), ν = 0 (1e-10: solves to 1e-12). Free (the
+  // default): the contour relaxes, softer (coupling/lattice_calibration.h), and E, ν are the
+  // isotropic projection of the matrix written (K = C_iikk/9, μ from C_ijij; 1e-12, rounding).
+  const fs::path out = fresh_dir("calibration-3d");
+  const std::string scene = std::string(TEST_SCENES) + "/calibration-3d.prm";
+  const std::string held = (out / "held.prm").string();
+  fs::create_directories(out);
+  std::ofstream(held) << read(scene)
+                      << "subsection Calibration\n  set Contour rotations = held\nend\n";
+  auto r = run("run " + held + " --output " + (out / "held").string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto s = forcechain::Summary::from_json(read(out / "held" / "summary.json"));
+  const double E = 1e9;
+  EXPECT_EQ(s.text("calibration.contour_rotations"), "held");
+  EXPECT_NEAR(s.number("calibration.youngs_modulus") / E, 1, 1e-10);
+  EXPECT_NEAR(s.number("calibration.poisson_ratio"), 0, 1e-10);
+  auto C = s.numbers("calibration.stiffness_voigt");
+  ASSERT_EQ(C.size(), 36u);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(C[6 * i + j] / E, i != j ? 0 : i < 3 ? 1 : 0.5, 1e-10) << i << ", " << j;
+  const auto held_diagonal = C;
+
+  r = run("run " + scene + " --output " + (out / "free").string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  s = forcechain::Summary::from_json(read(out / "free" / "summary.json"));
+  EXPECT_EQ(s.text("calibration.contour_rotations"), "free");
+  C = s.numbers("calibration.stiffness_voigt");
+  ASSERT_EQ(C.size(), 36u);
+  double c_iikk = 0, c_ijij = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) c_iikk += C[6 * i + j];
+    c_ijij += C[7 * i] + 2 * C[7 * (i + 3)];
+    EXPECT_LT(C[7 * i], held_diagonal[7 * i]);
+    EXPECT_LT(C[7 * (i + 3)], held_diagonal[7 * (i + 3)]);
+  }
+  const double K = c_iikk / 9, mu = (c_ijij - c_iikk / 3) / 10;
+  EXPECT_NEAR(s.number("calibration.bulk_modulus") / K, 1, 1e-12);
+  EXPECT_NEAR(s.number("calibration.shear_modulus") / mu, 1, 1e-12);
+  EXPECT_NEAR(s.number("calibration.youngs_modulus") / (9 * K * mu / (3 * K + mu)), 1, 1e-12);
+  EXPECT_NEAR(s.number("calibration.poisson_ratio"), (3 * K - 2 * mu) / (2 * (3 * K + mu)), 1e-12);
+  EXPECT_GT(s.number("calibration.iterations"), 0);
+  EXPECT_LT(s.number("calibration.max_relative_residual"), 1e-12);
+  fs::remove_all(out);
+}
+
 TEST(Quickstart, The3DSceneRunsThroughEveryStage) {
   // A packing of deposited spheres, its lattice cut at the pores with cylindrical bridges,
   // solved on 6 DOF per node: the matrix fraction reached, the node stresses' mean equal to the

@@ -12,6 +12,7 @@
 #include "core/progress.h"
 #include "core/random.h"
 #include "core/timings.h"
+#include "fcc_moduli.h"
 #include "lattice/lem_solver.h"
 #include "mesh/lattice_builder.h"
 
@@ -133,8 +134,7 @@ TEST(Lem3D, FccLatticeModuliAreTheClosedForms) {
   // times ε (C11, C12 from ε_zz; C44 from ε_xy). The stiffness is cubic; its isotropic
   // projection is the isotropic average of physics.md §2: E = E0 (2 + 3α)/(4 + α),
   // ν = (1 − α)/(4 + α), with E0 = E for facet springs, and for a square beam h × h
-  // (k_n = E h²/L, k_s = 12EI/L³ = h̄² k_n) α = h̄² and E0 = E h²/A_f = 2√2 E h̄² (the FCC facet
-  // A_f = L²/(2√2)). To 1e-8, the solve being converged to 1e-12.
+  // α = h̄² and E0 = 2√2 E h̄² (fcc_moduli.h). To 1e-8, the solve being converged to 1e-12.
   const double L = 0.1 * std::sqrt(2.0);  // layers 0.1 apart: a unit box of whole layers
   const auto lattice = box_lattice(mesh::LatticeType::fcc, Vec<3>(1, 1, 1), L, 1);
   const double e = 1e-4;
@@ -144,18 +144,17 @@ TEST(Lem3D, FccLatticeModuliAreTheClosedForms) {
   for (const std::string element : {"facet spring", "beam"}) {
     SCOPED_TRACE(element);
     LemModel model = facet_springs(0.5);
-    double alpha = 0.5, E0 = model.matrix.youngs_modulus;
+    auto exact = test::fcc_facet_spring_moduli(model.matrix.youngs_modulus, 0.5);
     if (element == "beam") {
       model.element = BondElement::euler_bernoulli_beam;
       model.beam_height_ratio = 0.3;
-      alpha = 0.09;
-      E0 = 2 * std::sqrt(2.0) * model.matrix.youngs_modulus * 0.09;
+      exact = test::fcc_square_beam_moduli(model.matrix.youngs_modulus, 0.3);
     }
     const Mat<3> a = interior_mean_stress(lattice, model, axial);
     const Mat<3> s = interior_mean_stress(lattice, model, shear);
     const auto [E, nu] = isotropic_moduli(a(2, 2) / e, a(0, 0) / e, s(0, 1) / (2 * e));
-    EXPECT_NEAR(E / (E0 * (2 + 3 * alpha) / (4 + alpha)), 1, 1e-8);
-    EXPECT_NEAR(nu, (1 - alpha) / (4 + alpha), 1e-8);
+    EXPECT_NEAR(E / exact.youngs_modulus, 1, 1e-8);
+    EXPECT_NEAR(nu, exact.poisson_ratio, 1e-8);
     EXPECT_NEAR(a(0, 0), a(1, 1), 1e-8 * std::abs(a(0, 0)));  // cubic: C12 on both axes
   }
 }
