@@ -41,6 +41,24 @@ fs::path run_serial_and_on_two_ranks(const std::string& scene_name) {
   return base;
 }
 
+// max |a − b| / max |a| over a dataset of both runs' results.h5.
+double relative_max_difference(const fs::path& base, const std::string& dataset) {
+  const auto read = [&](const char* run) {
+    return forcechain::io::H5File::open_read((base / run / "results.h5").string())
+        .read<double>(dataset)
+        .values;
+  };
+  const auto a = read("serial"), b = read("np2");
+  EXPECT_EQ(a.size(), b.size()) << dataset;
+  if (a.size() != b.size()) return 1;
+  double max_a = 0, max_diff = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    max_a = std::max(max_a, std::abs(a[k]));
+    max_diff = std::max(max_diff, std::abs(a[k] - b[k]));
+  }
+  return max_diff / max_a;
+}
+
 TEST(Mpi, TwoRanksGiveTheSerialSolution) {
   const fs::path base = run_serial_and_on_two_ranks("small-lem");
   if (HasFailure()) return;
@@ -52,18 +70,30 @@ TEST(Mpi, TwoRanksGiveTheSerialSolution) {
     EXPECT_NEAR(parallel.number(key), serial.number(key), 1e-7 * std::abs(serial.number(key)))
         << key;
 
-  const auto a = forcechain::io::H5File::open_read((base / "serial" / "results.h5").string())
-                     .read<double>("/lem/displacement");
-  const auto b = forcechain::io::H5File::open_read((base / "np2" / "results.h5").string())
-                     .read<double>("/lem/displacement");
-  ASSERT_EQ(a.values.size(), b.values.size());
-  double max_u = 0, max_diff = 0;
-  for (std::size_t k = 0; k < a.values.size(); ++k) {
-    max_u = std::max(max_u, std::abs(a.values[k]));
-    max_diff = std::max(max_diff, std::abs(a.values[k] - b.values[k]));
-  }
-  EXPECT_LT(max_diff, 1e-7 * max_u);
+  EXPECT_LT(relative_max_difference(base, "/lem/displacement"), 1e-7);
   // Written once: no leftovers of a second writer.
+  for (const auto& entry : fs::directory_iterator(base / "np2"))
+    EXPECT_NE(entry.path().extension(), ".partial");
+  fs::remove_all(base);
+}
+
+// The 3D lattice (6 DOF per node, 6 x 6 node blocks distributed over the ranks) of deposited
+// spheres with bridges, beams under vertical compression.
+TEST(Mpi, TwoRanksGiveTheSerial3DSolution) {
+  const fs::path base = run_serial_and_on_two_ranks("small-lem-3d");
+  if (HasFailure()) return;
+  const auto serial = summary(base / "serial"), parallel = summary(base / "np2");
+  EXPECT_EQ(parallel.number("mpi_ranks"), 2);
+  EXPECT_EQ(parallel.number("dim"), 3);
+  EXPECT_EQ(parallel.number("lattice.nodes"), serial.number("lattice.nodes"));
+  EXPECT_EQ(parallel.number("lattice.dofs"), 6 * serial.number("lattice.nodes"));
+  // As in 2D: both solves stop at a relative residual of 1e-10, the figures agree to 1e-7
+  // (lem.boundary_stress_yy is the vertical one, σ_zz, in 3D).
+  for (const char* key : {"lem.boundary_stress_yy", "lem.elastic_energy", "lem.mean_stress.zz"})
+    EXPECT_NEAR(parallel.number(key), serial.number(key), 1e-7 * std::abs(serial.number(key)))
+        << key;
+  for (const char* dataset : {"/lem/displacement", "/lem/rotation", "/lem/node_stress"})
+    EXPECT_LT(relative_max_difference(base, dataset), 1e-7) << dataset;
   for (const auto& entry : fs::directory_iterator(base / "np2"))
     EXPECT_NE(entry.path().extension(), ".partial");
   fs::remove_all(base);
