@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/errors.h"
 #include "core/random.h"
 #include "coupling/lattice_calibration.h"
 #include "coupling/lattice_comparison.h"
@@ -42,48 +43,62 @@ lattice::SolverParameters solver_parameters(double tolerance) {
   return s;
 }
 
-// The lattice of the unit-wide box [0, 1] × [0, height] at bond length h (random: the rejection
-// distance h/1.45, as the lattice stage draws it).
-LatticeGeometry<2> make_lattice(mesh::LatticeType type, mesh::LatticeShape shape, double h,
-                                double height, double radius, std::uint64_t seed) {
-  Box<2> box;
-  box.min = Vec<2>(0, 0);
-  box.max = Vec<2>(1, height);
+// The lattice of the unit-wide box [0, 1]^(dim−1) × [0, height] at bond length h (the last axis
+// vertical; random: the rejection distance h over the dimension's ratio, as the lattice stage
+// draws it).
+template <int dim>
+LatticeGeometry<dim> make_lattice(mesh::LatticeType type, mesh::LatticeShape shape, double h,
+                                  double height, double radius, std::uint64_t seed) {
+  Box<dim> box;
+  box.min = Vec<dim>::Zero();
+  box.max = Vec<dim>::Ones();
+  box.max[dim - 1] = height;
   mesh::LatticeParameters p;
   p.type = type;
-  p.spacing = type == mesh::LatticeType::random ? h / mesh::random_mean_bond_over_spacing : h;
+  p.spacing =
+      type == mesh::LatticeType::random ? h / mesh::random_mean_bond_over_spacing_of<dim> : h;
   p.shape = shape;
   p.radius = radius;
   RandomStream random(seed, "lattice");
-  return mesh::build_lattice<2>(box, p, random, Reporter(true));
+  return mesh::build_lattice<dim>(box, p, random, Reporter(true));
 }
 
 // One boundary value problem on both methods.
+template <int dim>
 struct HomogeneousProblem {
   std::vector<BoundaryCondition> lattice_conditions;
-  FemProblem<2> fem;  // mesh, loads; the material is set from the calibration
+  FemProblem<dim> fem;  // mesh, loads; the material is set from the calibration
   double fem_cell_size = 0;
 };
 
-HomogeneousProblem bonded_platens(double height, double fem_h) {
-  HomogeneousProblem p;
-  const double down = -strain * height;
-  p.lattice_conditions = {{"bottom", 0, LoadKind::displacement, 0.0},
-                          {"bottom", 1, LoadKind::displacement, 0.0},
-                          {"top", 0, LoadKind::displacement, 0.0},
-                          {"top", 1, LoadKind::displacement, down}};
-  p.fem.mesh.box_max = Vec<3>(1, height, 1);
-  p.fem.mesh.cells = {int(std::lround(1 / fem_h)), int(std::lround(height / fem_h)), 1};
-  p.fem.dirichlet = {{"bottom", {true, true}, [](const Vec<2>&) { return Vec<2>(0, 0); }},
-                     {"top", {true, true}, [down](const Vec<2>&) { return Vec<2>(0, down); }}};
+// The unit-wide box of the given height between bonded platens: bottom held, top moved down by
+// ε·height, both without slip (every translation prescribed; rotations free).
+template <int dim>
+HomogeneousProblem<dim> bonded_platens(double height, double fem_h) {
+  constexpr int vertical = dim - 1;
+  HomogeneousProblem<dim> p;
+  Vec<dim> down = Vec<dim>::Zero();
+  down[vertical] = -strain * height;
+  for (const char* platen : {"bottom", "top"})
+    for (int c = 0; c < dim; ++c)
+      p.lattice_conditions.push_back(
+          {platen, c, LoadKind::displacement, std::string(platen) == "top" ? down[c] : 0.0});
+  p.fem.mesh.box_max = Vec<3>::Ones();
+  p.fem.mesh.box_max[vertical] = height;
+  for (int d = 0; d < dim; ++d)
+    p.fem.mesh.cells[std::size_t(d)] = int(std::lround((d == vertical ? height : 1) / fem_h));
+  std::array<bool, dim> all;
+  all.fill(true);
+  p.fem.dirichlet = {{"bottom", all, [](const Vec<dim>&) { return Vec<dim>(Vec<dim>::Zero()); }},
+                     {"top", all, [down](const Vec<dim>&) { return down; }}};
   p.fem_cell_size = fem_h;
   return p;
 }
 
 // The unit square with a hole of radius 0.2 at its centre, stretched along x by the faces'
 // displacement (left held, right moved), the bottom-left corner held vertically.
-HomogeneousProblem plate_with_hole(double fem_h) {
-  HomogeneousProblem p;
+HomogeneousProblem<2> plate_with_hole(double fem_h) {
+  HomogeneousProblem<2> p;
   p.lattice_conditions = {{"left", 0, LoadKind::displacement, 0.0},
                           {"right", 0, LoadKind::displacement, strain},
                           {"corner", 1, LoadKind::displacement, 0.0}};
@@ -100,8 +115,8 @@ HomogeneousProblem plate_with_hole(double fem_h) {
 // The disk of radius 0.5 in the unit square between flat rigid loads on its ±6° arcs, bonded:
 // the bottom arc held, the top one moved down by ε·2R (free to slide, the disk would rock on
 // the short arcs, a near-mechanism).
-HomogeneousProblem brazilian_disk(double fem_h, double load_arc) {
-  HomogeneousProblem p;
+HomogeneousProblem<2> brazilian_disk(double fem_h, double load_arc) {
+  HomogeneousProblem<2> p;
   p.lattice_conditions = {{"bottom", 0, LoadKind::displacement, 0.0},
                           {"bottom", 1, LoadKind::displacement, 0.0},
                           {"top", 0, LoadKind::displacement, 0.0},
@@ -120,8 +135,9 @@ HomogeneousProblem brazilian_disk(double fem_h, double load_arc) {
 // The relative difference of σ_xx at the hole's top (Kirsch's concentration point) or σ_xx
 // near the disk's centre against 2P/(π D t): each problem's second figure, from the lattice,
 // its solution and the comparison (which holds the continuum at every node).
-using SecondFigure = std::function<double(const LatticeGeometry<2>&, const LatticeSolution<2>&,
-                                          const LatticeContinuumComparison<2>&)>;
+template <int dim>
+using SecondFigure = std::function<double(const LatticeGeometry<dim>&, const LatticeSolution<dim>&,
+                                          const LatticeContinuumComparison<dim>&)>;
 
 double hole_top_stress(const LatticeGeometry<2>& lattice, const LatticeSolution<2>& lem,
                        const LatticeContinuumComparison<2>& comparison) {
@@ -170,15 +186,16 @@ double lattice_load_arc(const LatticeGeometry<2>& lattice) {
   return std::asin(std::min(1.0, half_width / lattice.disk_radius));
 }
 
+template <int dim>
 struct SeriesSpec {
   std::string name, description;
   mesh::LatticeType type;
   mesh::LatticeShape shape;
   double height, radius, alpha;
   std::vector<double> spacings;
-  HomogeneousProblem problem;
+  HomogeneousProblem<dim> problem;
   std::string second_error;
-  SecondFigure second;  // empty: the mean-stress difference
+  SecondFigure<dim> second;  // empty: the mean-stress difference
   std::string criterion;
   RateCriterion rate;
   int realizations = 1;  // random lattices: rows are means over this many seeds
@@ -186,7 +203,8 @@ struct SeriesSpec {
   bool modulo_translation = false;
 };
 
-VerificationCase homogeneous_series(const SeriesSpec& spec, MPI_Comm comm,
+template <int dim>
+VerificationCase homogeneous_series(const SeriesSpec<dim>& spec, MPI_Comm comm,
                                     const std::function<void(const VerificationRow&)>& report) {
   VerificationCase c;
   c.name = spec.name;
@@ -211,25 +229,26 @@ VerificationCase homogeneous_series(const SeriesSpec& spec, MPI_Comm comm,
     for (int k = 0; k < spec.realizations; ++k) {
       Timings timings;
       const auto start = std::chrono::steady_clock::now();
-      const auto lattice =
-          make_lattice(spec.type, spec.shape, h, spec.height, spec.radius, 7 + std::uint64_t(k));
+      const auto lattice = make_lattice<dim>(spec.type, spec.shape, h, spec.height, spec.radius,
+                                             7 + std::uint64_t(k));
       const auto lem = lattice::solve_lem(lattice, model, spec.problem.lattice_conditions,
                                           solver_parameters(1e-12), comm, timings, Reporter(true));
       row.seconds += seconds_since(start) / spec.realizations;
       const auto calibration = calibrate_lattice(lattice, model, solver_parameters(1e-12), comm,
                                                  timings, Reporter(true), strain);
-      FemProblem<2> fem_problem = spec.problem.fem;
-      if (spec.shape == mesh::LatticeShape::disk)
-        fem_problem.mesh.load_arc = lattice_load_arc(lattice);
+      FemProblem<dim> fem_problem = spec.problem.fem;
+      if constexpr (dim == 2)
+        if (spec.shape == mesh::LatticeShape::disk)
+          fem_problem.mesh.load_arc = lattice_load_arc(lattice);
       fem_problem.mesh.degree = 2;
       fem_problem.material = {calibration.youngs_modulus, calibration.poisson_ratio};
       fem_problem.plane = PlaneModel::stress;
       fem_problem.solver.tolerance = 1e-12;
-      FemElasticity<2> fem(fem_problem, comm);
+      FemElasticity<dim> fem(fem_problem, comm);
       fem.run(timings);
       const auto diff =
           compare_lattice_with_continuum(lattice, lem, fem, spec.problem.fem_cell_size);
-      row.dofs = static_cast<long long>(3 * lattice.nodes());
+      row.dofs = static_cast<long long>(lattice::dofs_per_node<dim> * lattice.nodes());
       row.iterations = lem.iterations;
       row.error +=
           (spec.modulo_translation ? diff.displacement_modulo_translation : diff.displacement) /
@@ -275,8 +294,8 @@ std::vector<VerificationCase> lem_verification_cases(
         "the uniform strain is the lattice's exact solution, so every row's stress error is the "
         "solver's: at most 10³ times the CG tolerance (the relative residual bounds the relative "
         "error up to the system's conditioning; a node stress averages its bonds' forces)";
-    const auto lattice = make_lattice(mesh::LatticeType::random, mesh::LatticeShape::box,
-                                      quick ? 0.02 : 0.01, 1.0, 0, 3);
+    const auto lattice = make_lattice<2>(mesh::LatticeType::random, mesh::LatticeShape::box,
+                                         quick ? 0.02 : 0.01, 1.0, 0, 3);
     Mat<2> eps;
     eps << strain, strain / 3, strain / 3, -strain / 2;
     std::vector<BoundaryCondition> conditions;
@@ -346,8 +365,8 @@ std::vector<VerificationCase> lem_verification_cases(
                           : std::vector<double>{0.1, 0.05, 0.025, 0.0125, 0.00625}) {
       Timings timings;
       const auto start = std::chrono::steady_clock::now();
-      const auto lattice =
-          make_lattice(mesh::LatticeType::triangular, mesh::LatticeShape::box, h, row_height, 0, 1);
+      const auto lattice = make_lattice<2>(mesh::LatticeType::triangular, mesh::LatticeShape::box,
+                                           h, row_height, 0, 1);
       const auto cal = calibrate_lattice(lattice, facet_springs(alpha), solver_parameters(1e-12),
                                          comm, timings, Reporter(true), strain);
       VerificationRow row;
@@ -367,7 +386,7 @@ std::vector<VerificationCase> lem_verification_cases(
   // The homogeneous limit: the same boundary value problem on the lattice and on the continuum
   // (Q2, plane stress) with the moduli the calibration measures on that lattice.
   const double alpha = 1.0 / 3.0;
-  std::vector<SeriesSpec> series;
+  std::vector<SeriesSpec<2>> series;
   series.push_back({"lem-vs-fem-bonded-platens",
                     "compression between bonded platens (ε = 1e-4) of a 1 × √3/2 sample, "
                     "regular triangular lattice of facet springs (α = 1/3), against Q2",
@@ -378,7 +397,7 @@ std::vector<VerificationCase> lem_verification_cases(
                     alpha,
                     quick ? std::vector<double>{0.1, 0.05, 0.025}
                           : std::vector<double>{0.1, 0.05, 0.025, 0.0125, 0.00625},
-                    bonded_platens(row_height, quick ? 0.01 : 0.005),
+                    bonded_platens<2>(row_height, quick ? 0.01 : 0.005),
                     "‖σ̄_LEM − σ̄_FEM‖/‖σ̄_FEM‖ (the effective-modulus difference)",
                     {},
                     "observed rate of ‖Δu‖ (last two rows) in [1, 2]: between the contour's "
@@ -399,7 +418,7 @@ std::vector<VerificationCase> lem_verification_cases(
                       0,
                       alpha,
                       {0.05, 0.025, 0.0125, 0.00625},
-                      bonded_platens(row_height, 0.005),
+                      bonded_platens<2>(row_height, 0.005),
                       "‖σ̄_LEM − σ̄_FEM‖/‖σ̄_FEM‖ (the effective-modulus difference)",
                       {},
                       random_criterion,
@@ -445,6 +464,36 @@ std::vector<VerificationCase> lem_verification_cases(
     spec.modulo_translation = spec.shape == mesh::LatticeShape::plate_with_hole;
     cases.push_back(homogeneous_series(spec, comm, reporter(spec.name, "bond_length")));
   }
+
+  // The homogeneous limit in 3D: the unit cube between bonded platens, a random lattice (the
+  // regular FCC one has its closed forms in the calibration's tests) against Q2 hexahedra on
+  // 10³ cells (8³ in the quick suite), whose own error is far below the lattices' differences:
+  // halving the cells moves ‖Δu‖ of the finest lattice by 0.2 % and ‖Δσ̄‖ by 0.7 %, 8³ instead of
+  // 10³ moves them by 0.1 % and 0.2 %. One lattice per spacing: a 3D row averages over more nodes
+  // per L/h than a 2D one (three seeds scatter by 6 % at h = 0.2, 1 % at 0.1).
+  const double fem_h = quick ? 0.125 : 0.1;
+  cases.push_back(homogeneous_series(
+      SeriesSpec<3>{"lem-vs-fem-3d-bonded-platens",
+                    "compression between bonded platens (ε = 1e-4) of the unit cube, random 3D "
+                    "lattice of facet springs (α = 1/3), against Q2 hexahedra (h = " +
+                        figure(fem_h, 3) + ")",
+                    mesh::LatticeType::random,
+                    mesh::LatticeShape::box,
+                    1.0,
+                    0,
+                    alpha,
+                    quick ? std::vector<double>{0.2, 0.14, 0.1}
+                          : std::vector<double>{0.2, 0.14, 0.1, 0.07, 0.05},
+                    bonded_platens<3>(1.0, fem_h),
+                    "‖σ̄_LEM − σ̄_FEM‖/‖σ̄_FEM‖ (the effective-modulus difference)",
+                    {},
+                    "least-squares rate of ‖Δu‖ at least 0.6, as the 2D random lattices: first "
+                    "order is expected (the contour's surface layer and the disorder of the points "
+                    "are both of one bond length); the band's lower end allows the scatter of one "
+                    "lattice per spacing",
+                    {0.6, 0, true},
+                    1},
+      comm, reporter("lem-vs-fem-3d-bonded-platens", "bond_length")));
   return cases;
 }
 

@@ -122,6 +122,9 @@ TEST(Verify, QuickSuiteMeetsEveryCriterionAndWritesItsReport) {
   const double rate = s.number("cases.lem-vs-fem-bonded-platens.observed_rate");
   EXPECT_GE(rate, 1.0);
   EXPECT_LE(rate, 2.0);
+  // The 3D random lattice between bonded platens approaches its calibrated continuum at about
+  // first order (its surface layer and its disorder are both of one bond length).
+  EXPECT_GE(s.number("cases.lem-vs-fem-3d-bonded-platens.least_squares_rate"), 0.6);
   fs::remove_all(out);
 }
 
@@ -188,6 +191,31 @@ TEST_P(HomogeneousLimit, CalibratedContinuumMatchesTheLattice) {
   // The stress map carries the continuum and the difference, to colour by in ParaView.
   const std::string cells = forcechain::test::read_text(out / "cells.vtu");
   for (const char* name : {"fem_stress_yy", "stress_yy_minus_fem", "displacement_minus_fem"})
+    EXPECT_NE(cells.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
+  fs::remove_all(out);
+}
+
+TEST(HomogeneousLimit3D, CalibratedContinuumMatchesTheLattice) {
+  // The 3D scene (unit cube, random lattice at h = 0.1, bonded platens): the six-state
+  // calibration's moduli feed the Q2 hexahedra, and the two methods differ by a surface effect
+  // of first order in h/L, below h/L itself (forcechain verify's case lem-vs-fem-3d-bonded-
+  // platens measures it over h: ‖Δu‖ ≈ 0.16 h/L, ‖Δσ̄‖ ≈ 0.3-0.4 h/L). The stress map names
+  // the vertical σ_zz.
+  const fs::path out = fresh_dir("lem-vs-fem-3d");
+  const auto r =
+      run("run " + std::string(SHIPPED_SCENES) +
+          "/verify/lem-vs-fem-3d-bonded-platens.prm --output " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = summary(out);
+  EXPECT_EQ(s.number("dim"), 3);
+  EXPECT_EQ(s.numbers("calibration.stiffness_voigt").size(), 36u);
+  EXPECT_NEAR(s.number("fem.youngs_modulus"), s.number("calibration.youngs_modulus"), 1e-6);
+  EXPECT_NEAR(s.number("fem.poisson_ratio"), s.number("calibration.poisson_ratio"), 1e-12);
+  const double h_over_l = 0.1;
+  EXPECT_LT(s.number("fem.l2_error_vs_lattice.displacement"), h_over_l);
+  EXPECT_LT(s.number("fem.mean_stress_vs_lattice"), h_over_l);
+  const std::string cells = forcechain::test::read_text(out / "cells.vtu");
+  for (const char* name : {"fem_stress_zz", "stress_zz_minus_fem", "displacement_minus_fem"})
     EXPECT_NE(cells.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
   fs::remove_all(out);
 }
