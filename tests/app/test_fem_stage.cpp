@@ -195,31 +195,6 @@ TEST_P(HomogeneousLimit, CalibratedContinuumMatchesTheLattice) {
   fs::remove_all(out);
 }
 
-TEST(HomogeneousLimit3D, CalibratedContinuumMatchesTheLattice) {
-  // The 3D scene (unit cube, random lattice at h = 0.1, bonded platens): the six-state
-  // calibration's moduli feed the Q2 hexahedra, and the two methods differ by a surface effect
-  // of first order in h/L, below h/L itself (forcechain verify's case lem-vs-fem-3d-bonded-
-  // platens measures it over h: ‖Δu‖ ≈ 0.16 h/L, ‖Δσ̄‖ ≈ 0.3-0.4 h/L). The stress map names
-  // the vertical σ_zz.
-  const fs::path out = fresh_dir("lem-vs-fem-3d");
-  const auto r =
-      run("run " + std::string(SHIPPED_SCENES) +
-          "/verify/lem-vs-fem-3d-bonded-platens.prm --output " + out.string() + " --quiet");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto s = summary(out);
-  EXPECT_EQ(s.number("dim"), 3);
-  EXPECT_EQ(s.numbers("calibration.stiffness_voigt").size(), 36u);
-  EXPECT_NEAR(s.number("fem.youngs_modulus"), s.number("calibration.youngs_modulus"), 1e-6);
-  EXPECT_NEAR(s.number("fem.poisson_ratio"), s.number("calibration.poisson_ratio"), 1e-12);
-  const double h_over_l = 0.1;
-  EXPECT_LT(s.number("fem.l2_error_vs_lattice.displacement"), h_over_l);
-  EXPECT_LT(s.number("fem.mean_stress_vs_lattice"), h_over_l);
-  const std::string cells = forcechain::test::read_text(out / "cells.vtu");
-  for (const char* name : {"fem_stress_zz", "stress_zz_minus_fem", "displacement_minus_fem"})
-    EXPECT_NE(cells.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
-  fs::remove_all(out);
-}
-
 // Measured: bonded platens 9.0e-4 / 8.7e-3 (ν 0.1999), plate 1.2e-2 / 2.3e-3 (ν 0.233),
 // Brazilian 1.7e-2 / 2.1e-2 (ν 0.233).
 INSTANTIATE_TEST_SUITE_P(
@@ -233,6 +208,32 @@ INSTANTIATE_TEST_SUITE_P(
         if (ch == '-') ch = '_';
       return n;
     });
+
+TEST(HomogeneousLimit3D, CalibratedContinuumMatchesTheLattice) {
+  // The 3D scene (unit cube, random lattice at h = 0.1, bonded platens) as a user runs it: the
+  // six-state calibration's moduli feed the Q2 hexahedra, the stress map names the vertical
+  // σ_zz. The two methods differ by a surface effect of first order in h/L, whose convergence
+  // forcechain verify checks (case lem-vs-fem-3d-bonded-platens: ‖Δu‖ ≈ 0.16 h/L, ‖Δσ̄‖ ≈
+  // 0.3-0.4 h/L over h = 0.2 … 0.05); here only bounds that a broken coupling exceeds: the
+  // continuum with ν = 0 gives ‖Δu‖ = 0.94 h/L, platens holding only the vertical 4.7 h/L.
+  const fs::path out = fresh_dir("lem-vs-fem-3d");
+  const auto r =
+      run("run " + std::string(SHIPPED_SCENES) +
+          "/verify/lem-vs-fem-3d-bonded-platens.prm --output " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = summary(out);
+  EXPECT_EQ(s.number("dim"), 3);
+  EXPECT_EQ(s.numbers("calibration.stiffness_voigt").size(), 36u);
+  EXPECT_NEAR(s.number("fem.youngs_modulus"), s.number("calibration.youngs_modulus"), 1e-6);
+  EXPECT_NEAR(s.number("fem.poisson_ratio"), s.number("calibration.poisson_ratio"), 1e-12);
+  const double h_over_l = 0.1;
+  EXPECT_LT(s.number("fem.l2_error_vs_lattice.displacement"), 0.5 * h_over_l);
+  EXPECT_LT(s.number("fem.mean_stress_vs_lattice"), h_over_l);
+  const std::string cells = forcechain::test::read_text(out / "cells.vtu");
+  for (const char* name : {"fem_stress_zz", "stress_zz_minus_fem", "displacement_minus_fem"})
+    EXPECT_NE(cells.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
+  fs::remove_all(out);
+}
 
 // LEM against MD on one packing (scenes/verify/lem-vs-md-cemented.prm): the MD's cropped
 // sample is numbered back to the packing's particles, so the analysis matches the two networks
