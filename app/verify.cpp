@@ -61,7 +61,8 @@ std::string report_markdown(const std::vector<coupling::VerificationCase>& cases
   md << "**\n\n";
   if (!fault.empty())
     md << "A fault was put into the cases on purpose (`--fault " << fault
-       << "`): the cases it breaks must fail.\n\n";
+       << "`): the cases it breaks must fail. The LEM cases, which no fault reaches, were not "
+          "run.\n\n";
   if (plots) md << "![error against run time](error_vs_time.png)\n\n";
   for (const auto& c : cases) {
     md << "## " << c.name << (c.passed() ? " — passed" : " — FAILED") << "\n\n"
@@ -163,8 +164,11 @@ int run_verify(const VerifyOptions& options, MPI_Comm comm) {
   };
   const bool quick = options.quick;
   auto cases = coupling::fem_verification_cases(quick, comm, progress, faults);
-  for (auto& c : coupling::lem_verification_cases(quick, comm, progress))
-    cases.push_back(std::move(c));
+  // No fault reaches the LEM cases: with one, they are not run (they are most of the quick
+  // suite's time, and a fault run is there to show the cases it breaks fail).
+  if (options.fault.empty())
+    for (auto& c : coupling::lem_verification_cases(quick, comm, progress))
+      cases.push_back(std::move(c));
   for (auto& c : coupling::md_verification_cases(quick, progress, faults))
     cases.push_back(std::move(c));
   if (!quick) {

@@ -155,8 +155,14 @@ TEST(Verify, AFaultPutInOnPurposeFailsItsCasesAfterTheWholeReport) {
       EXPECT_NE(std::find(failed.begin(), failed.end(), name), failed.end()) << name;
       EXPECT_FALSE(s.boolean("cases." + name + ".passed")) << name;
     }
-    // The cases the fault does not reach still pass.
-    EXPECT_TRUE(s.boolean("cases.lem-patch-random.passed")) << fault.name;
+    // The cases the fault does not reach still pass (the LEM cases, which none reaches, are
+    // not run).
+    EXPECT_TRUE(s.boolean(
+        std::string("cases.") +
+        (fault.broken.front()[0] == 'f' ? "md-collision-elastic" : "fem-manufactured-q1") +
+        ".passed"))
+        << fault.name;
+    EXPECT_FALSE(s.contains("cases.lem-patch-random.passed")) << fault.name;
     const std::string report = forcechain::test::read_text(out / "report.md");
     EXPECT_NE(report.find(fault.broken.front() + " — FAILED"), std::string::npos) << fault.name;
     fs::remove_all(out);
