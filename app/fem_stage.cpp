@@ -327,7 +327,8 @@ std::map<int, coupling::FemMaterial> FemStage<dim>::phase_materials(RunContext<d
                                   " Pa, contacts (two particles' "
                                   "overlap, the LEM's interface bonds) E = " +
                                   figure(materials[contact_material].youngs_modulus, 6) +
-                                  " Pa, ν = " + figure(nu, 4) + " (plane stress)");
+                                  " Pa, ν = " + figure(nu, 4) +
+                                  (dim == 2 ? " (plane stress)" : ""));
   return materials;
 }
 
@@ -431,7 +432,8 @@ void FemStage<dim>::run(RunContext<dim>& ctx) const {
                       figure(material.poisson_ratio, 4) + " is outside (−1, 0.5)");
     ctx.reporter.message(
         "fem", "material from the lattice calibration: E = " + figure(material.youngs_modulus, 6) +
-                   " Pa, ν = " + figure(material.poisson_ratio, 4) + " (plane stress)");
+                   " Pa, ν = " + figure(material.poisson_ratio, 4) +
+                   (dim == 2 ? " (plane stress)" : ""));
   }
   ctx.summary.set("fem.youngs_modulus", material.youngs_modulus);
   ctx.summary.set("fem.poisson_ratio", material.poisson_ratio);

@@ -112,7 +112,8 @@ void LemStage<dim>::declare_parameters(dealii::ParameterHandler& prm) {
       "coarse level (19 against 20 iterations at 2000 disks).");
   prm.declare_entry(
       "Stress balance tolerance", "1e-4", Double(0, 1),
-      "After the solve, |mean node σ_yy − top reaction/area|/|reaction/area| must be below "
+      "After the solve, |mean node vertical stress (σ_yy in 2D, σ_zz in 3D) − top "
+      "reaction/area|/|reaction/area| must be below "
       "this, else the solve is repeated with a tolerance tightened by the ratio (twice at "
       "most, down to 1e-13), then exit 3. At high stiffness contrast the residual of the "
       "stiff particles hides unbalanced forces in the matrix: at 10^6 a 1e-8 residual left "
@@ -280,7 +281,8 @@ void LemStage<dim>::record(RunContext<dim>& ctx) const {
   // for an equilibrated lattice, so it must equal the box average of the node stresses.
   const auto& lattice = *ctx.lattice;
   if (const auto balance = stress_balance(lattice, s)) {
-    summary.set("lem.boundary_stress_yy", balance->first);
+    // The vertical component: σ_yy in 2D, σ_zz in 3D.
+    summary.set(dim == 2 ? "lem.boundary_stress_yy" : "lem.boundary_stress_zz", balance->first);
     summary.set("lem.mean_vs_boundary_stress_error", balance->second);
   }
   const auto overstressed = lattice::overstressed_bonds(lattice, model_, s);

@@ -80,9 +80,9 @@ ParticleCoarseSpace::ParticleCoarseSpace(int dofs_per_node, const std::vector<in
   std::unordered_map<std::uint64_t, std::size_t> block_of;
   std::vector<double> blocks;  // m × m per region pair, row-major
   std::vector<std::pair<int, std::vector<double>>> sums;
+  w_start_.assign(rows + 1, 0);
   for (std::size_t row = 0; row < rows; ++row) {
     const int ri = region_[row / std::size_t(dofs_per_node)];
-    if (ri < 0) continue;
     sums.clear();
     for (std::size_t e = row_start[row]; e < row_start[row + 1]; ++e) {
       const std::size_t col = std::size_t(column[e]);
@@ -97,6 +97,16 @@ ParticleCoarseSpace::ParticleCoarseSpace(int dofs_per_node, const std::vector<in
       const double* zj = &z_[col * std::size_t(m)];
       for (int q = 0; q < m; ++q) it->second[std::size_t(q)] += value[e] * zj[q];
     }
+    // Row `row` of W = A Z: the sums over each neighbouring particle's kept modes.
+    for (const auto& [rj, t] : sums) {
+      const int first = first_coarse_[std::size_t(rj)];
+      for (int q = 0; q < first_coarse_[std::size_t(rj) + 1] - first; ++q) {
+        w_column_.push_back(first + q);
+        w_value_.push_back(t[std::size_t(q)]);
+      }
+    }
+    w_start_[row + 1] = w_column_.size();
+    if (ri < 0) continue;
     const double* zi = &z_[row * std::size_t(m)];
     for (const auto& [rj, t] : sums) {
       auto [it, fresh] = block_of.try_emplace(key(ri, rj), blocks.size());
@@ -132,6 +142,24 @@ ParticleCoarseSpace::ParticleCoarseSpace(int dofs_per_node, const std::vector<in
                          " particles) is not positive definite: a particle is free (no support)");
 }
 
+void ParticleCoarseSpace::solve_coarse() const {
+  Eigen::Map<Eigen::VectorXd> c(coarse_.data(), Eigen::Index(dimension_));
+  c = factor_->ldlt.solve(c).eval();
+}
+
+void ParticleCoarseSpace::add_z_times_coarse(double sign, double* out) const {
+  const std::size_t m = std::size_t(modes_);
+  for (std::size_t row = 0; row < rows_; ++row) {
+    const int region = region_[row / std::size_t(dofs_per_node_)];
+    if (region < 0) continue;
+    const std::size_t first = std::size_t(first_coarse_[std::size_t(region)]);
+    const std::size_t kept = std::size_t(first_coarse_[std::size_t(region) + 1]) - first;
+    double sum = 0;
+    for (std::size_t k = 0; k < kept; ++k) sum += z_[row * m + k] * coarse_[first + k];
+    out[row] += sign * sum;
+  }
+}
+
 void ParticleCoarseSpace::apply(const double* r, double* y) const {
   const std::size_t m = std::size_t(modes_);
   std::fill(coarse_.begin(), coarse_.end(), 0.0);
@@ -142,18 +170,28 @@ void ParticleCoarseSpace::apply(const double* r, double* y) const {
     const std::size_t kept = std::size_t(first_coarse_[std::size_t(region) + 1]) - first;
     for (std::size_t k = 0; k < kept; ++k) coarse_[first + k] += z_[row * m + k] * r[row];
   }
-  Eigen::Map<Eigen::VectorXd> c(coarse_.data(), Eigen::Index(dimension_));
-  c = factor_->ldlt.solve(c).eval();
+  solve_coarse();
+  std::fill(y, y + rows_, 0.0);
+  add_z_times_coarse(1.0, y);
+}
+
+void ParticleCoarseSpace::project(const double* r, double* y, double* a_y) const {
+  apply(r, y);
   for (std::size_t row = 0; row < rows_; ++row) {
-    const int region = region_[row / std::size_t(dofs_per_node_)];
     double sum = 0;
-    if (region >= 0) {
-      const std::size_t first = std::size_t(first_coarse_[std::size_t(region)]);
-      const std::size_t kept = std::size_t(first_coarse_[std::size_t(region) + 1]) - first;
-      for (std::size_t k = 0; k < kept; ++k) sum += z_[row * m + k] * coarse_[first + k];
-    }
-    y[row] = sum;
+    for (std::size_t e = w_start_[row]; e < w_start_[row + 1]; ++e)
+      sum += w_value_[e] * coarse_[std::size_t(w_column_[e])];
+    a_y[row] = sum;
   }
+}
+
+void ParticleCoarseSpace::subtract_projected_product(const double* z, double* out) const {
+  std::fill(coarse_.begin(), coarse_.end(), 0.0);
+  for (std::size_t row = 0; row < rows_; ++row)
+    for (std::size_t e = w_start_[row]; e < w_start_[row + 1]; ++e)
+      coarse_[std::size_t(w_column_[e])] += w_value_[e] * z[row];
+  solve_coarse();
+  add_z_times_coarse(-1.0, out);
 }
 
 }  // namespace forcechain::lattice::detail

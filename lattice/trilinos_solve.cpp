@@ -168,41 +168,40 @@ Teuchos::RCP<Matrix> build_matrix(DistributedSystem& system, const RCP<const Map
 
 /// The balancing (BNN) form of a preconditioner B with the exact coarse space Q = Z E⁻¹ Zᵀ:
 /// M⁻¹ = Q + (I − Q A) B (I − A Q), symmetric positive definite with B, for CG. The
-/// eigenvalues that B leaves small on Z (near-mechanisms of particles) go to one; two products
-/// with A and two coarse solves per application.
+/// eigenvalues that B leaves small on Z (near-mechanisms of particles) go to one. Its products
+/// with A go through W = A Z (ParticleCoarseSpace::project), so an application costs B, two
+/// coarse solves and two products with W.
 class DeflatedPreconditioner : public OP {
  public:
-  DeflatedPreconditioner(RCP<const OP> B, RCP<const OP> A,
-                         std::shared_ptr<const ParticleCoarseSpace> coarse)
-      : B_(std::move(B)), A_(std::move(A)), coarse_(std::move(coarse)) {}
-  RCP<const Map> getDomainMap() const override { return A_->getDomainMap(); }
-  RCP<const Map> getRangeMap() const override { return A_->getRangeMap(); }
+  DeflatedPreconditioner(RCP<const OP> B, std::shared_ptr<const ParticleCoarseSpace> coarse)
+      : B_(std::move(B)), coarse_(std::move(coarse)) {}
+  RCP<const Map> getDomainMap() const override { return B_->getDomainMap(); }
+  RCP<const Map> getRangeMap() const override { return B_->getRangeMap(); }
   void apply(const MV& X, MV& Y, Teuchos::ETransp mode = Teuchos::NO_TRANS,
              Scalar alpha = Teuchos::ScalarTraits<Scalar>::one(),
              Scalar beta = Teuchos::ScalarTraits<Scalar>::zero()) const override {
     if (mode != Teuchos::NO_TRANS || alpha != 1.0 || beta != 0.0)
       throw std::logic_error("DeflatedPreconditioner: only Y = M⁻¹ X");
-    const std::size_t columns = X.getNumVectors();
-    if (y_.is_null() || y_->getNumVectors() != 1) {
+    if (y_.is_null()) {
       y_ = rcp(new MV(getRangeMap(), 1));
       t_ = rcp(new MV(getRangeMap(), 1));
       z_ = rcp(new MV(getRangeMap(), 1));
     }
-    for (std::size_t j = 0; j < columns; ++j) {
+    for (std::size_t j = 0; j < X.getNumVectors(); ++j) {
       const auto x = X.getVector(j);
       auto out = Y.getVectorNonConst(j);
-      coarse_->apply(x->getData().getRawPtr(), y_->getDataNonConst(0).getRawPtr());  // y = Q x
-      A_->apply(*y_, *t_);
-      t_->update(1.0, *x, -1.0);  // t = x − A y
-      B_->apply(*t_, *z_);        // z = B t
-      A_->apply(*z_, *t_);
-      coarse_->apply(t_->getData(0).getRawPtr(), out->getDataNonConst().getRawPtr());
-      out->update(1.0, *y_, 1.0, *z_, -1.0);  // y + z − Q A z
+      coarse_->project(x->getData().getRawPtr(), y_->getDataNonConst(0).getRawPtr(),
+                       t_->getDataNonConst(0).getRawPtr());  // y = Q x, t = A y
+      t_->update(1.0, *x, -1.0);                             // t = x − A y
+      B_->apply(*t_, *z_);                                   // z = B t
+      out->update(1.0, *y_, 1.0, *z_, 0.0);
+      coarse_->subtract_projected_product(z_->getData(0).getRawPtr(),
+                                          out->getDataNonConst().getRawPtr());  // y + z − Q A z
     }
   }
 
  private:
-  RCP<const OP> B_, A_;
+  RCP<const OP> B_;
   std::shared_ptr<const ParticleCoarseSpace> coarse_;
   mutable RCP<MV> y_, t_, z_;
 };
@@ -236,7 +235,8 @@ int coarse_max_rows(long long global_rows) {
 
 /// The lattice defaults (see the report in solve_distributed), then the XML "MueLu" sublist.
 Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coordinates,
-                                        long long global_rows, const Teuchos::ParameterList* xml) {
+                                        long long global_rows, bool deflated,
+                                        const Teuchos::ParameterList* xml) {
   Teuchos::ParameterList p;
   p.set("verbosity", "none");
   p.set("number of equations", dofs_per_node);
@@ -322,9 +322,9 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // reference 3D sample, 40 % of the fine level's): its smoothing and Galerkin product cost
     // most of the setup and its sweeps as much as the fine level's. Unsmoothed there, the
     // iterations the weaker coarse space costs are the particles' near-mechanisms, which the
-    // particle coarse space (ParticleCoarseSpace) takes exactly (bench/README.md, "LEM solver
-    // defaults").
-    if (dofs_per_node == 6) p.sublist("level 2").set("sa: damping factor", 0.0);
+    // particle coarse space (ParticleCoarseSpace) takes exactly; without it, the smoothed one
+    // (bench/README.md, "LEM solver defaults").
+    if (dofs_per_node == 6 && deflated) p.sublist("level 2").set("sa: damping factor", 0.0);
     // A tentative (unsmoothed) prolongator on level 1 too: the smoothed one costs most of the
     // setup (its smoothing and the level-1 Galerkin product) and doubles level 1's nonzeros
     // per row. With the drop tolerance of 0.15 above, the aggregates stay inside particles and
@@ -673,9 +673,15 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
       // true residual above stays Tpetra's: an independent check of them.
       RCP<OP> fine_blocks;
       if (parameters.preconditioner == "muelu") {
+        // The particle coarse space (ParticleCoarseSpace): one rank, a lattice with particles.
+        const bool deflate =
+            (parameters.particle_coarse_space == "on" ||
+             (parameters.particle_coarse_space == "auto" && system.dofs_per_node == 6)) &&
+            size == 1 && !system.node_particle.empty() &&
+            *std::max_element(system.node_particle.begin(), system.node_particle.end()) >= 0;
         Teuchos::ParameterList muelu =
             muelu_parameters(system.dofs_per_node, size, !system.node_coordinates.empty(),
-                             system.global_rows, has_xml_muelu ? &xml_muelu : nullptr);
+                             system.global_rows, deflate, has_xml_muelu ? &xml_muelu : nullptr);
         // Rigid-body modes of the scaled operator: Ã (D^{1/2} z) = D^{-1/2} A z ≈ 0.
         const std::size_t modes = system.near_nullspace.size();
         if (modes > 0) {
@@ -729,11 +735,7 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
               std::string("lem: MueLu parameters (defaults and XML \"MueLu\" sublist): ") +
               e.what());
         }
-        const bool deflate =
-            parameters.particle_coarse_space == "on" ||
-            (parameters.particle_coarse_space == "auto" && system.dofs_per_node == 6);
-        if (deflate && size == 1 && !system.node_particle.empty() &&
-            *std::max_element(system.node_particle.begin(), system.node_particle.end()) >= 0) {
+        if (deflate) {
           ScopedTimer coarse_timer(timings, system.label + ".setup.particle_coarse_space");
           std::vector<std::vector<double>> modes(system.near_nullspace);
           for (auto& mode : modes)
@@ -742,9 +744,7 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
           auto coarse = std::make_shared<const ParticleCoarseSpace>(
               system.dofs_per_node, system.node_particle, modes, system.rhs.size(),
               local.graph.row_map.data(), local.graph.entries.data(), local.values.data());
-          preconditioner = rcp(new DeflatedPreconditioner(
-              preconditioner,
-              fine_blocks.is_null() ? RCP<const OP>(As) : RCP<const OP>(fine_blocks), coarse));
+          preconditioner = rcp(new DeflatedPreconditioner(preconditioner, coarse));
           preconditioner_text += ", deflated by the particles' rigid motions (" +
                                  std::to_string(coarse->dimension()) + " modes of " +
                                  std::to_string(coarse->regions()) + " particles, exact)";

@@ -68,7 +68,7 @@ struct LatticeParameters {
 /// boundary_nodes: "bottom", "top", "left", "right" (nodes exactly on those faces),
 /// "corner" (the bottom node of smallest x) and "corner-right" (the bottom node of largest x).
 ///
-/// 3D (the box only; y is vertical). Random lattice: the corners, points along the 12 edges
+/// 3D (the box only; z is vertical). Random lattice: the corners, points along the 12 edges
 /// (spaced L/⌈L/spacing⌉), on each face a 2D random sequential addition seeded by its edges'
 /// points, then the interior by 3D random sequential addition, each stage until
 /// `max_consecutive_failures` consecutive rejections. FCC lattice: the sites from box.min, every

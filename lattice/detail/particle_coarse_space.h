@@ -31,15 +31,25 @@ class ParticleCoarseSpace {
   std::size_t regions() const { return regions_; }
   /// y = Z E⁻¹ Zᵀ r (rows entries each; y zero outside the particles).
   void apply(const double* r, double* y) const;
+  /// y = Q r and a_y = A y, the latter by W = A Z (stored: a dozen entries a row against
+  /// A's eighty in 3D), not by a product with A.
+  void project(const double* r, double* y, double* a_y) const;
+  /// out −= Q A z, as Z E⁻¹ Wᵀ z.
+  void subtract_projected_product(const double* z, double* out) const;
 
  private:
   struct Factor;
   int modes_ = 0;
   int dofs_per_node_ = 0;
   std::size_t rows_ = 0, regions_ = 0, dimension_ = 0;
-  std::vector<int> region_;        // per node
-  std::vector<int> first_coarse_;  // per region: its first coarse index
-  std::vector<double> z_;          // per row: modes_ coefficients (zero for a dropped mode)
+  std::vector<int> region_;           // per node
+  std::vector<int> first_coarse_;     // per region: its first coarse index
+  std::vector<double> z_;             // per row: modes_ coefficients (zero for a dropped mode)
+  std::vector<std::size_t> w_start_;  // W = A Z by rows (CSR): rows + 1 entries
+  std::vector<int> w_column_;         // coarse index
+  std::vector<double> w_value_;
+  void solve_coarse() const;                                // coarse_ ← E⁻¹ coarse_
+  void add_z_times_coarse(double sign, double* out) const;  // out += sign Z coarse_
   std::unique_ptr<Factor> factor_;
   mutable std::vector<double> coarse_;  // scratch: Zᵀ r
 };

@@ -87,9 +87,8 @@ TEST(Mpi, TwoRanksGiveTheSerial3DSolution) {
   EXPECT_EQ(parallel.number("dim"), 3);
   EXPECT_EQ(parallel.number("lattice.nodes"), serial.number("lattice.nodes"));
   EXPECT_EQ(parallel.number("lattice.dofs"), 6 * serial.number("lattice.nodes"));
-  // As in 2D: both solves stop at a relative residual of 1e-10, the figures agree to 1e-7
-  // (lem.boundary_stress_yy is the vertical one, σ_zz, in 3D).
-  for (const char* key : {"lem.boundary_stress_yy", "lem.elastic_energy", "lem.mean_stress.zz"})
+  // As in 2D: both solves stop at a relative residual of 1e-10, the figures agree to 1e-7.
+  for (const char* key : {"lem.boundary_stress_zz", "lem.elastic_energy", "lem.mean_stress.zz"})
     EXPECT_NEAR(parallel.number(key), serial.number(key), 1e-7 * std::abs(serial.number(key)))
         << key;
   for (const char* dataset : {"/lem/displacement", "/lem/rotation", "/lem/node_stress"})

@@ -104,4 +104,27 @@ TEST_F(ParticleCoarseSpaceTest, DropsTheModesOfAParticleWithoutNodes) {
   EXPECT_EQ(space.dimension(), 4u * 6u);
 }
 
+TEST_F(ParticleCoarseSpaceTest, ProductsThroughAZAreThoseOfA) {
+  // project gives A y through W = A Z, subtract_projected_product Q A z through Wᵀ: both
+  // against the dense products, to round-off.
+  const Csr c = to_csr(A);
+  const ParticleCoarseSpace space(dofs, region, modes, std::size_t(rows), c.row_start.data(),
+                                  c.column.data(), c.value.data());
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::VectorXd r(rows), z(rows);
+  for (int i = 0; i < rows; ++i) {
+    r[i] = u(random);
+    z[i] = u(random);
+  }
+  Eigen::VectorXd y(rows), a_y(rows);
+  space.project(r.data(), y.data(), a_y.data());
+  EXPECT_LT((y - q(space, r)).norm(), 1e-14 * y.norm());
+  EXPECT_LT((a_y - A * y).norm(), 1e-12 * a_y.norm());
+  Eigen::VectorXd out = r;
+  space.subtract_projected_product(z.data(), out.data());
+  const Eigen::VectorXd expected = r - q(space, A * z);
+  EXPECT_LT((out - expected).norm(), 1e-12 * expected.norm());
+}
+
 }  // namespace
