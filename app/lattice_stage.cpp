@@ -348,7 +348,10 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   s.set("lattice.sampled_nodes", sampled_nodes);
   s.set("lattice.resolution", resolution);  // mean bond length / d_min
   s.set("lattice.nodes_per_d_min", 1.0 / resolution);
-  s.set("lattice.target_matrix_volume_fraction", labels.target_matrix_volume_fraction);
+  // With Fill pores the Matrix volume fraction entry is ignored: it is no target.
+  s.set("lattice.fill_pores", fill_pores_);
+  if (!fill_pores_)
+    s.set("lattice.target_matrix_volume_fraction", labels.target_matrix_volume_fraction);
   s.set("lattice.matrix_volume_fraction", labels.matrix_volume_fraction);
   s.set("lattice.pore_fraction_available", labels.pore_fraction_available);
   s.set("lattice.bridge_width_factor", labels.width_factor);
@@ -360,11 +363,13 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
   s.set("lattice.removed_void_nodes", labels.removed_nodes);
   s.set("lattice.floating_clusters", floating_clusters);
   s.set("lattice.floating_nodes", floating_nodes);
-  ctx.reporter.message("lattice", std::to_string(lattice.nodes()) + " nodes, " +
-                                      std::to_string(lattice.bonds()) + " bonds, resolution " +
-                                      std::to_string(resolution) + " d_min, matrix fraction " +
-                                      std::to_string(labels.matrix_volume_fraction) + " (target " +
-                                      std::to_string(labels.target_matrix_volume_fraction) + ")");
+  ctx.reporter.message(
+      "lattice",
+      std::to_string(lattice.nodes()) + " nodes, " + std::to_string(lattice.bonds()) +
+          " bonds, resolution " + std::to_string(resolution) + " d_min, matrix fraction " +
+          std::to_string(labels.matrix_volume_fraction) +
+          (fill_pores_ ? std::string(" (Fill pores)")
+                       : " (target " + std::to_string(labels.target_matrix_volume_fraction) + ")"));
 }
 
 template class LatticeStage<2>;
