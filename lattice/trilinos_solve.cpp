@@ -682,14 +682,16 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
         Teuchos::ParameterList muelu =
             muelu_parameters(system.dofs_per_node, size, !system.node_coordinates.empty(),
                              system.global_rows, deflate, has_xml_muelu ? &xml_muelu : nullptr);
-        // Rigid-body modes of the scaled operator: Ã (D^{1/2} z) = D^{-1/2} A z ≈ 0.
-        const std::size_t modes = system.near_nullspace.size();
-        if (modes > 0) {
-          auto nullspace = rcp(new MV(map, modes));
-          for (std::size_t m = 0; m < modes; ++m) {
+        // Rigid-body modes of the scaled operator: Ã (D^{1/2} z) = D^{-1/2} A z ≈ 0 (MueLu's
+        // near-nullspace, and the particle coarse space's modes on each particle).
+        std::vector<std::vector<double>> scaled_modes(system.near_nullspace);
+        for (auto& mode : scaled_modes)
+          for (std::size_t i = 0; i < mode.size(); ++i) mode[i] /= s[i];
+        if (!scaled_modes.empty()) {
+          auto nullspace = rcp(new MV(map, scaled_modes.size()));
+          for (std::size_t m = 0; m < scaled_modes.size(); ++m) {
             auto data = nullspace->getDataNonConst(m);
-            for (std::size_t i = 0; i < system.rhs.size(); ++i)
-              data[i] = system.near_nullspace[m][i] / s[i];
+            std::copy(scaled_modes[m].begin(), scaled_modes[m].end(), data.begin());
           }
           muelu.sublist("user data").set("Nullspace", nullspace);
         }
@@ -737,12 +739,9 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
         }
         if (deflate) {
           ScopedTimer coarse_timer(timings, system.label + ".setup.particle_coarse_space");
-          std::vector<std::vector<double>> modes(system.near_nullspace);
-          for (auto& mode : modes)
-            for (std::size_t i = 0; i < mode.size(); ++i) mode[i] /= s[i];
           const auto local = As->getLocalMatrixHost();
           auto coarse = std::make_shared<const ParticleCoarseSpace>(
-              system.dofs_per_node, system.node_particle, modes, system.rhs.size(),
+              system.dofs_per_node, system.node_particle, scaled_modes, system.rhs.size(),
               local.graph.row_map.data(), local.graph.entries.data(), local.values.data());
           preconditioner = rcp(new DeflatedPreconditioner(preconditioner, coarse));
           preconditioner_text += ", deflated by the particles' rigid motions (" +

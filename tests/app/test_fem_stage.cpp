@@ -136,12 +136,15 @@ TEST(Verify, AFaultPutInOnPurposeFailsItsCasesAfterTheWholeReport) {
   struct Fault {
     const char* name;
     std::vector<std::string> broken;
+    const char* unreached;  // a case of the other family, which must still pass
   };
-  for (const Fault& fault :
-       {Fault{"fem-modulus",
-              {"fem-manufactured-q1", "fem-manufactured-q2", "fem-manufactured-p1",
-               "fem-manufactured-p2"}},
-        Fault{"md-time-step", {"md-collision-elastic", "md-collision-damped"}}}) {
+  for (const Fault& fault : {Fault{"fem-modulus",
+                                   {"fem-manufactured-q1", "fem-manufactured-q2",
+                                    "fem-manufactured-p1", "fem-manufactured-p2"},
+                                   "md-collision-elastic"},
+                             Fault{"md-time-step",
+                                   {"md-collision-elastic", "md-collision-damped"},
+                                   "fem-manufactured-q1"}}) {
     const fs::path out = fresh_dir(std::string("verify-") + fault.name);
     const auto r =
         run("verify --quick --quiet --output " + out.string() + " --fault " + fault.name);
@@ -157,11 +160,7 @@ TEST(Verify, AFaultPutInOnPurposeFailsItsCasesAfterTheWholeReport) {
     }
     // The cases the fault does not reach still pass (the LEM cases, which none reaches, are
     // not run).
-    EXPECT_TRUE(s.boolean(
-        std::string("cases.") +
-        (fault.broken.front()[0] == 'f' ? "md-collision-elastic" : "fem-manufactured-q1") +
-        ".passed"))
-        << fault.name;
+    EXPECT_TRUE(s.boolean(std::string("cases.") + fault.unreached + ".passed")) << fault.name;
     EXPECT_FALSE(s.contains("cases.lem-patch-random.passed")) << fault.name;
     const std::string report = forcechain::test::read_text(out / "report.md");
     EXPECT_NE(report.find(fault.broken.front() + " — FAILED"), std::string::npos) << fault.name;

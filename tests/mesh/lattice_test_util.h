@@ -7,6 +7,15 @@
 
 namespace forcechain::mesh::testing {
 
+/// The box [lo, hi] (not periodic).
+template <int dim>
+Box<dim> make_box(const Vec<dim>& lo, const Vec<dim>& hi) {
+  Box<dim> box;
+  box.min = lo;
+  box.max = hi;
+  return box;
+}
+
 template <int dim>
 LatticeGeometry<dim> random_lattice(const Box<dim>& box, double spacing, std::uint64_t seed = 1,
                                     std::size_t failures = 2000) {

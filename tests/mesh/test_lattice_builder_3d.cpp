@@ -21,13 +21,7 @@ using namespace forcechain::mesh;
 
 namespace {
 
-Box<3> make_box(const Vec<3>& lo, const Vec<3>& hi) {
-  Box<3> box;
-  box.min = lo;
-  box.max = hi;
-  return box;
-}
-
+using mesh::testing::make_box;
 using mesh::testing::random_lattice;
 
 // The FCC lattice of `cells` cubes of side √2 h per axis from `origin`: sites on every face.
@@ -37,7 +31,7 @@ LatticeGeometry<3> fcc_lattice(double h, int cells, const Vec<3>& origin) {
   p.spacing = h;
   RandomStream random(1, "lattice");
   const Vec<3> side = Vec<3>::Constant(cells * std::sqrt(2.0) * h);
-  return build_lattice(make_box(origin, origin + side), p, random);
+  return build_lattice(make_box<3>(origin, origin + side), p, random);
 }
 
 // The faces of a node's polyhedron, as lists of indices into cell_vertices.
@@ -102,7 +96,7 @@ TEST(RandomLattice3D, CellsAreClosedPolyhedraThatTileTheBox) {
   // and the cells tile the box. Rounding is ~1e-15 of each; the tolerances are 1e-12, which
   // also bounds what the dropped degenerate facets (area ≤ 1e-12 s²) leave open. Saturated,
   // and far from it (20 trials: larger holes, a wider mirror band).
-  const Box<3> box = make_box(Vec<3>(-1, 0.5, 2), Vec<3>(-0.2, 1.1, 2.7));
+  const Box<3> box = make_box<3>(Vec<3>(-1, 0.5, 2), Vec<3>(-0.2, 1.1, 2.7));
   const double s = 0.05;
   for (std::size_t failures : {std::size_t(2000), std::size_t(20)}) {
     const auto lattice = random_lattice(box, s, 7, failures);
@@ -140,7 +134,7 @@ TEST(RandomLattice3D, BondsAreTheSharedFacetsOfTheCells) {
   // plane (its centroid equidistant from both nodes, 1e-12 s); its second moment has no part
   // along the normal and its smaller principal value is bond_facet_inertia (1e-12 of the
   // trace); the polar moment is at least a disk's, A²/2π (an isoperimetric bound).
-  const Box<3> box = make_box(Vec<3>(0, 0, 0), Vec<3>(0.7, 0.5, 0.6));
+  const Box<3> box = make_box<3>(Vec<3>(0, 0, 0), Vec<3>(0.7, 0.5, 0.6));
   const double s = 0.05;
   const auto lattice = random_lattice(box, s, 11);
   ASSERT_EQ(lattice.bond_facet_second_moment.size(), lattice.bonds());
@@ -181,7 +175,7 @@ TEST(RandomLattice3D, RespectsTheRejectionDistance) {
   // faces are ≥ s/√2 apart (the faces' own random addition, denser so that only their nodes'
   // cells reach the faces); the edges' points are L/⌈L/s⌉ apart. So is every bond with a bulk
   // node at least s long.
-  const Box<3> box = make_box(Vec<3>(0, 0, 0), Vec<3>(0.5, 0.4, 0.3));
+  const Box<3> box = make_box<3>(Vec<3>(0, 0, 0), Vec<3>(0.5, 0.4, 0.3));
   const double s = 0.05;
   const auto lattice = random_lattice(box, s, 3);
   std::vector<bool> on_edge(lattice.nodes()), on_face(lattice.nodes());
@@ -212,7 +206,7 @@ TEST(RandomLattice3D, OnlyAFacesNodesHaveCellsOnIt) {
   // A bulk node's cell never reaches a face of the box (the faces' nodes are s/√2 apart and the
   // bulk's ≥ s from them): the faces' loads go to their sets' nodes, as a uniform strain on a
   // lattice of facet springs with α = 1 needs to be exact. Brute force over every cell face.
-  const Box<3> box = make_box(Vec<3>(0, 0, 0), Vec<3>(0.5, 0.4, 0.3));
+  const Box<3> box = make_box<3>(Vec<3>(0, 0, 0), Vec<3>(0.5, 0.4, 0.3));
   const auto lattice = random_lattice(box, 0.04, 8);
   std::size_t on_box = 0;
   for (std::size_t a = 0; a < lattice.nodes(); ++a)
@@ -256,7 +250,7 @@ TEST(RandomLattice3D, BoundarySetsHoldTheNodesOnEachFace) {
   // Each face's set is exactly the nodes on that plane (brute force), z vertical; "corner" is
   // the bottom node nearest the (x min, y min) edge, here the box corner itself (a node), and
   // "corner-right" the one at (x max, y min, z min).
-  const Box<3> box = make_box(Vec<3>(0.1, -0.2, 0.3), Vec<3>(0.6, 0.2, 0.65));
+  const Box<3> box = make_box<3>(Vec<3>(0.1, -0.2, 0.3), Vec<3>(0.6, 0.2, 0.65));
   const auto lattice = random_lattice(box, 0.05, 5);
   const std::pair<const char*, std::pair<int, bool>> faces[] = {
       {"left", {0, false}}, {"right", {0, true}},   {"front", {1, false}},
@@ -285,7 +279,7 @@ TEST(RandomLattice3D, BoundarySetsHoldTheNodesOnEachFace) {
 }
 
 TEST(RandomLattice3D, RepeatsForASeed) {
-  const Box<3> box = make_box(Vec<3>(0, 0, 0), Vec<3>(0.4, 0.4, 0.4));
+  const Box<3> box = make_box<3>(Vec<3>(0, 0, 0), Vec<3>(0.4, 0.4, 0.4));
   const auto a = random_lattice(box, 0.06, 5), b = random_lattice(box, 0.06, 5),
              c = random_lattice(box, 0.06, 6);
   EXPECT_EQ(a.node_position, b.node_position);
@@ -386,7 +380,7 @@ TEST(FccLattice, CellsAreClosedAndTheCornerIsTheBoxCorner) {
 
 TEST(Lattice3D, RejectsWhatIsNot3D) {
   // The triangular lattice is 2D, FCC 3D; the circular shapes and the conforming solid are 2D.
-  const Box<3> box = make_box(Vec<3>(0, 0, 0), Vec<3>(1, 1, 1));
+  const Box<3> box = make_box<3>(Vec<3>(0, 0, 0), Vec<3>(1, 1, 1));
   RandomStream random(1, "lattice");
   LatticeParameters p;
   p.spacing = 0.1;

@@ -16,6 +16,7 @@
 #include "core/packing_generation.h"
 #include "mesh/phase_labelling.h"
 #include "tests/mesh/cubic_lattice.h"
+#include "tests/mesh/lattice_test_util.h"
 #include "tests/mesh/mesh_test_util.h"
 
 using namespace forcechain;
@@ -24,12 +25,7 @@ using namespace forcechain::mesh::test_util;
 
 namespace {
 
-Box<3> make_box(const Vec<3>& lo, const Vec<3>& hi) {
-  Box<3> box;
-  box.min = lo;
-  box.max = hi;
-  return box;
-}
+using mesh::testing::make_box;
 
 double ball(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
 
@@ -141,7 +137,7 @@ TwoSphereBridge oblique_bridge() {
   b.length = 0.4;
   return b;
 }
-const Box<3> bridge_box = make_box(Vec<3>::Zero(), Vec<3>(0.8, 0.55, 0.5));
+const Box<3> bridge_box = make_box<3>(Vec<3>::Zero(), Vec<3>(0.8, 0.55, 0.5));
 constexpr double bridge_spacing = 0.0125;
 
 }  // namespace
@@ -149,7 +145,7 @@ constexpr double bridge_spacing = 0.0125;
 TEST(BallBoxIntersection, MatchesClosedForms) {
   // The quadrature is asked for 1e-14 of the ball; 1e-12 leaves room for the rounding of a
   // few hundred slice areas.
-  const Box<3> box = make_box(Vec<3>::Zero(), Vec<3>(2, 1, 1.5));
+  const Box<3> box = make_box<3>(Vec<3>::Zero(), Vec<3>(2, 1, 1.5));
   const double r = 0.3, v = ball(r), tol = 1e-12 * v;
   EXPECT_NEAR(ball_box_intersection_volume(Vec<3>(1, 0.5, 0.7), r, box), v, tol);
   EXPECT_NEAR(ball_box_intersection_volume(Vec<3>(1, 0.5, 0), r, box), v / 2, tol);     // face
@@ -169,9 +165,10 @@ TEST(BallBoxIntersection, MatchesClosedForms) {
   }
   // A slab |z| ≤ a through the centre: ∫_{−a}^{a} π(r² − z²) dz = π(2ar² − 2a³/3).
   const double a = 0.13;
-  EXPECT_NEAR(ball_box_intersection_volume(Vec<3>(1, 0.5, 0.7), r,
-                                           make_box(Vec<3>(0, 0, 0.7 - a), Vec<3>(2, 1, 0.7 + a))),
-              M_PI * (2 * a * r * r - 2 * a * a * a / 3), tol);
+  EXPECT_NEAR(
+      ball_box_intersection_volume(Vec<3>(1, 0.5, 0.7), r,
+                                   make_box<3>(Vec<3>(0, 0, 0.7 - a), Vec<3>(2, 1, 0.7 + a))),
+      M_PI * (2 * a * r * r - 2 * a * a * a / 3), tol);
   // Eight boxes meeting at a point inside the ball partition it: each piece is cut by three
   // faces at offsets of no symmetry (corners and edges of the box inside the ball).
   const Vec<3> c(0.5, 0.5, 0.5), split(0.62, 0.41, 0.47);
@@ -212,7 +209,7 @@ TEST(PhaseLabelling3d, SphereHoldsExactlyTheNodesWithinItsRadius) {
   // would show there. The error's spread over the offsets falls as (h/r)² (the variance of a
   // ball's lattice-point count over translations grows as its surface, (r/h)²): it must fall
   // by more than 2 when h halves (4 in theory; the rms of 16 values scatters by ~20 %).
-  const Box<3> box = make_box(Vec<3>::Zero(), Vec<3>::Ones());
+  const Box<3> box = make_box<3>(Vec<3>::Zero(), Vec<3>::Ones());
   const double r = 0.3;
   const Vec<3> c0(0.5037, 0.4921, 0.5113);
   std::vector<double> rms;
@@ -273,7 +270,7 @@ TEST(PhaseLabelling3d, SphereHoldsExactlyTheNodesWithinItsRadius) {
 TEST(PhaseLabelling3d, SphereOnAFaceIsHalvedByTheBox) {
   // Centred on the face z = 0, whose nodes hold half cells: the exact reference is half the
   // ball (ball_box_intersection_volume), and Σ V is within the cut cells' volume of it.
-  const Box<3> box = make_box(Vec<3>::Zero(), Vec<3>::Ones());
+  const Box<3> box = make_box<3>(Vec<3>::Zero(), Vec<3>::Ones());
   const double h = 1.0 / 40, r = 0.3;
   const Vec<3> c(0.5037, 0.4921, 0);
   Packing<3> packing;
@@ -297,7 +294,7 @@ TEST(PhaseLabelling3d, TouchingAndOverlappingSpheresHaveContactBondsAlongTheirCh
   // on the bond's line clipped to the bond, here along a lattice axis d: the sphere spans
   // c_d ± √(r² − ρ²) at the bond's distance ρ from the line through c along d. Tolerance: the
   // rounding of the chord's root, 1e-12 of h.
-  const Box<3> box = make_box(Vec<3>::Zero(), Vec<3>(1, 0.6, 0.6));
+  const Box<3> box = make_box<3>(Vec<3>::Zero(), Vec<3>(1, 0.6, 0.6));
   const double h = 0.02, r1 = 0.25, r2 = 0.23;
   const Vec<3> c1(0.2607, 0.3013, 0.2989), e = Vec<3>(1, 0.1, -0.05).normalized();
   for (double overlap : {0.0, 0.02}) {
@@ -458,7 +455,7 @@ Packing<3> random_packing(std::uint64_t seed) {
   p.sizes.d_max = 0.24;
   p.target_solid_fraction = 0.3;
   RandomStream random(seed, "labelling 3d test");
-  return random_sequential_addition<3>(make_box(Vec<3>::Zero(), Vec<3>::Ones()), p, random,
+  return random_sequential_addition<3>(make_box<3>(Vec<3>::Zero(), Vec<3>::Ones()), p, random,
                                        Reporter(true));
 }
 
@@ -538,7 +535,7 @@ TEST(Connectivity3d, SphereWithoutABridgeToTheBottomFloatsAndIsRemoved) {
   // Spheres 0 (crossing the bottom face y = 0) and 1 are bridged (gap 0.02 < 0.1·d); sphere 2
   // is 0.08 from sphere 1 and farther from 0: its nodes form the only cluster without a bottom
   // node.
-  auto lattice = cubic_lattice(make_box(Vec<3>::Zero(), Vec<3>(1, 1.2, 1)), 0.025);
+  auto lattice = cubic_lattice(make_box<3>(Vec<3>::Zero(), Vec<3>(1, 1.2, 1)), 0.025);
   Packing<3> packing;
   packing.box = lattice.box;
   packing.add(Vec<3>(0.3013, 0.15, 0.5021), 0.2);
