@@ -292,6 +292,7 @@ void LatticeStage<dim>::run(RunContext<dim>& ctx) const {
     ScopedTimer timer(ctx.timings, "lattice.build");
     ctx.lattice = mesh::build_lattice<dim>(domain, lp, random, ctx.reporter);
   }
+  ctx.timings.record_memory("lattice.build");
   auto& lattice = *ctx.lattice;
   const std::size_t sampled_nodes = lattice.nodes();
   const double resolution = mesh::mean_bond_length(lattice) / d_min;

@@ -215,6 +215,7 @@ struct Pipeline {
       if (s == "analysis") analysis->run(ctx);
       if (s == "compare") compare->run(ctx);
       if (s == "output") output->run(ctx);
+      ctx.timings.record_memory(s);
     }
   }
 };
@@ -261,6 +262,10 @@ void run_dim(const RunOptions& options, MPI_Comm comm) {
   if (!options.allocator.empty()) ctx.summary.set("allocator", options.allocator);
   for (const auto& [name, seconds] : ctx.timings.seconds())
     ctx.summary.set_in("timings", name, seconds);
+  for (const auto& [name, mark] : ctx.timings.memory()) {
+    ctx.summary.set_in("memory.peak_mib", name, mark.peak_mib);
+    ctx.summary.set_in("memory.resident_mib", name, mark.resident_mib);
+  }
   std::ostringstream resolved;
   pipeline.prm.print_parameters(resolved, dealii::ParameterHandler::PRM);
   write_text_file_atomically(ctx.output_path("scene.resolved.prm"), resolved.str());

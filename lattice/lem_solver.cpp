@@ -395,6 +395,7 @@ LatticeSolution<dim> solve_lem_displacements(const LatticeGeometry<dim>& lattice
       }
     }
   }
+  timings.record_memory("lem.assemble");
 
   detail::LinearSolveResult result =
       detail::solve_distributed(std::move(system), parameters, comm, timings, reporter);

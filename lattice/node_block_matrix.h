@@ -49,6 +49,19 @@ class NodeBlockMatrix {
   /// The diagonal of A (rows entries): for D⁻¹ of the smoother.
   std::vector<double> diagonal() const;
 
+  /// Calls f(a, b, block) for every stored block: node a's diagonal block (b = a) and each
+  /// coupling to a node b > a, `block` its dofs_per_node² values, row-major (rows of node a,
+  /// columns of node b; the block (b, a) is its transpose). Owned nodes only: the ghost
+  /// columns are not blocks.
+  template <class F>
+  void for_each_block(F&& f) const {
+    const std::size_t n2 = std::size_t(dofs_per_node_) * std::size_t(dofs_per_node_);
+    const std::size_t nodes = block_start_.empty() ? 0 : block_start_.size() - 1;
+    for (std::size_t a = 0; a < nodes; ++a)
+      for (std::size_t k = block_start_[a]; k < block_start_[a + 1]; ++k)
+        f(a, std::size_t(block_column_[k]), &block_value_[k * n2]);
+  }
+
  private:
   template <int n>
   void build(const std::size_t* row_start, const int* column, const double* value,

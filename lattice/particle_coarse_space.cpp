@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "lattice/node_block_matrix.h"
 
 namespace forcechain::lattice::detail {
 
@@ -28,11 +29,114 @@ ParticleCoarseSpace::ParticleCoarseSpace(int dofs_per_node, const std::vector<in
       rows_(rows),
       region_(node_region),
       factor_(std::make_unique<Factor>()) {
+  set_modes(modes);
+  // W = A Z by rows: per row, t_q(R') = Σ_j a_ij z_jq over the row's columns in region R' (the
+  // rows' few neighbouring regions keep it to about m flops per nonzero).
+  const std::size_t m = std::size_t(modes_);
+  std::vector<std::pair<int, std::vector<double>>> sums;
+  w_start_.assign(rows + 1, 0);
+  for (std::size_t row = 0; row < rows; ++row) {
+    sums.clear();
+    for (std::size_t e = row_start[row]; e < row_start[row + 1]; ++e) {
+      const std::size_t col = std::size_t(column[e]);
+      const int rj = region_[col / std::size_t(dofs_per_node)];
+      if (rj < 0) continue;
+      auto it =
+          std::find_if(sums.begin(), sums.end(), [rj](const auto& s) { return s.first == rj; });
+      if (it == sums.end()) {
+        sums.emplace_back(rj, std::vector<double>(m, 0.0));
+        it = sums.end() - 1;
+      }
+      const double* zj = &z_[col * m];
+      for (std::size_t q = 0; q < m; ++q) it->second[q] += value[e] * zj[q];
+    }
+    // Row `row` of W: the sums over each neighbouring particle's kept modes.
+    for (const auto& [rj, t] : sums) {
+      const int first = first_coarse_[std::size_t(rj)];
+      for (int q = 0; q < first_coarse_[std::size_t(rj) + 1] - first; ++q) {
+        w_column_.push_back(first + q);
+        w_value_.push_back(t[std::size_t(q)]);
+      }
+    }
+    w_start_[row + 1] = w_column_.size();
+  }
+  factor_coarse_operator();
+}
+
+ParticleCoarseSpace::ParticleCoarseSpace(const std::vector<int>& node_region,
+                                         const std::vector<std::vector<double>>& modes,
+                                         const NodeBlockMatrix& A)
+    : modes_(static_cast<int>(modes.size())),
+      dofs_per_node_(A.dofs_per_node()),
+      rows_(A.rows()),
+      region_(node_region),
+      factor_(std::make_unique<Factor>()) {
+  if (A.has_ghosts())
+    throw std::invalid_argument("ParticleCoarseSpace: node blocks with ghosts (one rank only)");
+  set_modes(modes);
+  const std::size_t n = std::size_t(dofs_per_node_), m = std::size_t(modes_);
+  const std::size_t nodes = rows_ / n;
+  // The regions each node's rows of W reach: its own and its block neighbours' (both ways).
+  std::vector<std::vector<int>> reach(nodes);
+  A.for_each_block([&](std::size_t a, std::size_t b, const double*) {
+    if (region_[b] >= 0) reach[a].push_back(region_[b]);
+    if (b != a && region_[a] >= 0) reach[b].push_back(region_[a]);
+  });
+  // W's pattern: each row of node a, the kept modes of its regions in ascending order.
+  w_start_.assign(rows_ + 1, 0);
+  for (std::size_t a = 0; a < nodes; ++a) {
+    auto& r = reach[a];
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+    std::size_t width = 0;
+    for (int region : r)
+      width +=
+          std::size_t(first_coarse_[std::size_t(region) + 1] - first_coarse_[std::size_t(region)]);
+    for (std::size_t c = 0; c < n; ++c) w_start_[a * n + c + 1] = width;
+  }
+  for (std::size_t row = 0; row < rows_; ++row) w_start_[row + 1] += w_start_[row];
+  w_column_.resize(w_start_[rows_]);
+  w_value_.assign(w_start_[rows_], 0.0);
+  for (std::size_t a = 0; a < nodes; ++a)
+    for (std::size_t c = 0; c < n; ++c) {
+      std::size_t e = w_start_[a * n + c];
+      for (int region : reach[a])
+        for (int k = first_coarse_[std::size_t(region)]; k < first_coarse_[std::size_t(region) + 1];
+             ++k)
+          w_column_[e++] = k;
+    }
+  // W_row(region of b) += K_ab Z_b, and for b ≠ a W_row'(region of a) += K_abᵀ Z_a.
+  // Row `row` of W += Σ_j k_j z_node,j over the kept modes of `region`, k_j = k[j·stride].
+  const auto add = [&](std::size_t row, int region, const double* z_node, const double* k,
+                       std::size_t stride) {
+    const int first = first_coarse_[std::size_t(region)];
+    const int kept = first_coarse_[std::size_t(region) + 1] - first;
+    std::size_t e = w_start_[row];
+    while (w_column_[e] != first) ++e;  // the region's first mode in this row
+    for (int q = 0; q < kept; ++q) {
+      double sum = 0;
+      for (std::size_t j = 0; j < n; ++j) sum += k[j * stride] * z_node[j * m + std::size_t(q)];
+      w_value_[e + std::size_t(q)] += sum;
+    }
+  };
+  A.for_each_block([&](std::size_t a, std::size_t b, const double* block) {
+    if (region_[b] >= 0)
+      for (std::size_t i = 0; i < n; ++i)
+        add(a * n + i, region_[b], &z_[b * n * m], block + i * n, 1);
+    if (b != a && region_[a] >= 0)
+      for (std::size_t j = 0; j < n; ++j) add(b * n + j, region_[a], &z_[a * n * m], block + j, n);
+  });
+  factor_coarse_operator();
+}
+
+void ParticleCoarseSpace::set_modes(const std::vector<std::vector<double>>& modes) {
+  const std::size_t rows = rows_;
+  const int dofs_per_node = dofs_per_node_;
   if (dofs_per_node <= 0 || rows % std::size_t(dofs_per_node) != 0 ||
-      node_region.size() != rows / std::size_t(dofs_per_node))
+      region_.size() != rows / std::size_t(dofs_per_node))
     throw std::invalid_argument("ParticleCoarseSpace: regions do not match the rows");
-  for (const auto& m : modes)
-    if (m.size() != rows) throw std::invalid_argument("ParticleCoarseSpace: a mode's size");
+  for (const auto& mode : modes)
+    if (mode.size() != rows) throw std::invalid_argument("ParticleCoarseSpace: a mode's size");
   const int m = modes_;
   for (int r : region_) regions_ = std::max<std::size_t>(regions_, std::size_t(r + 1));
 
@@ -70,50 +174,33 @@ ParticleCoarseSpace::ParticleCoarseSpace(int dofs_per_node, const std::vector<in
   }
   dimension_ = std::size_t(first_coarse_[regions_]);
   coarse_.assign(dimension_, 0.0);
+}
 
-  // E = Zᵀ A Z by region pairs: per row, t_q(R') = Σ_j a_ij z_jq over the row's columns in
-  // region R', then block(R, R') += z_i tᵀ (the rows' few neighbouring regions keep it to about
-  // m flops per nonzero).
+void ParticleCoarseSpace::factor_coarse_operator() {
+  // E = Zᵀ W: each row i of a particle adds z_i ⊗ (its W row) to E's rows of that particle's
+  // modes (summed by region pairs, m × m each, before the sparse factorisation).
+  const int m = modes_;
   const auto key = [](int a, int b) {
     return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
   };
+  std::vector<int> region_of_coarse(dimension_);
+  for (std::size_t r = 0; r < regions_; ++r)
+    for (int k = first_coarse_[r]; k < first_coarse_[r + 1]; ++k)
+      region_of_coarse[std::size_t(k)] = int(r);
   std::unordered_map<std::uint64_t, std::size_t> block_of;
   std::vector<double> blocks;  // m × m per region pair, row-major
-  std::vector<std::pair<int, std::vector<double>>> sums;
-  w_start_.assign(rows + 1, 0);
-  for (std::size_t row = 0; row < rows; ++row) {
-    const int ri = region_[row / std::size_t(dofs_per_node)];
-    sums.clear();
-    for (std::size_t e = row_start[row]; e < row_start[row + 1]; ++e) {
-      const std::size_t col = std::size_t(column[e]);
-      const int rj = region_[col / std::size_t(dofs_per_node)];
-      if (rj < 0) continue;
-      auto it =
-          std::find_if(sums.begin(), sums.end(), [rj](const auto& s) { return s.first == rj; });
-      if (it == sums.end()) {
-        sums.emplace_back(rj, std::vector<double>(std::size_t(m), 0.0));
-        it = sums.end() - 1;
-      }
-      const double* zj = &z_[col * std::size_t(m)];
-      for (int q = 0; q < m; ++q) it->second[std::size_t(q)] += value[e] * zj[q];
-    }
-    // Row `row` of W = A Z: the sums over each neighbouring particle's kept modes.
-    for (const auto& [rj, t] : sums) {
-      const int first = first_coarse_[std::size_t(rj)];
-      for (int q = 0; q < first_coarse_[std::size_t(rj) + 1] - first; ++q) {
-        w_column_.push_back(first + q);
-        w_value_.push_back(t[std::size_t(q)]);
-      }
-    }
-    w_start_[row + 1] = w_column_.size();
+  for (std::size_t row = 0; row < rows_; ++row) {
+    const int ri = region_[row / std::size_t(dofs_per_node_)];
     if (ri < 0) continue;
     const double* zi = &z_[row * std::size_t(m)];
-    for (const auto& [rj, t] : sums) {
+    for (std::size_t e = w_start_[row]; e < w_start_[row + 1]; ++e) {
+      const int column = w_column_[e];
+      const int rj = region_of_coarse[std::size_t(column)];
       auto [it, fresh] = block_of.try_emplace(key(ri, rj), blocks.size());
       if (fresh) blocks.resize(blocks.size() + std::size_t(m * m), 0.0);
       double* block = &blocks[it->second];
-      for (int p = 0; p < m; ++p)
-        for (int q = 0; q < m; ++q) block[p * m + q] += zi[p] * t[std::size_t(q)];
+      const int q = column - first_coarse_[std::size_t(rj)];
+      for (int p = 0; p < m; ++p) block[p * m + q] += zi[p] * w_value_[e];
     }
   }
   std::vector<Eigen::Triplet<double>> triplets;

@@ -25,6 +25,7 @@
 #include "lattice/detail/muelu_preconditioner.h"
 #include "lattice/detail/particle_coarse_space.h"
 #include "lattice/lem_solver.h"
+#include "lattice/node_block_matrix.h"
 
 namespace forcechain::lattice {
 
@@ -325,6 +326,10 @@ Teuchos::ParameterList muelu_parameters(int dofs_per_node, int ranks, bool coord
     // particle coarse space (ParticleCoarseSpace) takes exactly; without it, the smoothed one
     // (bench/README.md, "LEM solver defaults").
     if (dofs_per_node == 6 && deflated) p.sublist("level 2").set("sa: damping factor", 0.0);
+    // The Galerkin products in one pass (Tpetra's R·A·P kernel) rather than A·P first: A·P of
+    // the tentative level-1 prolongator was the peak of the 3D solve's memory (0.48 GB at
+    // 0.5M DOF, as much as A itself; bench/README.md, "3D size series").
+    if (dofs_per_node == 6) p.set("rap: triple product", true);
     // A tentative (unsmoothed) prolongator on level 1 too: the smoothed one costs most of the
     // setup (its smoothing and the level-1 Galerkin product) and doubles level 1's nonzeros
     // per row. With the drop tolerance of 0.15 above, the aggregates stay inside particles and
@@ -528,7 +533,12 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
   // One matrix: unscaled for the direct solve on rank 0, scaled in place for CG (below).
   ScopedTimer matrix_timer(timings, system.label + ".setup.matrix");
   RCP<Matrix> A = build_matrix(system, map);
+  // The matrix owns its arrays from here on (they are freed with it).
+  system.row_start = SolverArray<std::size_t>();
+  system.column = SolverArray<int>();
+  system.value = SolverArray<double>();
   matrix_timer.stop();
+  timings.record_memory(system.label + ".setup.matrix");
   RCP<MV> b = to_vector(system.rhs, map);
   std::vector<double> b_norm(1);
   b->norm2(Teuchos::ArrayView<double>(b_norm));
@@ -538,13 +548,15 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
   // from the scaled matrix, without a second copy of K (0.6 GB at 2.5M DOF).
   RCP<Vector> scale;  // D^{-1/2} once A holds Ã, else null
   RCP<MV> y, bs;
+  // The product of the true residual: Ã, or its node blocks once Ã is released (below).
+  RCP<const OP> scaled_operator;
   auto true_residual = [&]() {
     MV r(map, 1);
     if (scale.is_null()) {
       A->apply(*x, r);
       r.update(1.0, *b, -1.0);
     } else {
-      A->apply(*y, r);
+      scaled_operator->apply(*y, r);
       r.update(1.0, *bs, -1.0);
       auto s = scale->getData();
       auto data = r.getDataNonConst(0);
@@ -608,6 +620,7 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
     }
     As->leftScale(*scale);  // in place: A holds Ã from here on
     As->rightScale(*scale);
+    scaled_operator = As;
     bs = rcp(new MV(map, 1));
     bs->elementWiseMultiply(1.0, *scale, *b, 0.0);
     y = rcp(new MV(map, 1));
@@ -672,6 +685,7 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
       // less memory traffic than Tpetra's scalar CSR (bench/README.md, "LEM size series"). The
       // true residual above stays Tpetra's: an independent check of them.
       RCP<OP> fine_blocks;
+      RCP<OP> muelu_operator;  // MueLu's own, when its finest level runs on node blocks
       if (parameters.preconditioner == "muelu") {
         // The particle coarse space (ParticleCoarseSpace): one rank, a lattice with particles.
         const bool deflate =
@@ -718,6 +732,7 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
             preconditioner_text += ", strength graphs built by forcechain (MueLu's classical rule)";
           // The blocks copy the scaled matrix, as MueLu has it.
           hierarchy_timer.stop();
+          timings.record_memory(system.label + ".setup.multigrid");
           ScopedTimer blocks_timer(timings, system.label + ".setup.node_blocks");
           if (!parameters.muelu_fine_level)
             fine_blocks = make_node_block_operator(As, system.dofs_per_node);
@@ -725,6 +740,7 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
             std::string why_not;
             RCP<OP> vcycle = make_node_block_vcycle(preconditioner, fine_blocks, muelu, why_not);
             if (!vcycle.is_null()) {
+              muelu_operator = preconditioner;
               preconditioner = vcycle;
               preconditioner_text += ", finest level on " + std::to_string(system.dofs_per_node) +
                                      "x" + std::to_string(system.dofs_per_node) + " node blocks";
@@ -732,21 +748,43 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
               preconditioner_text += ", finest level MueLu's (" + why_not + ")";
             }
           }
+          timings.record_memory(system.label + ".setup.node_blocks");
         } catch (const Teuchos::Exceptions::InvalidParameter& e) {
           throw InputError(
               std::string("lem: MueLu parameters (defaults and XML \"MueLu\" sublist): ") +
               e.what());
         }
+        if (!muelu_operator.is_null()) {
+          // Nothing reads the scalar CSR matrix again: CG, the V-cycle's finest level, the
+          // particle coarse space and the true residual run on the node blocks (the same
+          // products to rounding), the coarse levels on MueLu's own matrices. Freed here, before
+          // the coarse space's W = A Z is built, it is a third of the solve's memory and the
+          // peak is the matrix, the hierarchy and the blocks together.
+          release_muelu_fine_level(muelu_operator);
+          scaled_operator = fine_blocks;
+          As = Teuchos::null;
+          A = Teuchos::null;
+        }
         if (deflate) {
           ScopedTimer coarse_timer(timings, system.label + ".setup.particle_coarse_space");
-          const auto local = As->getLocalMatrixHost();
-          auto coarse = std::make_shared<const ParticleCoarseSpace>(
-              system.dofs_per_node, system.node_particle, scaled_modes, system.rhs.size(),
-              local.graph.row_map.data(), local.graph.entries.data(), local.values.data());
+          std::shared_ptr<const ParticleCoarseSpace> coarse;
+          if (const NodeBlockMatrix* blocks = node_block_matrix(fine_blocks);
+              blocks && A.is_null()) {
+            coarse = std::make_shared<const ParticleCoarseSpace>(system.node_particle, scaled_modes,
+                                                                 *blocks);
+          } else {
+            const auto local = As->getLocalMatrixHost();
+            coarse = std::make_shared<const ParticleCoarseSpace>(
+                system.dofs_per_node, system.node_particle, scaled_modes, system.rhs.size(),
+                local.graph.row_map.data(), local.graph.entries.data(), local.values.data());
+          }
+          scaled_modes = {};
           preconditioner = rcp(new DeflatedPreconditioner(preconditioner, coarse));
           preconditioner_text += ", deflated by the particles' rigid motions (" +
                                  std::to_string(coarse->dimension()) + " modes of " +
                                  std::to_string(coarse->regions()) + " particles, exact)";
+          coarse_timer.stop();
+          timings.record_memory(system.label + ".setup.particle_coarse_space");
         }
       } else {
         preconditioner_text =
@@ -809,6 +847,8 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
           break;
         belos_tolerance *= std::max(1e-3, 0.5 * parameters.tolerance / residual);
       }
+      solve_timer.stop();
+      timings.record_memory(system.label + ".solve");
     }
   }
 

@@ -7,6 +7,11 @@
 #include <Tpetra_Operator.hpp>
 
 #include <string>
+#include <vector>
+
+namespace forcechain::lattice {
+class NodeBlockMatrix;
+}
 
 namespace forcechain::lattice::detail {
 
@@ -34,5 +39,16 @@ Teuchos::RCP<FineOperator> make_node_block_vcycle(const Teuchos::RCP<FineOperato
                                                   const Teuchos::RCP<FineOperator>& blocks,
                                                   const Teuchos::ParameterList& muelu_parameters,
                                                   std::string& why_not);
+
+/// The node blocks of an operator from make_node_block_operator (null for another operator).
+const NodeBlockMatrix* node_block_matrix(const Teuchos::RCP<FineOperator>& blocks);
+
+/// After make_node_block_vcycle has replaced `muelu`'s finest level: releases what MueLu keeps
+/// on level 0 — its matrix, its smoothers (which hold the matrix too) and its near-nullspace
+/// and coordinates — which the V-cycle on node blocks never reads (it iterates MueLu's
+/// hierarchy from level 1, and Hierarchy::Iterate reads only the levels from its start). The
+/// caller can then free the scalar CSR matrix, the largest array of the solve (79 entries of
+/// 12 bytes a row in 3D against the blocks' 49 bytes). Returns the names it released.
+std::vector<std::string> release_muelu_fine_level(const Teuchos::RCP<FineOperator>& muelu);
 
 }  // namespace forcechain::lattice::detail

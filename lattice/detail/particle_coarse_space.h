@@ -10,6 +10,10 @@
 #include <memory>
 #include <vector>
 
+namespace forcechain::lattice {
+class NodeBlockMatrix;
+}
+
 namespace forcechain::lattice::detail {
 
 class ParticleCoarseSpace {
@@ -22,6 +26,11 @@ class ParticleCoarseSpace {
   ParticleCoarseSpace(int dofs_per_node, const std::vector<int>& node_region,
                       const std::vector<std::vector<double>>& modes, std::size_t rows,
                       const std::size_t* row_start, const int* column, const double* value);
+  /// The same from the operator's node blocks (one rank, no ghosts), so that the scalar CSR
+  /// matrix can be freed before the coarse space is built: W = A Z is then never held together
+  /// with both copies of A. Equal to the CSR form to rounding.
+  ParticleCoarseSpace(const std::vector<int>& node_region,
+                      const std::vector<std::vector<double>>& modes, const NodeBlockMatrix& A);
   ~ParticleCoarseSpace();
   ParticleCoarseSpace(const ParticleCoarseSpace&) = delete;
   ParticleCoarseSpace& operator=(const ParticleCoarseSpace&) = delete;
@@ -48,6 +57,10 @@ class ParticleCoarseSpace {
   std::vector<std::size_t> w_start_;  // W = A Z by rows (CSR): rows + 1 entries
   std::vector<int> w_column_;         // coarse index
   std::vector<double> w_value_;
+  /// z_, first_coarse_, dimension_ from the modes (each region's, orthonormalised).
+  void set_modes(const std::vector<std::vector<double>>& modes);
+  /// E = Zᵀ W from W's rows, then its factor (NumericalError if not positive definite).
+  void factor_coarse_operator();
   void solve_coarse() const;                                // coarse_ ← E⁻¹ coarse_
   void add_z_times_coarse(double sign, double* out) const;  // out += sign Z coarse_
   std::unique_ptr<Factor> factor_;

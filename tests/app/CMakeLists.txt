@@ -44,7 +44,8 @@ target_compile_definitions(test_app_md_stage PRIVATE
   SHIPPED_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 
 forcechain_test(NAME test_app_fem_stage SOURCES test_fem_stage.cpp LIBS forcechain_core
-  LABEL verification)
+  LABEL verification SUITES FemStage Verify HomogeneousLimit HomogeneousLimit3D LemAgainstMd
+         FemComposite)
 add_dependencies(test_app_fem_stage forcechain)
 target_compile_definitions(test_app_fem_stage PRIVATE
   FORCECHAIN_BIN="$<TARGET_FILE:forcechain>" TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"

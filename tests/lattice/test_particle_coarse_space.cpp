@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lattice/detail/particle_coarse_space.h"
+#include "lattice/node_block_matrix.h"
 
 namespace {
 
@@ -125,6 +126,34 @@ TEST_F(ParticleCoarseSpaceTest, ProductsThroughAZAreThoseOfA) {
   space.subtract_projected_product(z.data(), out.data());
   const Eigen::VectorXd expected = r - q(space, A * z);
   EXPECT_LT((out - expected).norm(), 1e-12 * expected.norm());
+}
+
+TEST_F(ParticleCoarseSpaceTest, FromNodeBlocksEqualsFromTheScalarRows) {
+  // The solve builds the space from the node blocks once the scalar matrix is freed: the same
+  // Q, A y and Q A z as from the CSR rows, to round-off (sums in another order).
+  const Csr c = to_csr(A);
+  const ParticleCoarseSpace rows_space(dofs, region, modes, std::size_t(rows), c.row_start.data(),
+                                       c.column.data(), c.value.data());
+  const forcechain::lattice::NodeBlockMatrix blocks(dofs, std::size_t(rows), c.row_start.data(),
+                                                    c.column.data(), c.value.data());
+  const ParticleCoarseSpace blocks_space(region, modes, blocks);
+  ASSERT_EQ(blocks_space.dimension(), rows_space.dimension());
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::VectorXd r(rows), z(rows);
+  for (int i = 0; i < rows; ++i) {
+    r[i] = u(random);
+    z[i] = u(random);
+  }
+  Eigen::VectorXd y1(rows), a1(rows), y2(rows), a2(rows);
+  rows_space.project(r.data(), y1.data(), a1.data());
+  blocks_space.project(r.data(), y2.data(), a2.data());
+  EXPECT_LT((y2 - y1).norm(), 1e-12 * y1.norm());
+  EXPECT_LT((a2 - a1).norm(), 1e-12 * a1.norm());
+  Eigen::VectorXd out1 = r, out2 = r;
+  rows_space.subtract_projected_product(z.data(), out1.data());
+  blocks_space.subtract_projected_product(z.data(), out2.data());
+  EXPECT_LT((out2 - out1).norm(), 1e-12 * out1.norm());
 }
 
 }  // namespace
