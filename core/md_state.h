@@ -1,8 +1,10 @@
 #pragma once
-// The state of a soft-contact MD run (physics.md §3) as plain data: the particles, the walls,
-// the neighbour list's memory, the contacts' histories and forces, and the snapshot of all of
-// it that a checkpoint holds. The integrator that advances it (dem::MdSystem), the contact
-// laws and their materials live in dem/; io/ writes and reads these types without them.
+// The state of a soft-contact MD run (physics.md §3) as plain data: the particles, the walls
+// and the cell, the neighbour list's memory, the contacts' histories and forces, and the
+// snapshot of all of it that a checkpoint holds. The particles and the cell are those of any
+// granular system (dem/granular_system.h: CD reuses them); the integrator that advances them
+// (dem::MdSystem), the contact laws and their materials live in dem/; io/ writes and reads
+// these types without them.
 #include <array>
 #include <cstddef>
 #include <string>
@@ -140,13 +142,23 @@ struct MdContact {
   ContactForce<dim> force;
 };
 
-/// The whole dynamic state of an MdSystem (dem/md_integrator.h), for checkpoints:
-/// restore(snapshot()) continues the run bit for bit (serial).
+/// The cell and boundary of a sample (dem/cell_boundary.h), shared by the methods that advance
+/// it (MD, CD): the box (a periodic cell's extents), the walls with their velocities (set by
+/// the protocols' servos) and last resultants, the cell's velocity gradient and its
+/// Lees–Edwards offset.
 template <int dim>
-struct MdSnapshot {
-  ParticleState<dim> particles;
+struct CellState {
   Box<dim> box;
   std::vector<PlaneWall<dim>> walls;
+  Mat<dim> velocity_gradient = Mat<dim>::Zero();  // [1/s]
+  double lees_edwards_offset = 0;                 // [m]
+};
+
+/// MD's contact state: the neighbour list's memory, the contacts' histories (pairs and walls),
+/// the last force evaluation's contacts and sums, and the pair interactions' states. A method
+/// keeps its own contact state beside the particles and the cell (CD: its impulses).
+template <int dim>
+struct MdContactState {
   NeighbourListState<dim> neighbours;
   std::vector<ContactHistory<dim>> history;                    // parallel to neighbours.pairs
   std::vector<std::vector<ContactHistory<dim>>> wall_history;  // [wall][particle]
@@ -154,11 +166,19 @@ struct MdSnapshot {
   double wall_contact_force_sum = 0;
   int wall_contact_count = 0;
   Mat<dim> stress_moment = Mat<dim>::Zero();
-  Mat<dim> velocity_gradient = Mat<dim>::Zero();
-  double lees_edwards_offset = 0, time = 0;
+  std::vector<std::vector<double>> interaction_states;  // in the order they were added
+};
+
+/// The whole dynamic state of an MdSystem (dem/md_integrator.h), for checkpoints:
+/// restore(snapshot()) continues the run bit for bit (serial). Its parts are those a
+/// checkpoint stores as separate groups (io/md_checkpoint.h): the particles, the cell and
+/// walls (CellState), MD's contact state (MdContactState), and the clock.
+template <int dim>
+struct MdSnapshot : CellState<dim>, MdContactState<dim> {
+  ParticleState<dim> particles;
+  double time = 0;
   long steps = 0;
   bool friction_enabled = true;
-  std::vector<std::vector<double>> interaction_states;  // in the order they were added
 };
 
 }  // namespace forcechain

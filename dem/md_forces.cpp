@@ -136,13 +136,14 @@ void MdSystem<dim>::compute_forces(double dt, bool record) {
   contacts_recorded_ = record;
 
   Mat<dim> moment_sum = Mat<dim>::Zero();
-  const Mat<dim>& L = velocity_gradient_;
-  const bool deforming = !L.isZero(0);
+  const Mat<dim>& L = cell_.velocity_gradient();
+  const bool deforming = cell_.deforming();
   wall_contact_force_sum_ = 0;
   wall_contact_count_ = 0;
-  const Vec<dim> middle = 0.5 * (box_.min + box_.max);
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    auto& wall = walls_[w];
+  const Vec<dim> middle = cell_.middle();
+  auto& walls = cell_.walls();
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    auto& wall = walls[w];
     wall.force.setZero();
     wall.contacts = 0;
     const Vec<dim> into_wall = -wall.normal;  // n from the particle to the wall
@@ -184,29 +185,16 @@ void MdSystem<dim>::compute_forces(double dt, bool record) {
     }
   }
   if (!interactions_.empty()) {
-    const MdView<dim> view{s.position, s.velocity, s.angular_velocity, s.radius, s.mass,
-                           box_,       offset_,    velocity_gradient_, dt};
+    const MdView<dim> view{
+        s.position, s.velocity,  s.angular_velocity,          s.radius,
+        s.mass,     cell_.box(), cell_.lees_edwards_offset(), cell_.velocity_gradient(),
+        dt};
     for (auto& x : interactions_) moment_sum += x->add_forces(view, s.force, s.torque);
   }
-  if (!s.clamp.empty()) {
-    // Platen particles: their wall takes the force along its normal and the torque (they
-    // move with it and do not rotate), as if applied where the normal through the centre
-    // meets the plane. Counted with the wall contacts for the unbalanced-force ratio.
-    for (std::size_t i = 0; i < n; ++i) {
-      const int w = s.clamp[i];
-      if (w < 0) continue;
-      auto& wall = walls_[static_cast<std::size_t>(w)];
-      const double along = s.force[i].dot(wall.normal);
-      const Vec<dim> held = -along * wall.normal;  // the wall's force on the particle
-      s.force[i] += held;
-      s.torque[i].setZero();
-      wall.force -= held;
-      const Vec<dim> lever = -wall.distance(s.position[i]) * wall.normal;
-      moment_sum.noalias() += held * lever.transpose();
-      wall_contact_force_sum_ += std::abs(along);
-      ++wall_contact_count_;
-    }
-  }
+  // Platen particles: their wall takes the force along its normal and the torque (they move
+  // with it and do not rotate). Counted with the wall contacts for the unbalanced-force ratio.
+  if (!s.clamp.empty())
+    cell_.take_clamped_loads(s, moment_sum, wall_contact_force_sum_, wall_contact_count_);
   other_stress_moment_ = moment_sum;
 }
 
@@ -222,12 +210,12 @@ void MdSystem<dim>::compute_pair_forces(double dt, bool record) {
     rolling_history_.assign(rolling_ ? np : 0, RollingHistory<dim>());
   pair_rolling_moment_.resize(rolling_ ? np : 0);
   const bool rolling = rolling_;
-  const Mat<dim>& L = velocity_gradient_;
-  const bool deforming = !L.isZero(0);
-  const Vec<dim> length = box_.extent();
+  const Mat<dim>& L = cell_.velocity_gradient();
+  const bool deforming = cell_.deforming();
+  const Vec<dim> length = cell_.box().extent();
   const int nm = materials_.materials();
   const ContactModel* single_model = nm == 1 ? &pair_models_[0] : nullptr;
-  const double offset = offset_;
+  const double offset = cell_.lees_edwards_offset();
 
   // One pair: false when it is not a contact; otherwise the force on i and the torques on i
   // (added) and j (subtracted), the pair's history and stored force updated.
@@ -578,11 +566,11 @@ void MdSystem<dim>::update_contacts() const {
         "md: contacts asked for after a step that did not record them (step(false))");
   const auto& s = particles_;
   const auto& pairs = list_.pairs();
-  const Vec<dim> length = box_.extent();
+  const Vec<dim> length = cell_.box().extent();
   contacts_.clear();
   Mat<dim> moment_sum = Mat<dim>::Zero();
   visit_contacts<dim>(
-      pairs, pair_contact_, s, length, offset_,
+      pairs, pair_contact_, s, length, cell_.lees_edwards_offset(),
       [&](std::size_t k, const NeighbourPair<dim>& p, const Vec<dim>& branch,
           const ContactGeometry<dim>& g) {
         const PairForce& stored = pair_force_[k];
@@ -605,12 +593,12 @@ void MdSystem<dim>::account_energy() {
   // The step's forces with the velocities after its second kick (EnergyLedger).
   const auto& s = particles_;
   const auto& pairs = list_.pairs();
-  const Vec<dim> length = box_.extent();
-  const Mat<dim>& L = velocity_gradient_;
-  const bool deforming = !L.isZero(0);
+  const Vec<dim> length = cell_.box().extent();
+  const Mat<dim>& L = cell_.velocity_gradient();
+  const bool deforming = cell_.deforming();
   double damping = 0, work = 0;
   visit_contacts<dim>(
-      pairs, pair_contact_, s, length, offset_,
+      pairs, pair_contact_, s, length, cell_.lees_edwards_offset(),
       [&](std::size_t k, const NeighbourPair<dim>& p, const Vec<dim>& branch,
           const ContactGeometry<dim>& g) {
         Vec<dim> relative = s.velocity[p.i] + cross<dim>(s.angular_velocity[p.i], g.lever_i) -
@@ -627,11 +615,12 @@ void MdSystem<dim>::account_energy() {
         }
         damping += (stored.normal_force - elastic) * relative.dot(g.normal);
       });
-  const Vec<dim> middle = 0.5 * (box_.min + box_.max);
+  const Vec<dim> middle = cell_.middle();
+  const auto& walls = cell_.walls();
   for (const WallContactFlow& c : wall_flows_) {
     const std::size_t i = static_cast<std::size_t>(c.particle);
     Vec<dim> velocity = s.velocity[i] + cross<dim>(s.angular_velocity[i], c.lever) -
-                        walls_[static_cast<std::size_t>(c.wall)].velocity;
+                        walls[static_cast<std::size_t>(c.wall)].velocity;
     if (deforming) {
       const Vec<dim> affine = L * (s.position[i] - middle);
       velocity += affine;
@@ -639,7 +628,7 @@ void MdSystem<dim>::account_energy() {
     }
     damping += c.damping_force * velocity.dot(c.normal);
   }
-  for (const auto& wall : walls_) work -= wall.force.dot(wall.velocity);
+  for (const auto& wall : walls) work -= wall.force.dot(wall.velocity);
   ledger_.boundary_work += dt_ * work;
   ledger_.normal_damping += dt_ * damping;
   ledger_.friction += step_slip_work_;

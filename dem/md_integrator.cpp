@@ -90,8 +90,7 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
                         std::vector<PlaneWall<dim>> walls, MaterialTable materials,
                         const MdParameters<dim>& parameters)
     : particles_(std::move(particles)),
-      box_(box),
-      walls_(std::move(walls)),
+      cell_(box, std::move(walls), "md"),
       materials_(std::move(materials)),
       parameters_(parameters),
       list_(typename NeighbourList<dim>::Parameters{}) {
@@ -99,8 +98,8 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
   require_input(n > 0, "md: no particles");
   require_input(materials_.materials() > 0, "md: the material table has no material");
   particles_.validate(materials_.materials());
-  for (const auto& wall : walls_) wall.validate(materials_.walls());
-  check_clamps(particles_);
+  for (const auto& wall : cell_.walls()) wall.validate(materials_.walls());
+  cell_.check_clamps(particles_.clamp);
   require_input(parameters_.gravity.allFinite(), "md: gravity is not finite");
   require_input(std::isfinite(parameters_.time_step) && parameters_.time_step >= 0,
                 "md: \"time step\" = " + figure(parameters_.time_step) +
@@ -136,7 +135,7 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
     for (int b = 0; b < nm; ++b)
       if (present[b])
         k_max = std::max(k_max, pair_model(a, b).normal_stiffness(reference_overlap, r_min / 2));
-    for (const auto& wall : walls_)
+    for (const auto& wall : cell_.walls())
       k_max =
           std::max(k_max, wall_model(a, wall.material).normal_stiffness(reference_overlap, r_min));
   }
@@ -168,7 +167,7 @@ MdSystem<dim>::MdSystem(ParticleState<dim> particles, const Box<dim>& box,
   double skin = parameters_.skin > 0 ? parameters_.skin : 0.2 * r_min;
   require_input(std::isfinite(skin), "md: skin is not finite");
   list_ = NeighbourList<dim>(typename NeighbourList<dim>::Parameters{skin});
-  wall_history_.assign(walls_.size(), std::vector<ContactHistory<dim>>(n));
+  wall_history_.assign(cell_.walls().size(), std::vector<ContactHistory<dim>>(n));
   refresh_forces();
 }
 
@@ -208,28 +207,6 @@ void MdSystem<dim>::set_friction_enabled(bool enabled) {
   if (enabled == friction_enabled_) return;
   friction_enabled_ = enabled;
   build_models();
-}
-
-template <int dim>
-void MdSystem<dim>::set_velocity_gradient(const Mat<dim>& L) {
-  require_input(L.allFinite(), "md: non-finite velocity gradient of the cell");
-  for (int a = 0; a < dim; ++a)
-    for (int b = 0; b < dim; ++b) {
-      if (L(a, b) == 0) continue;
-      if (a == b) {
-        require_input(box_.periodic[a], "md: the cell stretches along axis " + std::to_string(a) +
-                                            " (L = " + figure(L(a, b)) +
-                                            " 1/s), which is not periodic");
-      } else {
-        require_input(a == 0 && b == 1, "md: velocity gradient entry (" + std::to_string(a) + ", " +
-                                            std::to_string(b) + ") = " + figure(L(a, b)) +
-                                            " 1/s; only (0, 1), shear of x along y, is supported");
-        require_input(box_.periodic[0] && box_.periodic[1],
-                      "md: shear of the cell (L(0, 1) = " + figure(L(a, b)) +
-                          " 1/s) needs periodic x and y (Lees–Edwards)");
-      }
-    }
-  velocity_gradient_ = L;
 }
 
 template <int dim>
@@ -280,32 +257,16 @@ const ContactModel& MdSystem<dim>::wall_model(int a, int w) const {
 template <int dim>
 void MdSystem<dim>::update_neighbours() {
   auto& x = particles_.position;
-  if (!list_.needs_rebuild(x, box_, offset_)) return;
+  if (!list_.needs_rebuild(x, cell_.box(), cell_.lees_edwards_offset())) return;
   // A non-finite centre asks for a rebuild (its displacement is not below the skin): it is
   // reported here, as a numerical failure, before the search would reject it as input.
   check_finite("drift");
   const std::size_t n = particles_.size();
   // Wrap the centres into the cell on periodic axes (only here, where the list is rebuilt
   // anyway), remembering by how many cell lengths each moved, so that the histories can be
-  // matched with the new images: the branch c_j + S(image) − c_i is unchanged when
-  // image' = image + s_j − s_i.
+  // matched with the new images (CellBoundary::wrap).
   std::vector<std::array<int, dim>> wrapped(n);
-  const Vec<dim> length = box_.extent();
-  // y first: crossing the y faces slides x by the Lees–Edwards offset.
-  constexpr std::array<int, 3> order{1, 0, 2};
-  for (std::size_t i = 0; i < n; ++i) {
-    wrapped[i].fill(0);
-    for (int q = 0; q < dim; ++q) {
-      const int d = order[q];
-      if (!box_.periodic[d]) continue;
-      const double k = std::floor((x[i][d] - box_.min[d]) / length[d]);
-      if (k != 0) {
-        x[i][d] -= k * length[d];
-        if (d == 1) x[i][0] -= k * offset_;
-        wrapped[i][d] = static_cast<int>(k);
-      }
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i) wrapped[i] = cell_.wrap(x[i]);
   const std::vector<NeighbourPair<dim>> old_pairs = list_.pairs();
   std::vector<std::size_t> old_rows;
   const bool had_list = !old_pairs.empty() || list_.builds() > 0;
@@ -315,7 +276,7 @@ void MdSystem<dim>::update_neighbours() {
   }
   std::vector<TangentialHistory<dim>> old_history = std::move(history_);
   std::vector<RollingHistory<dim>> old_rolling = std::move(rolling_history_);
-  list_.build(x, particles_.radius, box_, offset_);
+  list_.build(x, particles_.radius, cell_.box(), cell_.lees_edwards_offset());
   const auto& pairs = list_.pairs();
   history_.assign(pairs.size(), TangentialHistory<dim>());
   rolling_history_.assign(rolling_ ? pairs.size() : 0, RollingHistory<dim>());
@@ -405,8 +366,7 @@ void MdSystem<dim>::step(bool record_contacts) {
   // Finite values stay finite through the first kick and the drift unless they overflow;
   // what does not is caught after the second kick (a non-finite force makes a non-finite
   // velocity) or, for a centre, when it asks for a list rebuild (update_neighbours).
-  bool bad = false;
-  if (!s.clamp.empty()) hold_clamped_particles();
+  if (!s.clamp.empty()) cell_.hold_clamped(s);
   if (!kicks_current_ || kick_mass_.size() != n) {
     kick_mass_.resize(n);
     kick_inertia_.resize(n);
@@ -422,23 +382,10 @@ void MdSystem<dim>::step(bool record_contacts) {
     s.angular_velocity[i] += kick_inertia_[i] * s.torque[i];
     s.position[i] += dt_ * s.velocity[i];
   }
-  for (auto& wall : walls_) wall.point += dt_ * wall.velocity;
-  if (!velocity_gradient_.isZero(0)) {
-    // Affine map of the centres and the cell about its middle (the cell's own motion).
-    const Mat<dim> F = dt_ * velocity_gradient_;
-    const Vec<dim> middle = 0.5 * (box_.min + box_.max);
-    for (std::size_t i = 0; i < n; ++i) s.position[i] += F * (s.position[i] - middle);
-    const Vec<dim> half = 0.5 * box_.extent();
-    for (int d = 0; d < dim; ++d) {
-      box_.min[d] = middle[d] - half[d] * (1 + F(d, d));
-      box_.max[d] = middle[d] + half[d] * (1 + F(d, d));
-    }
-    offset_ += F(0, 1) * box_.extent()[1];
-    bad = true;  // the map can overflow: the full scan
-  }
-  if (bad) check_finite("drift");
+  // The walls' and the cell's motion; an affine map of the centres can overflow: the full scan.
+  if (cell_.advance(dt_, s.position)) check_finite("drift");
   compute_forces(dt_, record_contacts || ledger_on_);
-  bad = false;
+  bool bad = false;
   for (std::size_t i = 0; i < n; ++i) {
     s.velocity[i] += kick_mass_[i] * s.force[i];
     s.angular_velocity[i] += kick_inertia_[i] * s.torque[i];
@@ -453,29 +400,6 @@ template <int dim>
 void MdSystem<dim>::start_energy_ledger() {
   ledger_ = EnergyLedger();
   ledger_on_ = true;
-}
-
-template <int dim>
-void MdSystem<dim>::check_clamps(const ParticleState<dim>& particles) const {
-  for (std::size_t i = 0; i < particles.clamp.size(); ++i)
-    require_input(particles.clamp[i] < static_cast<int>(walls_.size()),
-                  "md particles: particle " + std::to_string(i) + " is clamped to wall " +
-                      std::to_string(particles.clamp[i]) + ", but there are " +
-                      std::to_string(walls_.size()) + " walls");
-}
-
-template <int dim>
-void MdSystem<dim>::hold_clamped_particles() {
-  // Along its wall's normal a clamped particle moves with the wall (its force there is the
-  // wall's, so the kicks keep this); it does not rotate.
-  auto& s = particles_;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const int w = s.clamp[i];
-    if (w < 0) continue;
-    const PlaneWall<dim>& wall = walls_[static_cast<std::size_t>(w)];
-    s.velocity[i] += (wall.velocity - s.velocity[i]).dot(wall.normal) * wall.normal;
-    s.angular_velocity[i].setZero();
-  }
 }
 
 template <int dim>
@@ -506,8 +430,9 @@ double MdSystem<dim>::elastic_energy() const {
   const auto& pairs = list_.pairs();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto& p = pairs[k];
-    const Vec<dim> branch =
-        s.position[p.j] + image_shift<dim>(p.image, box_, offset_) - s.position[p.i];
+    const Vec<dim> branch = s.position[p.j] +
+                            image_shift<dim>(p.image, cell_.box(), cell_.lees_edwards_offset()) -
+                            s.position[p.i];
     const double overlap = s.radius[p.i] + s.radius[p.j] - branch.norm();
     const double r = s.radius[p.i] * s.radius[p.j] / (s.radius[p.i] + s.radius[p.j]);
     if (k < suspended_.size() && suspended_[k]) continue;
@@ -515,10 +440,10 @@ double MdSystem<dim>::elastic_energy() const {
     h.tangential = history_[k];
     e += pair_model(s.material[p.i], s.material[p.j]).elastic_energy(overlap, r, h);
   }
-  for (std::size_t w = 0; w < walls_.size(); ++w)
+  for (std::size_t w = 0; w < cell_.walls().size(); ++w)
     for (std::size_t i = 0; i < s.size(); ++i) {
-      const double overlap = s.radius[i] - walls_[w].distance(s.position[i]);
-      e += wall_model(s.material[i], walls_[w].material)
+      const double overlap = s.radius[i] - cell_.walls()[w].distance(s.position[i]);
+      e += wall_model(s.material[i], cell_.walls()[w].material)
                .elastic_energy(overlap, s.radius[i], wall_history_[w][i]);
     }
   for (const auto& x : interactions_) e += x->energy();
@@ -563,11 +488,38 @@ ContactNetwork<dim> MdSystem<dim>::contact_network() const {
 }
 
 template <int dim>
+std::size_t MdSystem<dim>::bonded_contacts() const {
+  if (interactions_.empty()) return 0;
+  ContactNetwork<dim> held;
+  for (const auto& x : interactions_) x->add_to_network(held);
+  std::size_t bonds = 0;
+  for (const ContactKind kind : held.kind) bonds += kind == ContactKind::cohesive_bond;
+  return bonds;
+}
+
+template <int dim>
+Vec<dim> MdSystem<dim>::servo_stiffness_sum() const {
+  const auto& p = particles_;
+  return dem::servo_stiffness_sum<dim>(contacts(), [&](const MdContact<dim>& c, double length) {
+    const double overlap = p.radius[c.i] + p.radius[c.j] - length;
+    const double r = p.radius[c.i] * p.radius[c.j] / (p.radius[c.i] + p.radius[c.j]);
+    return pair_model(p.material[c.i], p.material[c.j]).normal_stiffness(overlap, r);
+  });
+}
+
+template <int dim>
+double MdSystem<dim>::pressure_over_stiffness(double pressure, double mean_diameter) const {
+  const ContactModel& model = pair_model(0, 0);
+  if (model.normal_law() == NormalLawKind::linear)
+    return pressure * std::pow(mean_diameter, dim - 2) / model.parameters().normal_stiffness;
+  return pressure / model.parameters().effective_youngs_modulus;
+}
+
+template <int dim>
 MdSnapshot<dim> MdSystem<dim>::snapshot() const {
   MdSnapshot<dim> s;
   s.particles = particles_;
-  s.box = box_;
-  s.walls = walls_;
+  static_cast<CellState<dim>&>(s) = cell_.state();
   s.neighbours = list_.state();
   s.history.resize(history_.size());
   for (std::size_t k = 0; k < history_.size(); ++k) {
@@ -579,8 +531,6 @@ MdSnapshot<dim> MdSystem<dim>::snapshot() const {
   s.wall_contact_force_sum = wall_contact_force_sum_;
   s.wall_contact_count = wall_contact_count_;
   s.stress_moment = stress_moment();
-  s.velocity_gradient = velocity_gradient_;
-  s.lees_edwards_offset = offset_;
   s.time = time_;
   s.steps = steps_;
   s.friction_enabled = friction_enabled_;
@@ -594,9 +544,9 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
   require_input(s.particles.size() == particles_.size(),
                 "md restart: the checkpoint has " + count(s.particles.size()) +
                     " particles, the scene " + count(particles_.size()));
-  require_input(s.walls.size() == walls_.size(), "md restart: the checkpoint has " +
-                                                     count(s.walls.size()) + " walls, the scene " +
-                                                     count(walls_.size()));
+  require_input(s.walls.size() == cell_.walls().size(),
+                "md restart: the checkpoint has " + count(s.walls.size()) + " walls, the scene " +
+                    count(cell_.walls().size()));
   require_input(s.interaction_states.size() == interactions_.size(),
                 "md restart: the checkpoint has " + count(s.interaction_states.size()) +
                     " pair interactions (bonds, bridges), the scene " +
@@ -604,17 +554,15 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
   require_input(s.history.size() == s.neighbours.pairs.size(),
                 "md restart: " + count(s.history.size()) + " contact histories for " +
                     count(s.neighbours.pairs.size()) + " neighbour pairs");
-  require_input(s.wall_history.size() == walls_.size(),
+  require_input(s.wall_history.size() == cell_.walls().size(),
                 "md restart: wall histories for " + count(s.wall_history.size()) + " walls");
   for (const auto& h : s.wall_history)
     require_input(h.size() == particles_.size(),
                   "md restart: wall history of " + count(h.size()) + " particles");
   s.particles.validate(materials_.materials());
-  check_clamps(s.particles);
+  cell_.check_clamps(s.particles.clamp);
   particles_ = s.particles;
   kicks_current_ = false;
-  box_ = s.box;
-  walls_ = s.walls;
   list_.set_state(s.neighbours);
   history_.resize(s.history.size());
   rolling_history_.assign(rolling_ ? s.history.size() : 0, RollingHistory<dim>());
@@ -631,8 +579,7 @@ void MdSystem<dim>::restore(const MdSnapshot<dim>& s) {
   wall_contact_force_sum_ = s.wall_contact_force_sum;
   wall_contact_count_ = s.wall_contact_count;
   stress_moment_ = s.stress_moment;
-  set_velocity_gradient(s.velocity_gradient);
-  offset_ = s.lees_edwards_offset;
+  cell_.set_state(s);
   time_ = s.time;
   steps_ = s.steps;
   if (s.friction_enabled != friction_enabled_) {

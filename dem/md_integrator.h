@@ -27,7 +27,9 @@
 
 #include "core/contact_network.h"
 #include "core/md_state.h"
+#include "dem/cell_boundary.h"
 #include "dem/contact_geometry.h"
+#include "dem/granular_system.h"
 #include "dem/materials.h"
 #include "dem/md_interaction.h"
 #include "dem/neighbour_search.h"
@@ -214,8 +216,10 @@ struct EnergyLedger {
 /// restore(snapshot()) continues the run bit for bit (serial).
 using forcechain::MdSnapshot;
 
+/// The soft-contact granular system (GranularSystem): its cell and walls are a CellBoundary,
+/// advanced in each step after the drift.
 template <int dim>
-class MdSystem {
+class MdSystem final : public GranularSystem<dim> {
  public:
   /// Validates everything (particles, walls, parameters, materials: InputError), checks the
   /// time step and evaluates the forces at the initial state (no history increment).
@@ -227,36 +231,37 @@ class MdSystem {
   /// memory traffic), so contacts(), stress_moment(), contact_network(),
   /// unbalanced_force_ratio() and snapshot() are unavailable (std::logic_error) until a step
   /// that records them.
-  void step(bool record_contacts = true);
+  void step(bool record_contacts = true) override;
   /// `steps` steps; only the last records its contacts.
   void run(long steps);
 
   /// After changing positions (not velocities) by hand, call refresh_forces().
-  ParticleState<dim>& particles() {
+  ParticleState<dim>& particles() override {
     // The contacts of the last evaluation, before the positions change (if it recorded them).
     if (contacts_recorded_) update_contacts();
     kicks_current_ = false;  // the masses may change too
     return particles_;
   }
-  const ParticleState<dim>& particles() const { return particles_; }
-  std::vector<PlaneWall<dim>>& walls() { return walls_; }
-  const std::vector<PlaneWall<dim>>& walls() const { return walls_; }
-  const Box<dim>& box() const { return box_; }
+  const ParticleState<dim>& particles() const override { return particles_; }
+  /// The box, the walls, the velocity gradient and the Lees–Edwards offset (also through
+  /// GranularSystem's box(), walls(), set_velocity_gradient(), ...).
+  CellBoundary<dim>& cell() override { return cell_; }
+  const CellBoundary<dim>& cell() const override { return cell_; }
   const MaterialTable& materials() const { return materials_; }
   const NeighbourList<dim>& neighbour_list() const { return list_; }
   const ContactModel& pair_model(int material_a, int material_b) const;
   const ContactModel& wall_model(int material, int wall_material) const;
 
-  double time_step() const { return dt_; }
+  double time_step() const override { return dt_; }
   /// √(m_min/k_n,max) [s], the unit of the time step factor c.
   double time_step_scale() const { return time_scale_; }
-  double time() const { return time_; }
-  long steps() const { return steps_; }
+  double time() const override { return time_; }
+  long steps() const override { return steps_; }
 
   /// Σ ½ m v² and Σ ½ I ω² [J].
   double translational_kinetic_energy() const;
   double rotational_kinetic_energy() const;
-  double kinetic_energy() const {
+  double kinetic_energy() const override {
     return translational_kinetic_energy() + rotational_kinetic_energy();
   }
   /// Elastic energy of all contacts (particle and wall) at the current positions [J].
@@ -266,16 +271,22 @@ class MdSystem {
   /// mean_i |F_i| / mean_c |f_c| over the contacts of the last force evaluation
   /// (particles, walls and the pairs held by interactions); +∞ when no contact carries a
   /// force.
-  double unbalanced_force_ratio() const;
+  double unbalanced_force_ratio() const override;
   /// Particle contacts of the last force evaluation (method "md", kind contact). Wall
   /// contacts are not interparticle contacts: see PlaneWall::force.
-  ContactNetwork<dim> contact_network() const;
+  ContactNetwork<dim> contact_network() const override;
   /// Built on first use after each force evaluation (from the positions of that evaluation
   /// and its stored pair forces); not safe to call from several threads at once.
-  const std::vector<MdContact<dim>>& contacts() const {
+  const std::vector<MdContact<dim>>& contacts() const override {
     update_contacts();
     return contacts_;
   }
+  /// The intact cohesive bonds of the interactions.
+  std::size_t bonded_contacts() const override;
+  /// With k_c the k_n of each contact's pair of materials at its overlap (GranularSystem).
+  Vec<dim> servo_stiffness_sum() const override;
+  /// With the first pair of materials' k_n or E* (GranularSystem).
+  double pressure_over_stiffness(double pressure, double mean_diameter) const override;
 
   /// Recomputes the forces at the current state without advancing any history.
   void refresh_forces();
@@ -288,15 +299,10 @@ class MdSystem {
   void stop_energy_ledger() { ledger_on_ = false; }
   const EnergyLedger& energy_ledger() const { return ledger_; }
 
-  /// Homogeneous deformation of the cell, velocity gradient L [1/s]: diagonal entries
-  /// stretch periodic extents (L_dd < 0 compresses); L(0, 1) = γ̇ shears x along y
-  /// (Lees–Edwards; x and y periodic). Each step maps the centres affinely,
-  /// c ← c + dt L (c − c_mid), the extents by dt L_dd L_d and the offset by dt γ̇ L_y;
-  /// velocities stay the fluctuations about u = L x, so contacts see v_j − v_i + L b.
-  /// InputError for an entry on a non-periodic axis or another off-diagonal entry.
-  void set_velocity_gradient(const Mat<dim>& velocity_gradient);
-  const Mat<dim>& velocity_gradient() const { return velocity_gradient_; }
-  double lees_edwards_offset() const { return offset_; }
+  // Homogeneous deformation of the cell (set_velocity_gradient, velocity_gradient(),
+  // lees_edwards_offset(): GranularSystem, CellBoundary): each step maps the centres affinely
+  // after the drift; velocities stay the fluctuations about u = L x, so contacts see
+  // v_j − v_i + L b.
 
   /// Gravity [m/s²] from the next force evaluation on (e.g. an incline tilted step by step).
   void set_gravity(const Vec<dim>& gravity);
@@ -304,19 +310,19 @@ class MdSystem {
 
   /// Friction off (μ = μ_r = 0 for every pair and wall pair: the compaction protocol) or
   /// restored to the materials' values. Takes effect at the next force evaluation.
-  void set_friction_enabled(bool enabled);
-  bool friction_enabled() const { return friction_enabled_; }
+  void set_friction_enabled(bool enabled) override;
+  bool friction_enabled() const override { return friction_enabled_; }
 
   /// Σ_i V_i σ_i at the last force evaluation: Σ f_on_i ⊗ b_ij over particle contacts,
   /// Σ f_on_i ⊗ (foot of c_i on the wall's plane − c_i) over wall contacts and platen
   /// particles, plus the interactions' share (Love–Weber; negative-definite under
   /// compression) [N·m in 3D, N in 2D].
-  const Mat<dim>& stress_moment() const {
+  const Mat<dim>& stress_moment() const override {
     update_contacts();
     return stress_moment_;
   }
   /// stress_moment()/box volume: the contact stress of a periodic cell [Pa].
-  Mat<dim> cell_stress() const { return stress_moment() / box_.volume(); }
+  Mat<dim> cell_stress() const { return stress_moment() / cell_.box().volume(); }
 
   /// Adds a pair interaction (bonds, bridges), evaluated after the contact laws.
   void add_interaction(std::unique_ptr<MdInteraction<dim>> interaction);
@@ -341,14 +347,9 @@ class MdSystem {
   void check_finite(const char* stage) const;
   void build_models();
   void update_suspended();
-  /// InputError for a clamp to a wall that does not exist.
-  void check_clamps(const ParticleState<dim>& particles) const;
-  /// Clamped particles: the normal velocity of their wall, no spin.
-  void hold_clamped_particles();
 
   ParticleState<dim> particles_;
-  Box<dim> box_;
-  std::vector<PlaneWall<dim>> walls_;
+  CellBoundary<dim> cell_;
   MaterialTable materials_;
   MdParameters<dim> parameters_;
   std::vector<ContactModel> pair_models_;  // materials × materials
@@ -399,8 +400,6 @@ class MdSystem {
   int wall_contact_count_ = 0;
   double dt_ = 0, time_scale_ = 0, time_ = 0;
   long steps_ = 0;
-  Mat<dim> velocity_gradient_ = Mat<dim>::Zero();
-  double offset_ = 0;  // Lees–Edwards offset [m]
   bool friction_enabled_ = true;
   mutable Mat<dim> stress_moment_ = Mat<dim>::Zero();
   std::vector<std::unique_ptr<MdInteraction<dim>>> interactions_;

@@ -41,14 +41,14 @@ std::vector<StrainSample> load_series(const std::map<std::string, double>& s) {
 }
 
 template <int dim>
-StressServo make_servo(const MdSample<dim>& sample, const QuasistaticControl& control,
+StressServo make_servo(const GranularSample<dim>& sample, const QuasistaticControl& control,
                        double target, double max_rate) {
   const double tau = control.servo_time_steps * sample.system().time_step();
   return StressServo{target, max_rate, tau, 4 * tau};
 }
 
 template <int dim>
-double control_time(const MdSample<dim>& sample, const QuasistaticControl& control) {
+double control_time(const GranularSample<dim>& sample, const QuasistaticControl& control) {
   return control.control_interval * sample.system().time_step();
 }
 
@@ -119,7 +119,7 @@ class IsotropicProtocol : public MdProtocol<dim> {
   }
   double pressure_scale() const override { return std::max(pressure_, reference_); }
 
-  bool control(MdSample<dim>& sample) override {
+  bool control(GranularSample<dim>& sample) override {
     if (phase_ == 2) {  // resumed from a checkpoint written at its end: status() reads last_
       last_ = sample.figures(pressure_scale());
       return true;
@@ -204,7 +204,7 @@ class CriticalStateProtocol : public MdProtocol<dim> {
   std::string phase() const override { return done_ ? "done" : "loading"; }
   double pressure_scale() const override { return pressure_; }
 
-  bool control(MdSample<dim>& sample) override {
+  bool control(GranularSample<dim>& sample) override {
     if (done_) return true;
     if (!started_) start(sample);
     const double strain = current_strain(sample);
@@ -258,10 +258,10 @@ class CriticalStateProtocol : public MdProtocol<dim> {
   }
 
  protected:
-  virtual void start(MdSample<dim>& sample) = 0;
-  virtual double current_strain(const MdSample<dim>& sample) const = 0;
-  virtual double stress_ratio(const MdSample<dim>& sample, const MdFigures<dim>& f) const = 0;
-  virtual void drive(MdSample<dim>& sample) = 0;
+  virtual void start(GranularSample<dim>& sample) = 0;
+  virtual double current_strain(const GranularSample<dim>& sample) const = 0;
+  virtual double stress_ratio(const GranularSample<dim>& sample, const MdFigures<dim>& f) const = 0;
+  virtual void drive(GranularSample<dim>& sample) = 0;
 
   double pressure_;
   QuasistaticControl control_;
@@ -284,19 +284,19 @@ class TriaxialProtocol : public CriticalStateProtocol<dim> {
 
  protected:
   static constexpr int axial = dim - 1;
-  void start(MdSample<dim>& sample) override {
+  void start(GranularSample<dim>& sample) override {
     this->started_ = true;
     this->reference_ = sample.extent()[axial];
   }
-  double current_strain(const MdSample<dim>& sample) const override {
+  double current_strain(const GranularSample<dim>& sample) const override {
     return -std::log(sample.extent()[axial] / this->reference_);
   }
-  double stress_ratio(const MdSample<dim>&, const MdFigures<dim>& f) const override {
+  double stress_ratio(const GranularSample<dim>&, const MdFigures<dim>& f) const override {
     double lateral = 0;
     for (int d = 0; d < axial; ++d) lateral += f.axial_pressure[d] / axial;
     return f.pressure > 0 ? (f.axial_pressure[axial] - lateral) / f.pressure : 0;
   }
-  void drive(MdSample<dim>& sample) override {
+  void drive(GranularSample<dim>& sample) override {
     const double rate = sample.strain_rate_for(this->control_.inertial_number, this->pressure_);
     const MdFigures<dim> f = sample.figures(this->pressure_);
     // Lateral servos may need to follow dilatancy at a few times the axial rate.
@@ -319,21 +319,21 @@ class SimpleShearProtocol : public CriticalStateProtocol<2> {
   std::string name() const override { return "simple shear"; }
 
  protected:
-  void start(MdSample<2>& sample) override {
+  void start(GranularSample<2>& sample) override {
     require_input(sample.boundary() == MdBoundary::periodic,
                   "md: simple shear needs Boundary = periodic (Lees–Edwards cell)");
     started_ = true;
     reference_ = sample.system().time();  // the time shearing started
     rate_ = sample.strain_rate_for(control_.inertial_number, pressure_);  // γ̇, constant
   }
-  double current_strain(const MdSample<2>& sample) const override {
+  double current_strain(const GranularSample<2>& sample) const override {
     // γ = ∫ γ̇ dt at the constant γ̇ of this protocol.
     return rate_ * (sample.system().time() - reference_);
   }
-  double stress_ratio(const MdSample<2>&, const MdFigures<2>& f) const override {
+  double stress_ratio(const GranularSample<2>&, const MdFigures<2>& f) const override {
     return f.axial_pressure[1] > 0 ? f.stress(0, 1) / f.axial_pressure[1] : 0;
   }
-  void drive(MdSample<2>& sample) override {
+  void drive(GranularSample<2>& sample) override {
     const MdFigures<2> f = sample.figures(pressure_);
     const StressServo servo = make_servo(sample, control_, pressure_, rate_);
     const Vec<2> k = axial_stiffness(sample);
@@ -364,7 +364,7 @@ class VerticalCompressionProtocol : public MdProtocol<dim> {
   }
   double pressure_scale() const override { return std::max(lateral_, reference_); }
 
-  bool control(MdSample<dim>& sample) override {
+  bool control(GranularSample<dim>& sample) override {
     constexpr int axial = dim - 1;
     if (phase_ == 2) {  // resumed from a checkpoint written at its end: status() reads last_
       last_ = sample.figures(pressure_scale());
@@ -518,10 +518,10 @@ std::unique_ptr<MdProtocol<2>> make_simple_shear_protocol(double normal_pressure
 
 template <int dim>
 ProtocolOutcome run_protocol(
-    MdSample<dim>& sample, MdProtocol<dim>& protocol, const QuasistaticControl& control,
-    const std::function<void(const MdSample<dim>&, const MdProtocol<dim>&)>& observer,
+    GranularSample<dim>& sample, MdProtocol<dim>& protocol, const QuasistaticControl& control,
+    const std::function<void(const GranularSample<dim>&, const MdProtocol<dim>&)>& observer,
     long steps_already_run,
-    const std::function<void(const MdSample<dim>&, const MdProtocol<dim>&, const PhaseEnd&)>&
+    const std::function<void(const GranularSample<dim>&, const MdProtocol<dim>&, const PhaseEnd&)>&
         phase_end) {
   check_control(control);
   ProtocolOutcome outcome;
@@ -565,12 +565,12 @@ template std::unique_ptr<MdProtocol<2>> make_triaxial_protocol<2>(double, const 
 template std::unique_ptr<MdProtocol<3>> make_triaxial_protocol<3>(double, const QuasistaticControl&,
                                                                   const CriticalStateCriterion&);
 template ProtocolOutcome run_protocol<2>(
-    MdSample<2>&, MdProtocol<2>&, const QuasistaticControl&,
-    const std::function<void(const MdSample<2>&, const MdProtocol<2>&)>&, long,
-    const std::function<void(const MdSample<2>&, const MdProtocol<2>&, const PhaseEnd&)>&);
+    GranularSample<2>&, MdProtocol<2>&, const QuasistaticControl&,
+    const std::function<void(const GranularSample<2>&, const MdProtocol<2>&)>&, long,
+    const std::function<void(const GranularSample<2>&, const MdProtocol<2>&, const PhaseEnd&)>&);
 template ProtocolOutcome run_protocol<3>(
-    MdSample<3>&, MdProtocol<3>&, const QuasistaticControl&,
-    const std::function<void(const MdSample<3>&, const MdProtocol<3>&)>&, long,
-    const std::function<void(const MdSample<3>&, const MdProtocol<3>&, const PhaseEnd&)>&);
+    GranularSample<3>&, MdProtocol<3>&, const QuasistaticControl&,
+    const std::function<void(const GranularSample<3>&, const MdProtocol<3>&)>&, long,
+    const std::function<void(const GranularSample<3>&, const MdProtocol<3>&, const PhaseEnd&)>&);
 
 }  // namespace forcechain::dem

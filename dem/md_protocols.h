@@ -5,7 +5,8 @@
 // stress. Each protocol is a small state machine that the driver run_protocol() calls every
 // control interval: it reads the sample's stress, sets the strain rates (stress servos,
 // StressServo) and says whether its stop criterion holds. Its state (phase, references,
-// the strain series of the critical-state test) is a flat map, for checkpoints.
+// the strain series of the critical-state test) is a flat map, for checkpoints. They drive
+// any GranularSample, whichever method steps its system (MD, CD).
 #include <functional>
 #include <map>
 #include <memory>
@@ -65,7 +66,7 @@ class MdProtocol {
   virtual std::string phase() const = 0;
   /// Sets the controls for the next interval; true when the stop criterion holds (the
   /// sample is then left at rest: strain rates zero).
-  virtual bool control(MdSample<dim>& sample) = 0;
+  virtual bool control(GranularSample<dim>& sample) = 0;
   /// Its own results for the summary (critical state, strain reached, ...).
   virtual std::vector<std::pair<std::string, double>> figures() const = 0;
   /// A one-line status for progress lines.
@@ -141,10 +142,36 @@ struct PhaseEnd {
 /// the next phase's first step (a phase that had ended before a restart is not reported again).
 template <int dim>
 ProtocolOutcome run_protocol(
+    GranularSample<dim>& sample, MdProtocol<dim>& protocol, const QuasistaticControl& control,
+    const std::function<void(const GranularSample<dim>&, const MdProtocol<dim>&)>& observer,
+    long steps_already_run = 0,
+    const std::function<void(const GranularSample<dim>&, const MdProtocol<dim>&, const PhaseEnd&)>&
+        phase_end = {});
+
+/// The same for an MdSample, whose observers see it as one (its system() the MdSystem).
+template <int dim>
+ProtocolOutcome run_protocol(
     MdSample<dim>& sample, MdProtocol<dim>& protocol, const QuasistaticControl& control,
     const std::function<void(const MdSample<dim>&, const MdProtocol<dim>&)>& observer,
     long steps_already_run = 0,
     const std::function<void(const MdSample<dim>&, const MdProtocol<dim>&, const PhaseEnd&)>&
-        phase_end = {});
+        phase_end = {}) {
+  // The observers are called with `sample` itself.
+  const auto as_md = [](const GranularSample<dim>& s) -> const MdSample<dim>& {
+    return static_cast<const MdSample<dim>&>(s);
+  };
+  std::function<void(const GranularSample<dim>&, const MdProtocol<dim>&)> observe;
+  if (observer)
+    observe = [&](const GranularSample<dim>& s, const MdProtocol<dim>& p) {
+      observer(as_md(s), p);
+    };
+  std::function<void(const GranularSample<dim>&, const MdProtocol<dim>&, const PhaseEnd&)> end;
+  if (phase_end)
+    end = [&](const GranularSample<dim>& s, const MdProtocol<dim>& p, const PhaseEnd& e) {
+      phase_end(as_md(s), p, e);
+    };
+  return run_protocol<dim>(static_cast<GranularSample<dim>&>(sample), protocol, control, observe,
+                           steps_already_run, end);
+}
 
 }  // namespace forcechain::dem

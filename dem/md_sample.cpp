@@ -31,7 +31,7 @@ std::vector<PlaneWall<dim>> box_walls(const Box<dim>& box, int wall_material) {
 }
 
 template <int dim>
-MdSample<dim>::MdSample(MdSystem<dim>& system, MdBoundary boundary)
+GranularSample<dim>::GranularSample(GranularSystem<dim>& system, MdBoundary boundary)
     : system_(system), boundary_(boundary) {
   const auto& box = system_.box();
   if (boundary_ == MdBoundary::periodic) {
@@ -61,14 +61,10 @@ MdSample<dim>::MdSample(MdSystem<dim>& system, MdBoundary boundary)
   }
   mean_diameter_ = diameter / p.size();
   mean_density_ = mass / particle_volume_;
-  const ContactModel& model = system_.pair_model(0, 0);
-  stiffness_scale_ = model.normal_law() == NormalLawKind::linear
-                         ? model.parameters().normal_stiffness
-                         : model.parameters().effective_youngs_modulus;
 }
 
 template <int dim>
-Vec<dim> MdSample<dim>::extent() const {
+Vec<dim> GranularSample<dim>::extent() const {
   if (boundary_ == MdBoundary::periodic) return system_.box().extent();
   const auto& walls = system_.walls();
   Vec<dim> l;
@@ -77,12 +73,12 @@ Vec<dim> MdSample<dim>::extent() const {
 }
 
 template <int dim>
-double MdSample<dim>::volume() const {
+double GranularSample<dim>::volume() const {
   return extent().prod();
 }
 
 template <int dim>
-void MdSample<dim>::set_strain_rates(const Vec<dim>& rates, double shear_rate) {
+void GranularSample<dim>::set_strain_rates(const Vec<dim>& rates, double shear_rate) {
   require_input(rates.allFinite() && std::isfinite(shear_rate), "md: non-finite strain rate");
   require_input(shear_rate == 0 || (dim == 2 && boundary_ == MdBoundary::periodic),
                 "md: simple shear (γ̇ = " + figure(shear_rate) +
@@ -106,7 +102,7 @@ void MdSample<dim>::set_strain_rates(const Vec<dim>& rates, double shear_rate) {
 }
 
 template <int dim>
-double MdSample<dim>::strain_rate_for(double inertial_number, double pressure) const {
+double GranularSample<dim>::strain_rate_for(double inertial_number, double pressure) const {
   require_input(inertial_number > 0 && std::isfinite(inertial_number),
                 "md: inertial number " + figure(inertial_number) + " must be positive");
   require_input(pressure > 0 && std::isfinite(pressure),
@@ -115,7 +111,7 @@ double MdSample<dim>::strain_rate_for(double inertial_number, double pressure) c
 }
 
 template <int dim>
-MdFigures<dim> MdSample<dim>::figures(double pressure_scale) const {
+MdFigures<dim> GranularSample<dim>::figures(double pressure_scale) const {
   MdFigures<dim> f;
   f.volume = volume();
   f.solid_fraction = particle_volume_ / f.volume;
@@ -124,19 +120,12 @@ MdFigures<dim> MdSample<dim>::figures(double pressure_scale) const {
   for (int d = 0; d < dim; ++d) f.axial_pressure[d] = -f.stress(d, d);
   // Intact cohesive bonds are (cemented) contacts; capillary bridges are not, the contacts
   // they wet are counted as contacts already.
-  std::size_t contacts = system_.contacts().size();
-  if (!system_.interactions().empty()) {
-    ContactNetwork<dim> held;
-    for (const auto& x : system_.interactions()) x->add_to_network(held);
-    for (const ContactKind kind : held.kind) contacts += kind == ContactKind::cohesive_bond;
-  }
+  const std::size_t contacts = system_.contacts().size() + system_.bonded_contacts();
   f.coordination = 2.0 * contacts / system_.particles().size();
   const double p = f.pressure > 0 ? f.pressure : pressure_scale;
   const double rate = std::max(rates_.cwiseAbs().maxCoeff(), std::abs(shear_rate_));
   f.inertial_number = p > 0 ? rate * mean_diameter_ * std::sqrt(mean_density_ / p) : 0;
-  f.p_over_kn = system_.pair_model(0, 0).normal_law() == NormalLawKind::linear
-                    ? f.pressure * std::pow(mean_diameter_, dim - 2) / stiffness_scale_
-                    : f.pressure / stiffness_scale_;
+  f.p_over_kn = system_.pressure_over_stiffness(f.pressure, mean_diameter_);
   f.kinetic_energy = system_.kinetic_energy();
   f.kinetic_energy_ratio = pressure_scale > 0
                                ? f.kinetic_energy / (pressure_scale * particle_volume_)
@@ -148,7 +137,7 @@ MdFigures<dim> MdSample<dim>::figures(double pressure_scale) const {
 }
 
 template <int dim>
-void MdSample<dim>::damp(double rate) {
+void GranularSample<dim>::damp(double rate) {
   if (rate <= 0) return;
   const double factor = std::exp(-rate * system_.time_step());
   auto& p = system_.particles();
@@ -173,26 +162,15 @@ double StressServo::strain_rate(double axial_pressure, double axial_stiffness, d
 }
 
 template <int dim>
-Vec<dim> axial_stiffness(const MdSample<dim>& sample) {
-  const auto& system = sample.system();
-  const auto& p = system.particles();
-  Vec<dim> k = Vec<dim>::Zero();
-  for (const auto& c : system.contacts()) {
-    const double length = c.branch.norm();
-    const double overlap = p.radius[c.i] + p.radius[c.j] - length;
-    const double r = p.radius[c.i] * p.radius[c.j] / (p.radius[c.i] + p.radius[c.j]);
-    const double kn =
-        system.pair_model(p.material[c.i], p.material[c.j]).normal_stiffness(overlap, r);
-    const Vec<dim> n4 = c.normal.array().square().square();
-    k += kn * length * length * n4;
-  }
-  return k / sample.volume();
+Vec<dim> axial_stiffness(const GranularSample<dim>& sample) {
+  return sample.system().servo_stiffness_sum() / sample.volume();
 }
 
-template Vec<2> axial_stiffness<2>(const MdSample<2>&);
-template Vec<3> axial_stiffness<3>(const MdSample<3>&);
+template Vec<2> axial_stiffness<2>(const GranularSample<2>&);
+template Vec<3> axial_stiffness<3>(const GranularSample<3>&);
 template <int dim>
-KineticEnergyConcentration kinetic_energy_concentration(const MdSystem<dim>& system, int count) {
+KineticEnergyConcentration kinetic_energy_concentration(const GranularSystem<dim>& system,
+                                                        int count) {
   const auto& s = system.particles();
   const std::size_t n = s.size();
   std::vector<double> energy(n);
@@ -222,11 +200,11 @@ KineticEnergyConcentration kinetic_energy_concentration(const MdSystem<dim>& sys
   return out;
 }
 
-template KineticEnergyConcentration kinetic_energy_concentration<2>(const MdSystem<2>&, int);
-template KineticEnergyConcentration kinetic_energy_concentration<3>(const MdSystem<3>&, int);
+template KineticEnergyConcentration kinetic_energy_concentration<2>(const GranularSystem<2>&, int);
+template KineticEnergyConcentration kinetic_energy_concentration<3>(const GranularSystem<3>&, int);
 template std::vector<PlaneWall<2>> box_walls<2>(const Box<2>&, int);
 template std::vector<PlaneWall<3>> box_walls<3>(const Box<3>&, int);
-template class MdSample<2>;
-template class MdSample<3>;
+template class GranularSample<2>;
+template class GranularSample<3>;
 
 }  // namespace forcechain::dem

@@ -1,9 +1,11 @@
 #pragma once
-// An MD sample under quasistatic control (physics.md §3): an MdSystem with its boundary —
-// a deformable periodic cell or a box of rigid walls — the strain rates that drive it, the
-// stress servo, and the figures that tell whether it is quasistatic and in equilibrium.
+// A granular sample under quasistatic control (physics.md §3): a granular system (MD's
+// MdSystem or CD's, through GranularSystem) with its boundary — a deformable periodic cell or
+// a box of rigid walls — the strain rates that drive it, the stress servo, and the figures
+// that tell whether it is quasistatic and in equilibrium. MdSample is the same for an
+// MdSystem, with the MdSystem at hand for MD's own observers.
 //
-// Stresses are Love–Weber averages, σ = (1/V) Σ_i V_i σ_i (MdSystem::stress_moment) with V
+// Stresses are Love–Weber averages, σ = (1/V) Σ_i V_i σ_i (stress_moment()) with V
 // the cell's volume or the volume between the walls, tension positive; the pressure
 // p = −tr σ/dim and the axial pressures p_d = −σ_dd are compression positive, like f_n.
 //
@@ -14,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/granular_system.h"
 #include "dem/md_integrator.h"
 
 namespace forcechain::dem {
@@ -44,14 +47,14 @@ struct MdFigures {
 };
 
 template <int dim>
-class MdSample {
+class GranularSample {
  public:
   /// For MdBoundary::walls the system's first 2·dim walls must be those of box_walls(); for
   /// periodic, every axis of its box must be periodic (InputError otherwise).
-  MdSample(MdSystem<dim>& system, MdBoundary boundary);
+  GranularSample(GranularSystem<dim>& system, MdBoundary boundary);
 
-  MdSystem<dim>& system() { return system_; }
-  const MdSystem<dim>& system() const { return system_; }
+  GranularSystem<dim>& system() { return system_; }
+  const GranularSystem<dim>& system() const { return system_; }
   MdBoundary boundary() const { return boundary_; }
 
   /// Volume of the cell or between the walls [m³; m² in 2D].
@@ -65,8 +68,8 @@ class MdSample {
   const Vec<dim>& strain_rates() const { return rates_; }
   double shear_rate() const { return shear_rate_; }
 
-  /// Mean diameter, mean density (Σm/ΣV_p), particle volume, the k_n (or E*) of the first
-  /// material pair: the scales of I, p/k_n and the kinetic-energy criterion.
+  /// Mean diameter, mean density (Σm/ΣV_p), particle volume: the scales of I, p/k_n and the
+  /// kinetic-energy criterion.
   double mean_diameter() const { return mean_diameter_; }
   double mean_density() const { return mean_density_; }
   double particle_volume() const { return particle_volume_; }
@@ -81,11 +84,25 @@ class MdSample {
   void damp(double rate);
 
  private:
-  MdSystem<dim>& system_;
+  GranularSystem<dim>& system_;
   MdBoundary boundary_;
   Vec<dim> rates_ = Vec<dim>::Zero();
   double shear_rate_ = 0;
-  double mean_diameter_ = 0, mean_density_ = 0, particle_volume_ = 0, stiffness_scale_ = 0;
+  double mean_diameter_ = 0, mean_density_ = 0, particle_volume_ = 0;
+};
+
+/// The sample of an MdSystem: system() is the MdSystem (its neighbour list, laws, energies),
+/// for MD's own observers of run_protocol (md_protocols.h).
+template <int dim>
+class MdSample : public GranularSample<dim> {
+ public:
+  MdSample(MdSystem<dim>& system, MdBoundary boundary)
+      : GranularSample<dim>(system, boundary), md_(system) {}
+  MdSystem<dim>& system() { return md_; }
+  const MdSystem<dim>& system() const { return md_; }
+
+ private:
+  MdSystem<dim>& md_;
 };
 
 /// Stress servo of one axis (physics.md §3: stress-controlled walls and cells), a PI
@@ -122,12 +139,12 @@ struct KineticEnergyConcentration {
 };
 
 template <int dim>
-KineticEnergyConcentration kinetic_energy_concentration(const MdSystem<dim>& system,
+KineticEnergyConcentration kinetic_energy_concentration(const GranularSystem<dim>& system,
                                                         int count = 10);
 
-/// K_d = (1/V) Σ_c k_n(δ_c) |b_c|² (n_c·e_d)⁴ over the particle contacts of the last force
-/// evaluation, per axis d [Pa].
+/// K_d = (1/V) Σ_c k_c |b_c|² (n_c·e_d)⁴ over the particle contacts of the last force
+/// evaluation, per axis d, with k_c the system's (servo_stiffness_sum; MD: k_n(δ_c)) [Pa].
 template <int dim>
-Vec<dim> axial_stiffness(const MdSample<dim>& sample);
+Vec<dim> axial_stiffness(const GranularSample<dim>& sample);
 
 }  // namespace forcechain::dem

@@ -30,6 +30,10 @@ forcechain_test(NAME test_dem_md_pair_block SOURCES test_md_pair_block.cpp
 forcechain_test(NAME test_dem_md_threads SOURCES test_md_threads.cpp
                 LIBS forcechain_dem LABEL unit)
 
+# The cell and boundary that every granular method advances (dem/cell_boundary).
+forcechain_test(NAME test_dem_cell_boundary SOURCES test_cell_boundary.cpp
+                LIBS forcechain_dem LABEL unit)
+
 # MD protocols and sample control (dem/md_protocols, md_sample).
 forcechain_test(NAME test_dem_md_protocols SOURCES test_md_protocols.cpp
                 LIBS forcechain_dem LABEL verification)
