@@ -14,7 +14,9 @@ namespace forcechain::io {
 namespace {
 
 constexpr const char* checkpoint_format = "forcechain-md-checkpoint";
-constexpr long long checkpoint_version = 1;
+// Version 2: the particles, the cell and walls and the contact state in groups of their own
+// (version 1 files are still read).
+constexpr long long checkpoint_version = 2;
 constexpr std::size_t any_rows = std::numeric_limits<std::size_t>::max();
 
 // Units as in results.h5: SI symbols, "1" for dimensionless values, indices, codes and flags.
@@ -117,29 +119,12 @@ void check_snapshot(const MdSnapshot<dim>& s) {
 
 }  // namespace
 
-template <int dim>
-void write_md_snapshot(H5File& file, const MdSnapshot<dim>& s, const std::string& g) {
-  constexpr int a = angular_dim<dim>;
-  check_snapshot(s);
-  const std::string root = object_of(g);
-  if (!g.empty()) file.create_group(g);
-  file.write_attribute(root, "time", s.time);
-  file.write_attribute(root, "steps", static_cast<long long>(s.steps));
-  file.write_attribute(root, "lees_edwards_offset", s.lees_edwards_offset);
-  file.write_attribute(root, "friction_enabled", s.friction_enabled);
-  file.write_attribute(root, "wall_contact_force_sum", s.wall_contact_force_sum);
-  file.write_attribute(root, "wall_contact_count", static_cast<long long>(s.wall_contact_count));
-  file.write_attribute(root, "box_min", to_std(s.box.min));
-  file.write_attribute(root, "box_max", to_std(s.box.max));
-  file.write_attribute(root, "periodic", to_std(s.box.periodic));
-  file.write(join(g, "velocity_gradient"), flatten_matrix<dim>(s.velocity_gradient), dim, dim,
-             "1/s");
-  file.write(join(g, "stress_moment"), flatten_matrix<dim>(s.stress_moment), dim, dim,
-             dim == 2 ? "N" : "N*m");
+namespace {
 
-  const auto& p = s.particles;
+template <int dim>
+void write_particles(H5File& file, const std::string& pg, const ParticleState<dim>& p) {
+  constexpr int a = angular_dim<dim>;
   const std::size_t n = p.size();
-  const std::string pg = join(g, "particles");
   file.create_group(pg);
   file.write(join(pg, "position"), flatten(p.position), n, dim, metre);
   file.write(join(pg, "velocity"), flatten(p.velocity), n, dim, "m/s");
@@ -152,9 +137,19 @@ void write_md_snapshot(H5File& file, const MdSnapshot<dim>& s, const std::string
   file.write(join(pg, "material"), p.material, n, 1, one);
   if (!p.clamp.empty()) file.write(join(pg, "clamp"), p.clamp, n, 1, one);  // platen particles
   if (!p.rotation_held.empty()) file.write(join(pg, "rotation_held"), p.rotation_held, n, 1, one);
+}
 
+template <int dim>
+void write_cell(H5File& file, const std::string& cg, const CellState<dim>& s) {
+  file.create_group(cg);
+  file.write_attribute(cg, "box_min", to_std(s.box.min));
+  file.write_attribute(cg, "box_max", to_std(s.box.max));
+  file.write_attribute(cg, "periodic", to_std(s.box.periodic));
+  file.write_attribute(cg, "lees_edwards_offset", s.lees_edwards_offset);
+  file.write(join(cg, "velocity_gradient"), flatten_matrix<dim>(s.velocity_gradient), dim, dim,
+             "1/s");
   const std::size_t w = s.walls.size();
-  const std::string wg = join(g, "walls");
+  const std::string wg = join(cg, "walls");
   file.create_group(wg);
   std::vector<Vec<dim>> point, normal, velocity, force;
   std::vector<int> material, contacts;
@@ -174,6 +169,17 @@ void write_md_snapshot(H5File& file, const MdSnapshot<dim>& s, const std::string
   file.write(join(wg, "force"), flatten(force), w, dim, "N");
   file.write(join(wg, "material"), material, w, 1, one);
   file.write(join(wg, "contacts"), contacts, w, 1, one);
+}
+
+template <int dim>
+void write_md_contact_state(H5File& file, const std::string& g, const MdContactState<dim>& s) {
+  constexpr int a = angular_dim<dim>;
+  file.create_group(g);
+  file.write_attribute(g, "method", "md");
+  file.write_attribute(g, "wall_contact_force_sum", s.wall_contact_force_sum);
+  file.write_attribute(g, "wall_contact_count", static_cast<long long>(s.wall_contact_count));
+  file.write(join(g, "stress_moment"), flatten_matrix<dim>(s.stress_moment), dim, dim,
+             dim == 2 ? "N" : "N*m");
 
   const auto& nb = s.neighbours;
   const std::size_t np = nb.pairs.size();
@@ -263,6 +269,21 @@ void write_md_snapshot(H5File& file, const MdSnapshot<dim>& s, const std::string
   }
   file.write(join(ig, "offsets"), offsets, offsets.size(), 1, one);
   file.write(join(ig, "values"), values, values.size(), 1, one);
+}
+
+}  // namespace
+
+template <int dim>
+void write_md_snapshot(H5File& file, const MdSnapshot<dim>& s, const std::string& g) {
+  check_snapshot(s);
+  const std::string root = object_of(g);
+  if (!g.empty()) file.create_group(g);
+  file.write_attribute(root, "time", s.time);
+  file.write_attribute(root, "steps", static_cast<long long>(s.steps));
+  file.write_attribute(root, "friction_enabled", s.friction_enabled);
+  write_particles<dim>(file, join(g, "particles"), s.particles);
+  write_cell<dim>(file, join(g, "cell"), s);
+  write_md_contact_state<dim>(file, join(g, "contact_state"), s);
 }
 
 namespace {
@@ -410,25 +431,27 @@ std::size_t to_size(const SnapshotReader& r, long long value, const std::string&
   return static_cast<std::size_t>(value);
 }
 
-}  // namespace
+/// Where a snapshot's parts lie under its group: version 2 keeps the particles, the cell and
+/// walls and the contact state in groups of their own; version 1 had the cell's attributes,
+/// its velocity gradient and the contact state on the snapshot's group itself.
+struct SnapshotLayout {
+  std::string cell;     // the cell's attributes and velocity_gradient
+  std::string walls;    // the walls' datasets
+  std::string contact;  // the contact state's attributes and groups ("": the snapshot's)
+
+  static SnapshotLayout version(long long v) {
+    if (v == 1) return {"", "walls", ""};
+    return {"cell", "cell/walls", "contact_state"};
+  }
+};
+
+std::string within(const std::string& prefix, const std::string& name) {
+  return prefix.empty() ? name : prefix + "/" + name;
+}
 
 template <int dim>
-MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) {
-  const SnapshotReader r(file, g);
-  MdSnapshot<dim> s;
-  s.time = r.scalar("", "time");
-  s.steps = static_cast<long>(r.integer("", "steps"));
-  s.lees_edwards_offset = r.scalar("", "lees_edwards_offset");
-  s.friction_enabled = r.flag("", "friction_enabled");
-  s.wall_contact_force_sum = r.scalar("", "wall_contact_force_sum");
-  s.wall_contact_count = static_cast<int>(r.integer("", "wall_contact_count"));
-  s.box.min = r.vector_attribute<dim>("", "box_min");
-  s.box.max = r.vector_attribute<dim>("", "box_max");
-  s.box.periodic = r.flags_attribute<dim>("", "periodic");
-  s.velocity_gradient = r.matrix<dim>("velocity_gradient");
-  s.stress_moment = r.matrix<dim>("stress_moment");
-
-  auto& p = s.particles;
+ParticleState<dim> read_particles(const SnapshotReader& r, const H5File& file) {
+  ParticleState<dim> p;
   p.position = r.vectors<Vec<dim>>("particles/position", any_rows);
   const std::size_t n = p.position.size();
   p.velocity = r.vectors<Vec<dim>>("particles/velocity", n);
@@ -442,18 +465,28 @@ MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) {
   if (file.exists(r.path("particles/clamp"))) p.clamp = r.column<int>("particles/clamp", n);
   if (file.exists(r.path("particles/rotation_held")))
     p.rotation_held = r.column<int>("particles/rotation_held", n);
+  return p;
+}
 
-  const auto point = r.vectors<Vec<dim>>("walls/point", any_rows);
+template <int dim>
+void read_cell(const SnapshotReader& r, const SnapshotLayout& layout, CellState<dim>& s) {
+  s.box.min = r.vector_attribute<dim>(layout.cell, "box_min");
+  s.box.max = r.vector_attribute<dim>(layout.cell, "box_max");
+  s.box.periodic = r.flags_attribute<dim>(layout.cell, "periodic");
+  s.lees_edwards_offset = r.scalar(layout.cell, "lees_edwards_offset");
+  s.velocity_gradient = r.matrix<dim>(within(layout.cell, "velocity_gradient"));
+  const std::string& wg = layout.walls;
+  const auto point = r.vectors<Vec<dim>>(within(wg, "point"), any_rows);
   const std::size_t w = point.size();
-  const auto normal = r.vectors<Vec<dim>>("walls/normal", w);
-  const auto velocity = r.vectors<Vec<dim>>("walls/velocity", w);
-  const auto force = r.vectors<Vec<dim>>("walls/force", w);
-  const auto material = r.column<int>("walls/material", w);
-  const auto contacts = r.column<int>("walls/contacts", w);
+  const auto normal = r.vectors<Vec<dim>>(within(wg, "normal"), w);
+  const auto velocity = r.vectors<Vec<dim>>(within(wg, "velocity"), w);
+  const auto force = r.vectors<Vec<dim>>(within(wg, "force"), w);
+  const auto material = r.column<int>(within(wg, "material"), w);
+  const auto contacts = r.column<int>(within(wg, "contacts"), w);
   s.walls.resize(w);
   for (std::size_t k = 0; k < w; ++k) {
     auto& wall = s.walls[k];
-    wall.name = r.text("walls", "name_" + count(k));
+    wall.name = r.text(wg, "name_" + count(k));
     wall.point = point[k];
     wall.normal = normal[k];
     wall.velocity = velocity[k];
@@ -461,45 +494,56 @@ MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) {
     wall.material = material[k];
     wall.contacts = contacts[k];
   }
+}
+
+/// MD's contact state under `g` (n particles).
+template <int dim>
+void read_md_contact_state(const SnapshotReader& r, const std::string& g, std::size_t n,
+                           MdContactState<dim>& s) {
+  const auto in = [&](const std::string& name) { return within(g, name); };
+  s.wall_contact_force_sum = r.scalar(g, "wall_contact_force_sum");
+  s.wall_contact_count = static_cast<int>(r.integer(g, "wall_contact_count"));
+  s.stress_moment = r.matrix<dim>(in("stress_moment"));
 
   auto& nb = s.neighbours;
   const long long last = static_cast<long long>(n) - 1;  // the largest particle index
-  const auto pi = r.indices("neighbours/i", any_rows, last);
+  const auto pi = r.indices(in("neighbours/i"), any_rows, last);
   const std::size_t np = pi.size();
-  const auto pj = r.indices("neighbours/j", np, last);
-  const auto image = r.array<int>("neighbours/image", np, dim).values;
+  const auto pj = r.indices(in("neighbours/j"), np, last);
+  const auto image = r.array<int>(in("neighbours/image"), np, dim).values;
   nb.pairs.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
     nb.pairs[k].i = pi[k];
     nb.pairs[k].j = pj[k];
     for (int d = 0; d < dim; ++d) nb.pairs[k].image[d] = image[k * dim + d];
   }
-  for (long long v : r.column<long long>("neighbours/row_begin", any_rows))
-    nb.row_begin.push_back(to_size(r, v, "a row start of " + r.path("neighbours/row_begin")));
-  nb.reference_positions = r.vectors<Vec<dim>>("neighbours/reference_position", any_rows);
-  const auto wrap = r.column<int>("neighbours/reference_wrap", dim);
+  for (long long v : r.column<long long>(in("neighbours/row_begin"), any_rows))
+    nb.row_begin.push_back(to_size(r, v, "a row start of " + r.path(in("neighbours/row_begin"))));
+  nb.reference_positions = r.vectors<Vec<dim>>(in("neighbours/reference_position"), any_rows);
+  const auto wrap = r.column<int>(in("neighbours/reference_wrap"), dim);
   for (int d = 0; d < dim; ++d) nb.reference_wrap[d] = wrap[d];
-  nb.reference_box.min = r.vector_attribute<dim>("neighbours", "reference_box_min");
-  nb.reference_box.max = r.vector_attribute<dim>("neighbours", "reference_box_max");
-  nb.reference_box.periodic = r.flags_attribute<dim>("neighbours", "reference_periodic");
-  nb.reference_offset = r.scalar("neighbours", "reference_offset");
-  nb.built = r.flag("neighbours", "built");
+  const std::string ng = in("neighbours");
+  nb.reference_box.min = r.vector_attribute<dim>(ng, "reference_box_min");
+  nb.reference_box.max = r.vector_attribute<dim>(ng, "reference_box_max");
+  nb.reference_box.periodic = r.flags_attribute<dim>(ng, "reference_periodic");
+  nb.reference_offset = r.scalar(ng, "reference_offset");
+  nb.built = r.flag(ng, "built");
   nb.candidate_checks =
-      to_size(r, r.integer("neighbours", "candidate_checks"), "neighbours candidate_checks");
-  nb.builds = to_size(r, r.integer("neighbours", "builds"), "neighbours builds");
-  nb.levels = static_cast<int>(r.integer("neighbours", "levels"));
+      to_size(r, r.integer(ng, "candidate_checks"), "neighbours candidate_checks");
+  nb.builds = to_size(r, r.integer(ng, "builds"), "neighbours builds");
+  nb.levels = static_cast<int>(r.integer(ng, "levels"));
 
-  s.history = read_histories<dim>(r, "contact_history", np);
+  s.history = read_histories<dim>(r, in("contact_history"), np);
 
-  const auto sizes = r.column<long long>("wall_history/size", any_rows);
+  const auto sizes = r.column<long long>(in("wall_history/size"), any_rows);
   s.wall_history.resize(sizes.size());
   for (std::size_t k = 0; k < sizes.size(); ++k)
-    s.wall_history[k].assign(to_size(r, sizes[k], "a size in " + r.path("wall_history/size")),
+    s.wall_history[k].assign(to_size(r, sizes[k], "a size in " + r.path(in("wall_history/size"))),
                              ContactHistory<dim>());
-  const auto wall_index = r.column<int>("wall_history/wall", any_rows);
+  const auto wall_index = r.column<int>(in("wall_history/wall"), any_rows);
   const std::size_t entries = wall_index.size();
-  const auto particle_index = r.column<int>("wall_history/particle", entries);
-  const auto histories = read_histories<dim>(r, "wall_history", entries);
+  const auto particle_index = r.column<int>(in("wall_history/particle"), entries);
+  const auto histories = read_histories<dim>(r, in("wall_history"), entries);
   for (std::size_t e = 0; e < entries; ++e) {
     const int k = wall_index[e], i = particle_index[e];
     if (k < 0 || static_cast<std::size_t>(k) >= sizes.size() || i < 0 ||
@@ -509,15 +553,15 @@ MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) {
     s.wall_history[k][i] = histories[e];
   }
 
-  const auto ci = r.indices("contacts/i", any_rows, last);
+  const auto ci = r.indices(in("contacts/i"), any_rows, last);
   const std::size_t c = ci.size();
-  const auto cj = r.indices("contacts/j", c, last);
-  const auto cpoint = r.vectors<Vec<dim>>("contacts/point", c);
-  const auto cnormal = r.vectors<Vec<dim>>("contacts/normal", c);
-  const auto cbranch = r.vectors<Vec<dim>>("contacts/branch", c);
-  const auto cnormal_force = r.column<double>("contacts/normal_force", c);
-  const auto ctangential = r.vectors<Vec<dim>>("contacts/tangential_force", c);
-  const auto crolling = r.vectors<AngularVec<dim>>("contacts/rolling_moment", c);
+  const auto cj = r.indices(in("contacts/j"), c, last);
+  const auto cpoint = r.vectors<Vec<dim>>(in("contacts/point"), c);
+  const auto cnormal = r.vectors<Vec<dim>>(in("contacts/normal"), c);
+  const auto cbranch = r.vectors<Vec<dim>>(in("contacts/branch"), c);
+  const auto cnormal_force = r.column<double>(in("contacts/normal_force"), c);
+  const auto ctangential = r.vectors<Vec<dim>>(in("contacts/tangential_force"), c);
+  const auto crolling = r.vectors<AngularVec<dim>>(in("contacts/rolling_moment"), c);
   s.contacts.resize(c);
   for (std::size_t k = 0; k < c; ++k) {
     auto& contact = s.contacts[k];
@@ -531,18 +575,47 @@ MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) {
     contact.force.rolling_moment = crolling[k];
   }
 
-  const auto offsets = r.column<long long>("interactions/offsets", any_rows);
-  const auto values = r.column<double>("interactions/values", any_rows);
+  const auto offsets = r.column<long long>(in("interactions/offsets"), any_rows);
+  const auto values = r.column<double>(in("interactions/values"), any_rows);
   if (offsets.empty() || offsets.front() != 0 ||
       offsets.back() != static_cast<long long>(values.size()))
-    r.fail(r.path("interactions/offsets") + " does not start at 0 and end at the " +
-           count(values.size()) + " values of " + r.path("interactions/values"));
+    r.fail(r.path(in("interactions/offsets")) + " does not start at 0 and end at the " +
+           count(values.size()) + " values of " + r.path(in("interactions/values")));
   for (std::size_t k = 0; k + 1 < offsets.size(); ++k) {
     if (offsets[k + 1] < offsets[k])
-      r.fail(r.path("interactions/offsets") + " decreases at row " + count(k + 1));
+      r.fail(r.path(in("interactions/offsets")) + " decreases at row " + count(k + 1));
     s.interaction_states.emplace_back(values.begin() + offsets[k], values.begin() + offsets[k + 1]);
   }
+}
+
+template <int dim>
+MdSnapshot<dim> read_snapshot(const H5File& file, const std::string& g,
+                              const SnapshotLayout& layout) {
+  const SnapshotReader r(file, g);
+  MdSnapshot<dim> s;
+  s.time = r.scalar("", "time");
+  s.steps = static_cast<long>(r.integer("", "steps"));
+  s.friction_enabled = r.flag("", "friction_enabled");
+  if (!layout.contact.empty()) {
+    // Each method stores its own contact state: a CD checkpoint's is not MD's.
+    const std::string method = r.text(layout.contact, "method");
+    if (method != "md")
+      r.fail(r.object(layout.contact) + " holds the contact state of method \"" + method +
+             "\", expected that of md (a checkpoint of the md stage)");
+  }
+  s.particles = read_particles<dim>(r, file);
+  read_cell<dim>(r, layout, s);
+  read_md_contact_state<dim>(r, layout.contact, s.particles.size(), s);
   return s;
+}
+
+}  // namespace
+
+template <int dim>
+MdSnapshot<dim> read_md_snapshot(const H5File& file, const std::string& g) {
+  // A group without a cell group is of the version 1 layout.
+  const bool grouped = file.exists(join(g, "cell"));
+  return read_snapshot<dim>(file, g, SnapshotLayout::version(grouped ? 2 : 1));
 }
 
 template <int dim>
@@ -595,9 +668,9 @@ MdCheckpoint<dim> read_md_checkpoint(const std::string& path) {
     throw InputError(path + ": not an MD checkpoint (format \"" + format + "\"); " + expected);
   const SnapshotReader r(file, "");
   const long long version = r.integer("", "version");
-  if (version != checkpoint_version)
+  if (version < 1 || version > checkpoint_version)
     throw InputError(path + ": MD checkpoint version " + std::to_string(version) +
-                     ", this build reads version " + std::to_string(checkpoint_version));
+                     ", this build reads versions 1 to " + std::to_string(checkpoint_version));
   const long long file_dim = r.integer("", "dim");
   if (file_dim != dim)
     throw InputError(path + ": MD checkpoint of a " + std::to_string(file_dim) +
@@ -618,7 +691,7 @@ MdCheckpoint<dim> read_md_checkpoint(const std::string& path) {
   for (std::size_t k = 0; k < keys.size(); ++k) checkpoint.protocol.values[keys[k]] = values[k];
   if (checkpoint.protocol.values.size() != keys.size())
     r.fail("attribute value_keys of /protocol repeats a key");
-  checkpoint.snapshot = read_md_snapshot<dim>(file, "");
+  checkpoint.snapshot = read_snapshot<dim>(file, "", SnapshotLayout::version(version));
   checkpoint.phases = read_phase_contacts<dim>(file, "/phases", "md");
   return checkpoint;
 }

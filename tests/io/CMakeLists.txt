@@ -10,6 +10,9 @@ forcechain_test(test_io_vtk SOURCES test_vtk_output.cpp LIBS forcechain_io ${VTK
 # MD checkpoints (bit-for-bit restart, 2D and 3D) and the MD output series.
 forcechain_test(test_io_md_checkpoint SOURCES test_md_checkpoint.cpp
                 LIBS forcechain_io forcechain_dem LABEL verification)
+# data/md_checkpoint_v1_2d.h5: md_checkpoint_fixture.h's state as the version 1 writer wrote it.
+target_compile_definitions(test_io_md_checkpoint PRIVATE
+                           FORCECHAIN_IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 forcechain_test(test_io_md_series SOURCES test_md_series.cpp
                 LIBS forcechain_io forcechain_dem ${VTK_LIBRARIES} LABEL unit)
 foreach(t test_io_hdf5 test_io_import test_io_vtk test_io_md_checkpoint test_io_md_series)

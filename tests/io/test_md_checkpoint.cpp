@@ -19,6 +19,7 @@
 #include "core/errors.h"
 #include "dem/md_integrator.h"
 #include "io/results_file.h"
+#include "md_checkpoint_fixture.h"
 #include "test_util.h"
 
 namespace forcechain::io {
@@ -92,6 +93,7 @@ void expect_same_snapshot(const MdSnapshot<dim>& a, const MdSnapshot<dim>& b) {
   expect_same(p.inertia, q.inertia, "inertia");
   expect_same(p.material, q.material, "material");
   expect_same(p.clamp, q.clamp, "clamp");
+  expect_same(p.rotation_held, q.rotation_held, "rotation_held");
   expect_same(a.box, b.box, "box");
 
   ASSERT_EQ(a.walls.size(), b.walls.size());
@@ -446,16 +448,28 @@ TEST_F(MdCheckpointTest, RoundTripKeepsEveryFieldAndTheProtocol2d) {
     expect_same(back.protocol.values.at(key), value, key);
   }
 
-  // The file is what h5py users see: the format attributes and the documented datasets.
+  // The file is what h5py users see: the format attributes and the documented datasets, the
+  // particles, the cell and walls and MD's contact state in groups of their own.
   const H5File h5 = H5File::open_read(path);
   EXPECT_EQ(h5.read_string_attribute("/", "format"), "forcechain-md-checkpoint");
-  EXPECT_EQ(h5.read_integer_attribute("/", "version"), std::vector<long long>{1});
+  EXPECT_EQ(h5.read_integer_attribute("/", "version"), std::vector<long long>{2});
   EXPECT_EQ(h5.read_integer_attribute("/", "dim"), std::vector<long long>{2});
   const auto position = h5.read<double>("/particles/position");
   EXPECT_EQ(position.shape, (std::vector<std::size_t>{s.particles.size(), 2}));
   EXPECT_EQ(position.units, "m");
   EXPECT_EQ(h5.read<double>("/particles/angular_velocity").shape,
             std::vector<std::size_t>{s.particles.size()});
+  EXPECT_EQ(h5.read<double>("/cell/walls/point").shape,
+            (std::vector<std::size_t>{s.walls.size(), 2}));
+  EXPECT_EQ(h5.read_double_attribute("/cell", "lees_edwards_offset"),
+            std::vector<double>{s.lees_edwards_offset});
+  EXPECT_EQ(h5.read<double>("/cell/velocity_gradient").shape, (std::vector<std::size_t>{2, 2}));
+  EXPECT_EQ(h5.read_string_attribute("/contact_state", "method"), "md");
+  EXPECT_EQ(h5.read<int>("/contact_state/neighbours/i").shape,
+            std::vector<std::size_t>{s.neighbours.pairs.size()});
+  EXPECT_EQ(h5.read<double>("/contact_state/contact_history/tangential_spring").shape,
+            (std::vector<std::size_t>{s.history.size(), 2}));
+  EXPECT_FALSE(h5.exists("/neighbours"));
 }
 
 TEST_F(MdCheckpointTest, RoundTripKeepsEveryField3dAndEmptyProtocol) {
@@ -614,13 +628,13 @@ TEST_F(MdCheckpointTest, OtherVersionIsAnInputError) {
   {
     H5File f = H5File::create(path);
     f.write_attribute("/", "format", "forcechain-md-checkpoint");
-    f.write_attribute("/", "version", 2LL);
+    f.write_attribute("/", "version", 3LL);
     f.write_attribute("/", "dim", 2LL);
     f.commit();
   }
   const std::string message = input_error_of([&] { read_md_checkpoint<2>(path); });
   EXPECT_NE(message.find(path), std::string::npos) << message;
-  EXPECT_NE(message.find("version 2"), std::string::npos) << message;
+  EXPECT_NE(message.find("version 3"), std::string::npos) << message;
 }
 
 TEST_F(MdCheckpointTest, TruncatedFileIsAnInputError) {
@@ -661,7 +675,7 @@ std::string read_tampered(const std::string& path, const std::function<void(H5Fi
   {
     H5File f = H5File::create(path);
     f.write_attribute("/", "format", "forcechain-md-checkpoint");
-    f.write_attribute("/", "version", 1LL);
+    f.write_attribute("/", "version", 2LL);
     f.write_attribute("/", "dim", 3LL);
     write_md_snapshot<3>(f, s, "");
     f.create_group("/protocol");
@@ -689,13 +703,46 @@ TEST_F(MdCheckpointTest, DatasetOfTheWrongShapeIsAnInputError) {
 TEST_F(MdCheckpointTest, PairIndexOutsideTheParticlesIsAnInputError) {
   const std::string path = file("bad_index.h5");
   const std::string message = read_tampered(path, [](H5File& f) {
-    auto j = f.read<int>("/neighbours/j");
+    auto j = f.read<int>("/contact_state/neighbours/j");
     ASSERT_GT(j.values.size(), 0u);
     j.values.back() = 60;
-    f.write("/neighbours/j", j.values, j.values.size(), 1, "1");
+    f.write("/contact_state/neighbours/j", j.values, j.values.size(), 1, "1");
   });
   EXPECT_NE(message.find(path), std::string::npos) << message;
-  EXPECT_NE(message.find("/neighbours/j has 60"), std::string::npos) << message;
+  EXPECT_NE(message.find("/contact_state/neighbours/j has 60"), std::string::npos) << message;
+}
+
+// Each method stores its own contact state: one of another method (a CD checkpoint's) is not
+// read as MD's.
+TEST_F(MdCheckpointTest, AnotherMethodsContactStateIsAnInputError) {
+  const std::string path = file("cd_state.h5");
+  const std::string message =
+      read_tampered(path, [](H5File& f) { f.write_attribute("/contact_state", "method", "cd"); });
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find("/contact_state holds the contact state of method \"cd\""),
+            std::string::npos)
+      << message;
+}
+
+// A checkpoint of version 1 (the cell's attributes and the contact state on the root, the
+// walls in /walls), written by the build before the groups: tests/io/data holds
+// handmade_snapshot_2d() with handmade_protocol() as that build wrote it. It reads back as
+// that state, field by field, and with its protocol state.
+TEST_F(MdCheckpointTest, Version1CheckpointStillReads) {
+  const std::string path = std::string(FORCECHAIN_IO_TEST_DATA) + "/md_checkpoint_v1_2d.h5";
+  const H5File h5 = H5File::open_read(path);
+  ASSERT_EQ(h5.read_integer_attribute("/", "version"), std::vector<long long>{1});
+  ASSERT_TRUE(h5.exists("/neighbours/i"));  // the version 1 layout
+  const MdCheckpoint<2> back = read_md_checkpoint<2>(path);
+  expect_same_snapshot(testing::handmade_snapshot_2d(), back.snapshot);
+  const MdProtocolState protocol = testing::handmade_protocol();
+  EXPECT_EQ(back.protocol.protocol, protocol.protocol);
+  EXPECT_EQ(back.protocol.phase, protocol.phase);
+  EXPECT_EQ(back.protocol.scene, protocol.scene);
+  EXPECT_EQ(back.protocol.values, protocol.values);
+  // The same state written now (version 2) reads back alike.
+  write_md_checkpoint<2>(file("v2.h5"), back.snapshot, back.protocol);
+  expect_same_snapshot(back.snapshot, read_md_checkpoint<2>(file("v2.h5")).snapshot);
 }
 
 TEST_F(MdCheckpointTest, UnwritableDirectoryIsAnInputErrorAndLeavesNoFile) {
