@@ -1,7 +1,7 @@
 # The stages use deal.II's ParameterHandler only; they link its base library target.
 add_library(forcechain_app_stages
   parameters.cpp packing_stage.cpp lattice_stage.cpp lem_stage.cpp analysis_stage.cpp output_stage.cpp
-  md_stage.cpp fem_stage.cpp calibration_stage.cpp compare_stage.cpp pipeline.cpp verify.cpp
+  md_stage.cpp granular_stage.cpp fem_stage.cpp calibration_stage.cpp compare_stage.cpp pipeline.cpp verify.cpp
   verify_composite.cpp verify_distributions.cpp)
 target_link_libraries(forcechain_app_stages PUBLIC forcechain_core forcechain_mesh forcechain_lattice
   forcechain_io forcechain_analysis forcechain_dem forcechain_coupling MPI::MPI_CXX)

@@ -8,11 +8,11 @@
 #include <memory>
 #include <sstream>
 
+#include "app/granular_stage.h"
 #include "app/parameters.h"
 #include "core/errors.h"
 #include "dem/capillary.h"
 #include "dem/md_bonds.h"
-#include "dem/md_capillary.h"
 #include "dem/md_protocols.h"
 #include "io/md_checkpoint.h"
 #include "io/md_series.h"
@@ -56,18 +56,6 @@ std::string where(const std::string& entry) { return entry_name("md", entry); }
 
 double positive_or_infinite(double value) {
   return value > 0 ? value : std::numeric_limits<double>::infinity();
-}
-
-/// `box` grown to hold every particle whole.
-template <int dim>
-Box<dim> holding(Box<dim> box, const std::vector<Vec<dim>>& centre,
-                 const std::vector<double>& radius) {
-  for (std::size_t i = 0; i < centre.size(); ++i)
-    for (int d = 0; d < dim; ++d) {
-      box.min[d] = std::min(box.min[d], centre[i][d] - radius[i]);
-      box.max[d] = std::max(box.max[d], centre[i][d] + radius[i]);
-    }
-  return box;
 }
 
 }  // namespace
@@ -329,28 +317,12 @@ std::unique_ptr<dem::MdProtocol<dim>> make_protocol(const MdStageParameters& p, 
                    "D");
 }
 
-template <int dim>
-void record_figures(Summary& summary, const dem::MdFigures<dim>& f) {
-  summary.set("md.solid_fraction", f.solid_fraction);
-  summary.set("md.pressure", f.pressure);
-  std::vector<double> stress(f.stress.data(), f.stress.data() + dim * dim);
-  summary.set("md.stress", stress);
-  summary.set("md.coordination", f.coordination);
-  summary.set("md.inertial_number", f.inertial_number);
-  summary.set("md.p_over_kn", f.p_over_kn);
-  summary.set("md.kinetic_energy", f.kinetic_energy);
-  summary.set("md.kinetic_energy_ratio", f.kinetic_energy_ratio);
-  summary.set("md.unbalanced_force_ratio", f.unbalanced_force_ratio);
-  summary.set("md.steps", static_cast<long long>(f.steps));
-  summary.set("md.time", f.time);
-}
-
 }  // namespace
 
 template <int dim>
 void MdStage<dim>::run(RunContext<dim>& ctx) const {
   const auto& p = *p_;
-  const bool periodic = p.boundary == "periodic";
+  const SampleSpec spec{"md", p.boundary, p.crop_margin};
 
   // Materials, particles, walls.
   dem::MaterialTable materials;
@@ -365,157 +337,38 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
   parameters.normal_damping_rate = p.normal_damping_rate;
 
   std::optional<io::MdCheckpoint<dim>> checkpoint;
-  // Crop margin: the packing as given and, for each MD particle, its index there (the crop
-  // keeps a subset).
-  std::optional<Packing<dim>> original_packing;
-  std::vector<int> original_index;
-  dem::ParticleState<dim> particles;
-  Box<dim> box;
-  Box<dim> faces;  // Crop margin: the cropped domain, whose bottom and top hold the platens
   if (!p.restart.empty()) {
     ScopedTimer timer(ctx.timings, "md.restart");
     checkpoint = io::read_md_checkpoint<dim>(p.restart);
-    particles = checkpoint->snapshot.particles;
-    box = checkpoint->snapshot.box;
     ctx.summary.set("md.restart", p.restart);
-  } else {
-    require_input(ctx.packing.has_value(),
-                  "stage md needs a packing: add packing before md in Stages, or set Restart");
-    const Packing<dim>& packing = *ctx.packing;
-    box = packing.box;
-    for (int d = 0; d < dim; ++d)
-      require_input(box.periodic[d] == periodic,
-                    std::string("md: Boundary = ") + p.boundary + " needs a packing that is " +
-                        (periodic ? "periodic on every axis (Packing/Periodic = true)"
-                                  : "not periodic (Packing/Periodic = false)"));
-    Packing<dim> plain = packing;
-    plain.label.clear();  // one material
-    std::vector<int> clamp;
-    if (p.crop_margin > 0) {
-      // The LEM's cropped domain: what lies outside goes, the particles across its bottom and
-      // top faces are clamped to the walls there (walls 2(dim−1) and 2(dim−1) + 1).
-      const double margin = 2 * packing.max_radius() * p.crop_margin;
-      Box<dim> domain = packing.box;
-      domain.min.array() += margin;
-      domain.max.array() -= margin;
-      require_entry((domain.extent().array() > 0).all(), where("Crop margin"),
-                    figure(p.crop_margin), "a margin that leaves a non-empty domain");
-      Packing<dim> kept;
-      original_packing = packing;
-      constexpr int vertical = dim - 1;
-      for (std::size_t i = 0; i < plain.size(); ++i) {
-        const Vec<dim>& c = plain.center[i];
-        const double r = plain.radius[i];
-        bool inside = true;
-        for (int d = 0; d < dim; ++d)
-          inside = inside && c[d] + r > domain.min[d] && c[d] - r < domain.max[d];
-        if (!inside) continue;
-        kept.add(c, r);
-        original_index.push_back(int(i));
-        const bool bottom = c[vertical] - r < domain.min[vertical];
-        const bool top = c[vertical] + r > domain.max[vertical];
-        require_input(!(bottom && top), "md: Crop margin = " + figure(p.crop_margin) +
-                                            " leaves a sample lower than one particle");
-        clamp.push_back(bottom ? 2 * vertical : (top ? 2 * vertical + 1 : -1));
-      }
-      require_input(!kept.center.empty(),
-                    "md: Crop margin = " + figure(p.crop_margin) + " leaves no particle");
-      faces = domain;
-      // The system's box holds every centre (platen particles may have theirs outside).
-      box = holding(domain, kept.center, kept.radius);
-      kept.box = box;
-      plain = kept;
-    }
-    particles = dem::particles_from_packing(plain, materials);
-    particles.clamp = clamp;
   }
-  std::vector<dem::PlaneWall<dim>> walls;
-  if (!periodic) {
-    // The walls enclose the box and every particle: a trimmed deposition keeps particles
-    // that stick out of its top by less than a radius, which must not start overlapping a
-    // wall.
-    Box<dim> enclosing = holding(box, particles.position, particles.radius);
-    if (!checkpoint && p.crop_margin > 0) {
-      // The platen walls lie on the cropped faces (their particles straddle them).
-      enclosing.min[dim - 1] = faces.min[dim - 1];
-      enclosing.max[dim - 1] = faces.max[dim - 1];
-    }
-    walls = dem::box_walls<dim>(enclosing);
-  }
-  if (checkpoint) walls = checkpoint->snapshot.walls;
+  const GranularStart<dim> start =
+      checkpoint ? prepare_sample<dim>(ctx, spec, materials, &checkpoint->snapshot.particles,
+                                       &checkpoint->snapshot)
+                 : prepare_sample<dim>(ctx, spec, materials);
 
-  dem::MdSystem<dim> system(particles, box, walls, materials, parameters);
-  if (p.bonds) {
-    dem::BondLaw law = p.bond_law;
-    if (law.stiffness.bending == 0) {
-      // A bond as wide as R*: k_b = k_n R*², each bond scaled by R*/⟨R*⟩ (md_bonds.h).
-      double radius = 0;
-      for (double r : system.particles().radius) radius += r;
-      law.reference_radius = 0.5 * radius / system.particles().size();
-      law.stiffness.bending = law.stiffness.normal * law.reference_radius * law.reference_radius;
-    }
-    const auto& s = system.particles();
-    if (checkpoint) {
-      // The bonds of the run that wrote the checkpoint, not those of its present contacts.
-      require_input(!checkpoint->snapshot.interaction_states.empty(),
-                    "md: checkpoint " + p.restart + " holds no cohesive bonds");
-      system.add_interaction(std::make_unique<dem::CohesiveBonds<dim>>(
-          s.position, s.radius, system.box(), system.lees_edwards_offset(), law,
-          dem::CohesiveBonds<dim>::pairs_of_state(checkpoint->snapshot.interaction_states[0])));
-    } else {
-      system.add_interaction(std::make_unique<dem::CohesiveBonds<dim>>(
-          s.position, s.radius, system.box(), system.lees_edwards_offset(), law,
-          p.bond_formation_tolerance));
-    }
-  }
-  if (!system.particles().clamp.empty()) {
-    std::vector<int> held(system.walls().size(), 0);
-    for (int w : system.particles().clamp)
-      if (w >= 0) ++held[static_cast<std::size_t>(w)];
-    for (std::size_t w = 0; w < held.size(); ++w)
-      if (held[w] > 0)
-        ctx.summary.set("md.platen_particles." + system.walls()[w].name,
-                        static_cast<long long>(held[w]));
-    ctx.reporter.message(
-        "md", std::to_string(system.particles().size()) +
-                  " particles in the cropped sample (Crop margin " + figure(p.crop_margin) + "), " +
-                  std::to_string(held[2 * dim - 2]) + " clamped to the bottom wall, " +
-                  std::to_string(held[2 * dim - 1]) + " to the top");
-  }
-  if (p.water_content > 0) {
-    double solid_mass = 0;
-    for (double m : system.particles().mass) solid_mass += m;
-    const double volume = dem::liquid_volume_from_water_content(p.water_content, solid_mass);
-    double diameter = 0;
-    for (double r : system.particles().radius) diameter += 2 * r;
-    dem::CapillaryParameters capillary;
-    capillary.max_reach = p.capillary_reach * diameter / system.particles().size();
-    system.add_interaction(std::make_unique<dem::CapillaryBridges<dim>>(
-        system.particles().position, system.particles().radius, system.box(),
-        system.lees_edwards_offset(), dem::CapillaryLaw(p.surface_tension, p.contact_angle), volume,
-        capillary));
-    ctx.summary.set("md.liquid_volume", volume);
-  }
-  std::size_t first_protocol = 0;
-  long steps_in_protocol = 0;
+  dem::MdSystem<dim> system(start.particles, start.box, start.walls, materials, parameters);
+  report_platens<dim>(ctx, spec, system);
+  InteractionSpec interactions;
+  interactions.bonds = p.bonds;
+  interactions.bond_law = p.bond_law;
+  interactions.bond_formation_tolerance = p.bond_formation_tolerance;
+  interactions.water_content = p.water_content;
+  interactions.surface_tension = p.surface_tension;
+  interactions.contact_angle = p.contact_angle;
+  interactions.capillary_reach = p.capillary_reach;
+  add_interactions<dim>(
+      ctx, "md", interactions, system,
+      [&](std::unique_ptr<dem::MdInteraction<dim>> x) { system.add_interaction(std::move(x)); },
+      checkpoint ? &checkpoint->snapshot.interaction_states : nullptr, p.restart);
+
+  ResumePoint resume;
   // The contact network at the end of each protocol phase (the frictionless and the frictional
   // state of a compaction, ...): a study reads the states on the way, not only the last.
   std::vector<PhaseContactNetwork<dim>> phases;
-  std::map<std::string, double> protocol_state;
   if (checkpoint) {
     system.restore(checkpoint->snapshot);
-    const auto& values = checkpoint->protocol.values;
-    require_input(values.count("protocol_index") && values.count("protocol_steps"),
-                  "md: checkpoint " + p.restart + " has no protocol position");
-    first_protocol = static_cast<std::size_t>(values.at("protocol_index"));
-    steps_in_protocol = static_cast<long>(values.at("protocol_steps"));
-    require_input(first_protocol < p.protocols.size() &&
-                      p.protocols[first_protocol] == checkpoint->protocol.protocol,
-                  "md: checkpoint " + p.restart + " stopped in protocol \"" +
-                      checkpoint->protocol.protocol + "\", which is not protocol " +
-                      std::to_string(first_protocol + 1) + " of this scene's Protocols");
-    for (const auto& [key, value] : values)
-      if (key.rfind("protocol.", 0) == 0) protocol_state[key.substr(9)] = value;
+    resume = resume_point(checkpoint->protocol, p.protocols, "md", p.restart);
     phases = checkpoint->phases;
   }
   ctx.summary.set("md.particles", system.particles().size());
@@ -527,181 +380,35 @@ void MdStage<dim>::run(RunContext<dim>& ctx) const {
                                  figure(system.time_step() / system.time_step_scale(), 3) + "), " +
                                  p.boundary + ", " + p.normal_law + " law");
 
-  dem::MdSample<dim> sample(system, periodic ? dem::MdBoundary::periodic : dem::MdBoundary::walls);
+  dem::MdSample<dim> sample(system,
+                            spec.periodic() ? dem::MdBoundary::periodic : dem::MdBoundary::walls);
   std::optional<io::MdSeriesWriter<dim>> series;
   if (p.output_interval > 0 && ctx.is_root()) series.emplace(ctx.output_dir);
   const std::string checkpoint_path = ctx.output_path("md_checkpoint.h5");
 
-  bool all_converged = true;
-  for (std::size_t k = first_protocol; k < p.protocols.size(); ++k) {
-    const std::string& name = p.protocols[k];
-    auto protocol = make_protocol<dim>(p, k);
-    const long already = k == first_protocol ? steps_in_protocol : 0;
-    if (k == first_protocol && !protocol_state.empty()) protocol->set_state(protocol_state);
-    const auto write_checkpoint = [&](long steps_done) {
-      if (!ctx.is_root()) return;
-      io::MdProtocolState state;
-      state.protocol = name;
-      state.phase = protocol->phase();
-      state.values["protocol_index"] = static_cast<double>(k);
-      state.values["protocol_steps"] = static_cast<double>(steps_done);
-      for (const auto& [key, value] : protocol->state()) state.values["protocol." + key] = value;
-      state.scene = ctx.scene_path;
-      io::write_md_checkpoint<dim>(checkpoint_path, system.snapshot(), state, phases);
-    };
-    ScopedTimer timer(ctx.timings, "md." + name);
-    const auto start = std::chrono::steady_clock::now();
-    auto last = start;
-    long steps_done = already;
-    const long step0 = system.steps();
-    const auto observer = [&](const dem::MdSample<dim>& s, const dem::MdProtocol<dim>& pr) {
-      steps_done = already + (s.system().steps() - step0);
-      const long step = s.system().steps();
-      if (series && step % p.output_interval < p.control.control_interval)
-        series->write(s.system());
-      if (p.checkpoint_interval > 0 && step % p.checkpoint_interval < p.control.control_interval)
-        write_checkpoint(steps_done);
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last).count() >= 2.0) {
-        last = now;
-        const double seconds = std::chrono::duration<double>(now - start).count();
-        ctx.reporter.message("md", name + ": step " + std::to_string(step) + " (" +
-                                       figure((step - step0) / seconds, 3) + " steps/s), " +
-                                       pr.status());
-      }
-    };
-    const auto phase_end = [&](const dem::MdSample<dim>& s, const dem::MdProtocol<dim>& pr,
-                               const dem::PhaseEnd& end) {
-      PhaseContactNetwork<dim> record;
-      record.protocol = name;
-      record.protocol_index = static_cast<int>(k);
-      record.phase = end.phase;
-      record.friction = end.friction_enabled ? p.material.friction : 0.0;
-      record.converged = end.converged;
-      record.steps = s.system().steps();
-      const dem::MdFigures<dim> f = s.figures(pr.pressure_scale());
-      record.solid_fraction = f.solid_fraction;
-      record.pressure = f.pressure;
-      record.network = s.system().contact_network();
-      phases.push_back(std::move(record));
-    };
-    const dem::ProtocolOutcome outcome =
-        dem::run_protocol<dim>(sample, *protocol, p.control, observer, already, phase_end);
-    steps_done = already + outcome.steps;
-    const dem::MdFigures<dim> f = sample.figures(protocol->pressure_scale());
-    const std::string key = "md.protocols." + std::to_string(k) + ".";
-    ctx.summary.set(key + "name", name);
-    ctx.summary.set(key + "converged", outcome.converged);
-    ctx.summary.set(key + "steps", static_cast<long long>(steps_done));
-    ctx.summary.set(key + "solid_fraction", f.solid_fraction);
-    ctx.summary.set(key + "pressure", f.pressure);
-    for (const auto& [figure_name, value] : protocol->figures())
-      ctx.summary.set(key + figure_name, value);
-    // Where the kinetic energy is when the run did not come to rest (the hint names the
-    // usual cause in wet and loose packings).
-    std::string energy_sits;
-    if (!outcome.converged) {
-      const dem::KineticEnergyConcentration e = dem::kinetic_energy_concentration(system, 10);
-      ctx.summary.set(key + "kinetic_energy_top_share", e.share);
-      energy_sits = "; the " + std::to_string(e.particles) + " most energetic particles hold " +
-                    figure(100 * e.share, 3) + " % of E_k, " + std::to_string(e.underconstrained) +
-                    " of them with fewer than " + std::to_string(dim + 1) + " contacts";
-      if (e.share > 0.5 && 2 * e.underconstrained >= e.particles)
-        energy_sits +=
-            " (rattlers, or particles held by bridges rolling on their neighbours: "
-            "motions no contact law damps; Background damping ends them)";
-    }
-    ctx.reporter.message("md", name + (outcome.converged ? " done" : " NOT converged") + " after " +
-                                   std::to_string(steps_done) + " steps: " + protocol->status() +
-                                   energy_sits);
-    if (p.checkpoint_interval > 0) write_checkpoint(steps_done);
-    if (!outcome.converged) {
-      all_converged = false;
-      if (!p.allow_unconverged) {
-        // Record what was reached before failing (exit 3 with the figures).
-        throw NumericalError("md: " + name +
-                             " did not meet its stop criterion within Max steps = " +
-                             std::to_string(p.control.max_steps) + ": " + protocol->status() +
-                             "; unbalanced force ratio " + figure(f.unbalanced_force_ratio, 3) +
-                             " (tolerance " + figure(p.control.unbalanced_force_tolerance, 3) +
-                             "), E_k ratio " + figure(f.kinetic_energy_ratio, 3) + " (tolerance " +
-                             figure(p.control.kinetic_energy_tolerance, 3) + ")" + energy_sits +
-                             "; raise Max steps or set Allow unconverged = true");
-      }
-    }
-  }
-  double scale = std::max(p.pressures.back(), p.reference_pressure);
-  const dem::MdFigures<dim> f = sample.figures(scale > 0 ? scale : 1);
-  record_figures(ctx.summary, f);
-  if (!periodic)
-    for (const auto& wall : system.walls())
-      ctx.summary.set("md.wall_normal_force." + wall.name, wall.normal_force());
-  ctx.summary.set("md.converged", all_converged);
+  ProtocolLoop<dim> loop;
+  loop.stage = "md";
+  loop.protocols = p.protocols;
+  loop.make_protocol = [&](std::size_t k) { return make_protocol<dim>(p, k); };
+  loop.control = p.control;
+  loop.output_interval = p.output_interval;
+  loop.checkpoint_interval = p.checkpoint_interval;
+  loop.allow_unconverged = p.allow_unconverged;
+  loop.friction = p.material.friction;
+  loop.write_checkpoint = [&](const io::MdProtocolState& state,
+                              const std::vector<PhaseContactNetwork<dim>>& ended) {
+    io::write_md_checkpoint<dim>(checkpoint_path, system.snapshot(), state, ended);
+  };
+  if (series) loop.write_output = [&] { series->write(system); };
+  const bool converged = run_protocols<dim>(ctx, sample, loop, resume, phases);
+
+  const double scale = std::max(p.pressures.back(), p.reference_pressure);
+  record_final_figures<dim>(ctx.summary, "md", sample, scale > 0 ? scale : 1, converged);
   ctx.summary.set("md.neighbour_builds", system.neighbour_list().builds());
   for (const auto& x : system.interactions())
     for (const auto& [name, value] : x->figures()) ctx.summary.set("md." + name, value);
   if (series) series->write(system);
-
-  // The final state for the stages after this one: packing (centres wrapped into the cell)
-  // and the contact network "md".
-  Packing<dim> final_packing;
-  final_packing.box = system.box();
-  if (!periodic) {
-    for (int d = 0; d < dim; ++d) {
-      final_packing.box.min[d] = system.walls()[2 * d].point[d];
-      final_packing.box.max[d] = system.walls()[2 * d + 1].point[d];
-    }
-  }
-  const auto& state = system.particles();
-  const Vec<dim> length = final_packing.box.extent();
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    Vec<dim> c = state.position[i];
-    if (periodic) {  // y first: crossing the y faces slides x by the Lees–Edwards offset
-      for (int q = 0; q < dim; ++q) {
-        const int d = q == 0 ? 1 : (q == 1 ? 0 : q);
-        const double n = std::floor((c[d] - final_packing.box.min[d]) / length[d]);
-        c[d] -= n * length[d];
-        if (d == 1) c[0] -= n * system.lees_edwards_offset();
-      }
-    }
-    final_packing.add(c, state.radius[i]);
-  }
-  auto network = system.contact_network();
-  if (ctx.contacts.count("lem") && original_packing &&
-      original_index.size() != original_packing->size()) {
-    // The LEM's network numbers the particles of the whole packing, the MD's those of its
-    // cropped sample: to compare them on one packing, the MD's go back to the whole numbering
-    // and the packing keeps every particle (those the MD moved at their final positions).
-    Packing<dim> whole = *original_packing;
-    whole.box = final_packing.box;
-    for (std::size_t k = 0; k < original_index.size(); ++k)
-      whole.center[std::size_t(original_index[k])] = final_packing.center[k];
-    const auto renumber = [&](ContactNetwork<dim>& n) {
-      for (auto& pair : n.pairs)
-        for (int& i : pair) i = original_index[std::size_t(i)];
-    };
-    renumber(network);
-    for (auto& phase : phases) renumber(phase.network);
-    final_packing = whole;
-    ctx.summary.set("md.particles_renumbered_to_the_packing", true);
-  }
-  ctx.packing = final_packing;
-  ctx.contacts["md"] = network;
-  ctx.summary.set("md.contacts", ctx.contacts["md"].size());
-  for (std::size_t k = 0; k < phases.size(); ++k) {
-    const auto& phase = phases[k];
-    const std::string key = "md.phases." + std::to_string(k) + ".";
-    ctx.summary.set(key + "protocol", phase.protocol);
-    ctx.summary.set(key + "protocol_index", static_cast<long long>(phase.protocol_index));
-    ctx.summary.set(key + "phase", phase.phase);
-    ctx.summary.set(key + "friction", phase.friction);
-    ctx.summary.set(key + "converged", phase.converged);
-    ctx.summary.set(key + "steps", phase.steps);
-    ctx.summary.set(key + "solid_fraction", phase.solid_fraction);
-    ctx.summary.set(key + "pressure", phase.pressure);
-    ctx.summary.set(key + "contacts", phase.network.size());
-  }
-  ctx.contact_phases["md"] = std::move(phases);
+  export_final_state<dim>(ctx, "md", sample, start, std::move(phases));
 }
 
 template class MdStage<2>;
