@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,21 @@ Box<dim> periodic_box(const Vec<dim>& max) {
   box.max = max;
   box.periodic.fill(true);
   return box;
+}
+
+/// The periodic cell [0, 1] × [0, 2] sheared at γ̇ = L_xy = rate.
+CellBoundary<2> sheared_cell(double rate) {
+  CellBoundary<2> cell(periodic_box<2>(Vec<2>(1, 2)), {});
+  Mat<2> L = Mat<2>::Zero();
+  L(0, 1) = rate;
+  cell.set_velocity_gradient(L);
+  return cell;
+}
+
+/// The bottom and top walls of the unit cube (inward normals ±e_z), at rest.
+std::vector<PlaneWall<3>> platens() {
+  return {make_wall<3>("bottom", Vec<3>::Zero(), Vec<3>::UnitZ()),
+          make_wall<3>("top", Vec<3>(0, 0, 1), -Vec<3>::UnitZ())};
 }
 
 std::string input_error_of(const std::function<void()>& f) {
@@ -74,11 +90,8 @@ TEST(CellBoundary, AffineMapOfCentresAndExtents3d) {
 // Simple shear γ̇ = L_xy: x ← x + dt γ̇ (y − y_mid), y unchanged, the extents unchanged, and the
 // offset of the top images grows by dt γ̇ L_y per step: Δ = n dt γ̇ L_y.
 TEST(CellBoundary, LeesEdwardsOffsetAndShearedCentres2d) {
-  CellBoundary<2> cell(periodic_box<2>(Vec<2>(1, 2)), {});
   const double rate = 0.5, dt = 0.02;
-  Mat<2> L = Mat<2>::Zero();
-  L(0, 1) = rate;
-  cell.set_velocity_gradient(L);
+  CellBoundary<2> cell = sheared_cell(rate);
   std::vector<Vec<2>> centres{Vec<2>(0.4, 1.8), Vec<2>(0.6, 0.2)};
   const std::vector<Vec<2>> start = centres;
   const int steps = 40;
@@ -94,10 +107,7 @@ TEST(CellBoundary, LeesEdwardsOffsetAndShearedCentres2d) {
 // Crossing the top face of a sheared cell enters at the bottom slid back by the offset Δ, then
 // x wraps: (x, L_y + h) → (x − Δ − k L_x, h) with k the cells crossed along x.
 TEST(CellBoundary, WrapAcrossTheShearedFaces2d) {
-  CellBoundary<2> cell(periodic_box<2>(Vec<2>(1, 2)), {});
-  Mat<2> L = Mat<2>::Zero();
-  L(0, 1) = 1;
-  cell.set_velocity_gradient(L);
+  CellBoundary<2> cell = sheared_cell(1);
   std::vector<Vec<2>> none;
   cell.advance(0.15, none);  // Δ = 0.15 · 1 · 2 = 0.3
   ASSERT_NEAR(cell.lees_edwards_offset(), 0.3, 1e-15);
@@ -120,8 +130,7 @@ TEST(CellBoundary, WallsMoveWithTheirVelocities3d) {
   Box<3> box;
   box.min.setZero();
   box.max.setOnes();
-  std::vector<PlaneWall<3>> walls{make_wall<3>("bottom", Vec<3>::Zero(), Vec<3>::UnitZ()),
-                                  make_wall<3>("top", Vec<3>(0, 0, 1), -Vec<3>::UnitZ())};
+  std::vector<PlaneWall<3>> walls = platens();
   walls[0].velocity = Vec<3>(0, 0, 0.2);
   walls[1].velocity = Vec<3>(0.1, 0, -0.3);
   CellBoundary<3> cell(box, walls);
@@ -142,8 +151,7 @@ TEST(CellBoundary, ClampedParticlesMoveAndLoadTheirWall3d) {
   Box<3> box;
   box.min.setZero();
   box.max.setOnes();
-  std::vector<PlaneWall<3>> walls{make_wall<3>("bottom", Vec<3>::Zero(), Vec<3>::UnitZ()),
-                                  make_wall<3>("top", Vec<3>(0, 0, 1), -Vec<3>::UnitZ())};
+  std::vector<PlaneWall<3>> walls = platens();
   walls[1].velocity = Vec<3>(0, 0, -0.5);
   CellBoundary<3> cell(box, walls);
   ParticleState<3> s;
@@ -207,15 +215,13 @@ TEST(CellBoundary, BadGradientsAndClampsAreInputErrors) {
 // The state of a checkpoint comes back whole, and a gradient that the box does not allow is
 // refused there too.
 TEST(CellBoundary, StateRoundTrips2d) {
-  CellBoundary<2> cell(periodic_box<2>(Vec<2>(1, 2)), {});
-  Mat<2> L = Mat<2>::Zero();
-  L(0, 1) = 0.3;
-  cell.set_velocity_gradient(L);
+  CellBoundary<2> cell = sheared_cell(0.3);
   std::vector<Vec<2>> none;
   cell.advance(0.1, none);
   CellBoundary<2> copy;
   copy.set_state(cell.state());
-  EXPECT_EQ(copy.velocity_gradient(), L);
+  EXPECT_EQ(copy.velocity_gradient(), cell.velocity_gradient());
+  EXPECT_EQ(copy.velocity_gradient()(0, 1), 0.3);
   EXPECT_EQ(copy.lees_edwards_offset(), cell.lees_edwards_offset());
   EXPECT_EQ(copy.box().min, cell.box().min);
   EXPECT_EQ(copy.box().max, cell.box().max);
