@@ -2,7 +2,6 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>

@@ -37,6 +37,9 @@ forcechain_test(NAME test_dem_cell_boundary SOURCES test_cell_boundary.cpp
 # MD protocols and sample control (dem/md_protocols, md_sample).
 forcechain_test(NAME test_dem_md_protocols SOURCES test_md_protocols.cpp
                 LIBS forcechain_dem LABEL verification)
+# The sample and protocols on a system that is not MD (dem/granular_system).
+forcechain_test(NAME test_dem_granular_sample SOURCES test_granular_sample.cpp
+                LIBS forcechain_dem LABEL unit)
 
 # Cohesive bonds and capillary bridges in MD runs (dem/md_bonds, md_capillary; physics.md §3, §5).
 forcechain_test(NAME test_dem_md_bonds SOURCES test_md_bonds.cpp
