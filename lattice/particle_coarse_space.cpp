@@ -21,9 +21,9 @@ struct ParticleCoarseSpace::Factor {
 ParticleCoarseSpace::~ParticleCoarseSpace() = default;
 
 ParticleCoarseSpace::ParticleCoarseSpace(int dofs_per_node, const std::vector<int>& node_region,
-                                         const std::vector<std::vector<double>>& modes,
-                                         std::size_t rows, const std::size_t* row_start,
-                                         const int* column, const double* value)
+                                         const std::vector<const double*>& modes, std::size_t rows,
+                                         const std::size_t* row_start, const int* column,
+                                         const double* value)
     : modes_(static_cast<int>(modes.size())),
       dofs_per_node_(dofs_per_node),
       rows_(rows),
@@ -64,7 +64,7 @@ ParticleCoarseSpace::ParticleCoarseSpace(int dofs_per_node, const std::vector<in
 }
 
 ParticleCoarseSpace::ParticleCoarseSpace(const std::vector<int>& node_region,
-                                         const std::vector<std::vector<double>>& modes,
+                                         const std::vector<const double*>& modes,
                                          const NodeBlockMatrix& A)
     : modes_(static_cast<int>(modes.size())),
       dofs_per_node_(A.dofs_per_node()),
@@ -129,14 +129,14 @@ ParticleCoarseSpace::ParticleCoarseSpace(const std::vector<int>& node_region,
   factor_coarse_operator();
 }
 
-void ParticleCoarseSpace::set_modes(const std::vector<std::vector<double>>& modes) {
+void ParticleCoarseSpace::set_modes(const std::vector<const double*>& modes) {
   const std::size_t rows = rows_;
   const int dofs_per_node = dofs_per_node_;
   if (dofs_per_node <= 0 || rows % std::size_t(dofs_per_node) != 0 ||
       region_.size() != rows / std::size_t(dofs_per_node))
     throw std::invalid_argument("ParticleCoarseSpace: regions do not match the rows");
-  for (const auto& mode : modes)
-    if (mode.size() != rows) throw std::invalid_argument("ParticleCoarseSpace: a mode's size");
+  for (const double* mode : modes)
+    if (!mode) throw std::invalid_argument("ParticleCoarseSpace: a null mode");
   const int m = modes_;
   for (int r : region_) regions_ = std::max<std::size_t>(regions_, std::size_t(r + 1));
 

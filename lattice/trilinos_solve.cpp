@@ -698,15 +698,16 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
                              system.global_rows, deflate, has_xml_muelu ? &xml_muelu : nullptr);
         // Rigid-body modes of the scaled operator: Ã (D^{1/2} z) = D^{-1/2} A z ≈ 0 (MueLu's
         // near-nullspace, and the particle coarse space's modes on each particle).
-        std::vector<std::vector<double>> scaled_modes(system.near_nullspace);
-        for (auto& mode : scaled_modes)
-          for (std::size_t i = 0; i < mode.size(); ++i) mode[i] /= s[i];
-        if (!scaled_modes.empty()) {
-          auto nullspace = rcp(new MV(map, scaled_modes.size()));
-          for (std::size_t m = 0; m < scaled_modes.size(); ++m) {
+        // One copy of them, MueLu's: the coarse space below reads it too.
+        RCP<MV> nullspace;
+        if (!system.near_nullspace.empty()) {
+          nullspace = rcp(new MV(map, system.near_nullspace.size()));
+          for (std::size_t m = 0; m < system.near_nullspace.size(); ++m) {
             auto data = nullspace->getDataNonConst(m);
-            std::copy(scaled_modes[m].begin(), scaled_modes[m].end(), data.begin());
+            const std::vector<double>& mode = system.near_nullspace[m];
+            for (std::size_t i = 0; i < mode.size(); ++i) data[i] = mode[i] / s[i];
           }
+          system.near_nullspace = {};
           muelu.sublist("user data").set("Nullspace", nullspace);
         }
         if (!system.node_coordinates.empty() && muelu.get<bool>("repartition: enable")) {
@@ -768,6 +769,12 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
         if (deflate) {
           ScopedTimer coarse_timer(timings, system.label + ".setup.particle_coarse_space");
           std::shared_ptr<const ParticleCoarseSpace> coarse;
+          std::vector<Teuchos::ArrayRCP<const double>> mode_data;
+          std::vector<const double*> scaled_modes;
+          for (std::size_t m = 0; !nullspace.is_null() && m < nullspace->getNumVectors(); ++m) {
+            mode_data.push_back(nullspace->getData(m));
+            scaled_modes.push_back(mode_data.back().getRawPtr());
+          }
           if (const NodeBlockMatrix* blocks = node_block_matrix(fine_blocks);
               blocks && A.is_null()) {
             coarse = std::make_shared<const ParticleCoarseSpace>(system.node_particle, scaled_modes,
@@ -778,7 +785,6 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
                 system.dofs_per_node, system.node_particle, scaled_modes, system.rhs.size(),
                 local.graph.row_map.data(), local.graph.entries.data(), local.values.data());
           }
-          scaled_modes = {};
           preconditioner = rcp(new DeflatedPreconditioner(preconditioner, coarse));
           preconditioner_text += ", deflated by the particles' rigid motions (" +
                                  std::to_string(coarse->dimension()) + " modes of " +

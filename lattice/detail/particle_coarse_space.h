@@ -20,17 +20,18 @@ class ParticleCoarseSpace {
  public:
   /// `node_region`: the particle of each node (rows / dofs_per_node of them), or −1 for a node
   /// outside every particle (matrix, interface-free pore nodes), which Z leaves at zero.
-  /// `modes`: the near-nullspace columns (rows entries each) of the operator's scaling.
+  /// `modes`: the near-nullspace columns (rows entries each) of the operator's scaling, read
+  /// during construction only.
   /// The operator: symmetric CSR (row_start has rows + 1 entries). Throws NumericalError if E
   /// is not positive definite.
   ParticleCoarseSpace(int dofs_per_node, const std::vector<int>& node_region,
-                      const std::vector<std::vector<double>>& modes, std::size_t rows,
+                      const std::vector<const double*>& modes, std::size_t rows,
                       const std::size_t* row_start, const int* column, const double* value);
   /// The same from the operator's node blocks (one rank, no ghosts), so that the scalar CSR
   /// matrix can be freed before the coarse space is built: W = A Z is then never held together
   /// with both copies of A. Equal to the CSR form to rounding.
-  ParticleCoarseSpace(const std::vector<int>& node_region,
-                      const std::vector<std::vector<double>>& modes, const NodeBlockMatrix& A);
+  ParticleCoarseSpace(const std::vector<int>& node_region, const std::vector<const double*>& modes,
+                      const NodeBlockMatrix& A);
   ~ParticleCoarseSpace();
   ParticleCoarseSpace(const ParticleCoarseSpace&) = delete;
   ParticleCoarseSpace& operator=(const ParticleCoarseSpace&) = delete;
@@ -58,7 +59,7 @@ class ParticleCoarseSpace {
   std::vector<int> w_column_;         // coarse index
   std::vector<double> w_value_;
   /// z_, first_coarse_, dimension_ from the modes (each region's, orthonormalised).
-  void set_modes(const std::vector<std::vector<double>>& modes);
+  void set_modes(const std::vector<const double*>& modes);
   /// E = Zᵀ W from W's rows, then its factor (NumericalError if not positive definite).
   void factor_coarse_operator();
   void solve_coarse() const;                                // coarse_ ← E⁻¹ coarse_

@@ -43,7 +43,8 @@ class ParticleCoarseSpaceTest : public ::testing::Test {
   std::vector<int> region{0, 0, -1, 0, 1, -1, -1, -1, -1};
   int rows = dofs * 9;
   Eigen::MatrixXd A;
-  std::vector<std::vector<double>> modes;
+  std::vector<std::vector<double>> mode_columns;
+  std::vector<const double*> modes;  // the columns' data, as the solver passes them
 
   void SetUp() override {
     std::mt19937 random(7);
@@ -56,9 +57,10 @@ class ParticleCoarseSpaceTest : public ::testing::Test {
       for (int j = 0; j < rows; ++j)
         if (std::abs(i / dofs - j / dofs) > 4) A(i, j) = 0;
     A += 2 * rows * Eigen::MatrixXd::Identity(rows, rows);  // still positive definite
-    modes.assign(dofs, std::vector<double>(std::size_t(rows)));
-    for (auto& m : modes)
+    mode_columns.assign(dofs, std::vector<double>(std::size_t(rows)));
+    for (auto& m : mode_columns)
       for (auto& v : m) v = u(random);
+    for (const auto& m : mode_columns) modes.push_back(m.data());
   }
   Eigen::VectorXd q(const ParticleCoarseSpace& space, const Eigen::VectorXd& r) const {
     Eigen::VectorXd y(rows);
@@ -80,7 +82,7 @@ TEST_F(ParticleCoarseSpaceTest, IsExactOnEachParticlesModesAndAProjection) {
       Eigen::VectorXd z = Eigen::VectorXd::Zero(rows);
       for (int i = 0; i < rows; ++i)
         if (regions[std::size_t(i / dofs)] == particle)
-          z[i] = modes[std::size_t(k)][std::size_t(i)];
+          z[i] = mode_columns[std::size_t(k)][std::size_t(i)];
       const Eigen::VectorXd back = q(space, A * z);
       EXPECT_LT((back - z).norm(), 1e-10 * z.norm()) << "particle " << particle << " mode " << k;
     }
