@@ -65,6 +65,23 @@ endfunction()
 find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
 include(${DEAL_II_TARGET_CONFIG})  # the imported target deal.ii with its dependencies (TBB, ...)
 
+# Siconos' numerics (frictional contact solvers): the independent oracle of the contact-dynamics
+# tests and the baseline of bench_cd_siconos, never a dependency of a module (design.md).
+if(FORCECHAIN_TESTS OR FORCECHAIN_BENCH)
+  find_path(SICONOS_NUMERICS_INCLUDE_DIR FrictionContactProblem.h PATH_SUFFIXES siconos/numerics)
+  find_library(SICONOS_NUMERICS_LIBRARY NAMES siconos_numerics)
+  if(NOT SICONOS_NUMERICS_INCLUDE_DIR OR NOT SICONOS_NUMERICS_LIBRARY)
+    message(FATAL_ERROR "Siconos numerics not found (Debian: libsiconos-numerics-dev; "
+                        "scripts/install-deps installs it): the contact-dynamics tests check "
+                        "against it, or configure with -DFORCECHAIN_TESTS=OFF -DFORCECHAIN_BENCH=OFF")
+  endif()
+  get_filename_component(SICONOS_INCLUDE_DIR ${SICONOS_NUMERICS_INCLUDE_DIR} DIRECTORY)
+  add_library(Siconos::numerics UNKNOWN IMPORTED)
+  set_target_properties(Siconos::numerics PROPERTIES
+    IMPORTED_LOCATION ${SICONOS_NUMERICS_LIBRARY}
+    INTERFACE_INCLUDE_DIRECTORIES "${SICONOS_NUMERICS_INCLUDE_DIR};${SICONOS_INCLUDE_DIR}")
+endif()
+
 # One library per module; dependencies point one way (design.md).
 add_subdirectory(core)
 add_subdirectory(mesh)

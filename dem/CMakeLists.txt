@@ -4,7 +4,8 @@ set(dem_sources)
 foreach(source contact_geometry.cpp normal_laws.cpp tangential_spring.cpp
                rolling_resistance.cpp cohesive_bond.cpp capillary.cpp materials.cpp
                neighbour_search.cpp particle_state.cpp walls.cpp md_integrator.cpp md_forces.cpp
-               md_sample.cpp md_protocols.cpp md_bonds.cpp md_capillary.cpp)
+               md_sample.cpp md_protocols.cpp md_bonds.cpp md_capillary.cpp cd_problem.cpp
+               cd_delassus.cpp cd_local_solver.cpp cd_gauss_seidel.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
     list(APPEND dem_sources ${source})
   endif()

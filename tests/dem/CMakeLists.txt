@@ -39,3 +39,12 @@ forcechain_test(NAME test_dem_md_bonds SOURCES test_md_bonds.cpp
                 LIBS forcechain_dem LABEL verification)
 forcechain_test(NAME test_dem_md_capillary SOURCES test_md_capillary.cpp
                 LIBS forcechain_dem LABEL verification)
+
+# Contact dynamics' numerical core (dem/cd_*; physics.md §4): the Delassus operator, the exact
+# one-contact solver, nonlinear Gauss–Seidel, and Siconos as the independent oracle.
+forcechain_test(NAME test_dem_cd_delassus SOURCES test_cd_delassus.cpp
+                LIBS forcechain_dem LABEL unit)
+forcechain_test(NAME test_dem_cd_local_solver SOURCES test_cd_local_solver.cpp
+                LIBS forcechain_dem LABEL unit)
+forcechain_test(NAME test_dem_cd_gauss_seidel SOURCES test_cd_gauss_seidel.cpp
+                LIBS forcechain_dem LABEL verification)
