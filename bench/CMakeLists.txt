@@ -15,3 +15,7 @@ target_link_libraries(bench_md_peers PRIVATE forcechain_dem OpenMP::OpenMP_CXX)
 # The 3D phase labelling on a simple cubic lattice of ~1M nodes over ~300 spheres.
 add_executable(bench_label_phases_3d label_phases_3d.cpp)
 target_link_libraries(bench_label_phases_3d PRIVATE forcechain_mesh)
+
+# Contact dynamics' Gauss–Seidel against Siconos' fc3d_nsgs on the peers' packing (bench/README.md).
+add_executable(bench_cd_siconos cd_siconos.cpp)
+target_link_libraries(bench_cd_siconos PRIVATE forcechain_dem forcechain_io Siconos::numerics)

@@ -48,3 +48,7 @@ forcechain_test(NAME test_dem_cd_local_solver SOURCES test_cd_local_solver.cpp
                 LIBS forcechain_dem LABEL unit)
 forcechain_test(NAME test_dem_cd_gauss_seidel SOURCES test_cd_gauss_seidel.cpp
                 LIBS forcechain_dem LABEL verification)
+# Siconos must be there (the configure fails without it, CMakeLists.txt): this test is the
+# oracle, not an option.
+forcechain_test(NAME test_dem_cd_siconos SOURCES test_cd_siconos.cpp
+                LIBS forcechain_dem Siconos::numerics LABEL verification)

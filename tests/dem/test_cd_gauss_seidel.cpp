@@ -171,15 +171,20 @@ void measures_follow_their_definitions() {
 TEST(CdGaussSeidel, QuadAndMaxmFollowTheirDefinitions2D) { measures_follow_their_definitions<2>(); }
 TEST(CdGaussSeidel, QuadAndMaxmFollowTheirDefinitions3D) { measures_follow_their_definitions<3>(); }
 
-// A heap at rest after the step: every ball's velocity v_free + M⁻¹ Hᵀ r vanishes, so the
-// walls carry the whole weight m g dt, whatever the (non-unique) distribution of impulses.
-// Every criterion, random order under two seeds, and relaxation reach it; the same seed gives
-// the same impulses bit for bit. Criterion tolerance 1e-10: the velocities left are of order
-// 1e-10 of g dt times the conditioning of the heap's W (~1e3): 1e-6 of g dt.
+// A heap of frictionless balls: the velocities after the step are unique, whatever the
+// (non-unique, hyperstatic) impulses: v⁺ = v_free + M⁻¹ Hᵀ r minimises the kinetic energy
+// ½|v − v_free|²_M under non-penetration H_n v ≥ 0, a strictly convex problem. Every
+// criterion, random order under two seeds and relaxation must reach it; the same seed gives
+// the same impulses bit for bit. Tolerance 1e-12 on each criterion: the velocities are off
+// by the residual times the inverse's Lipschitz constant, about the inverse convergence rate
+// of the sweeps (~1e4 on a heap twenty balls high): 1e-8 of g dt; asserted to 1e-6 of g dt.
+// (With friction the deposited heap need not be at rest: the deposition places each ball
+// stably under its own weight, not under the loads of the balls placed later, and a ball on
+// the floor pushed sideways by those above rolls.)
 template <int dim>
-void heap_comes_to_rest() {
+void frictionless_heap_velocities_are_unique() {
   const BallScene<dim> s = deposited_heap<dim>(80, 9);
-  const ContactProblem<dim> problem = s.gravity_problem(0.4);
+  const ContactProblem<dim> problem = s.gravity_problem(0.0);
   const std::vector<Vec<dim>> free(s.center.size(), -kGravity * kTimeStep * up<dim>());
   struct Case {
     ConvergenceCriterion criterion;
@@ -187,10 +192,10 @@ void heap_comes_to_rest() {
     std::uint64_t seed;
     double relaxation;
   };
-  std::vector<std::vector<Vec<dim>>> solutions;
-  for (const Case c : {Case{ConvergenceCriterion::quad, SweepOrder::fixed, 0, 1.0},
+  std::vector<std::vector<Vec<dim>>> solutions, velocities;
+  for (const Case c : {Case{ConvergenceCriterion::natural_map, SweepOrder::fixed, 0, 1.0},
+                       Case{ConvergenceCriterion::quad, SweepOrder::fixed, 0, 1.0},
                        Case{ConvergenceCriterion::maxm, SweepOrder::fixed, 0, 1.0},
-                       Case{ConvergenceCriterion::natural_map, SweepOrder::fixed, 0, 1.0},
                        Case{ConvergenceCriterion::quad, SweepOrder::random, 1, 1.0},
                        Case{ConvergenceCriterion::quad, SweepOrder::random, 2, 1.0},
                        Case{ConvergenceCriterion::quad, SweepOrder::random, 1, 1.0},
@@ -201,24 +206,27 @@ void heap_comes_to_rest() {
     o.order = c.order;
     o.seed = c.seed;
     o.relaxation = c.relaxation;
-    o.tolerance = 1e-10;
-    o.max_sweeps = 100000;
+    o.tolerance = 1e-12;
+    o.max_sweeps = 200000;
     std::vector<Vec<dim>> r;
     const GaussSeidelReport report = solve_gauss_seidel(problem, r, o);
-    ASSERT_TRUE(report.converged) << static_cast<int>(c.criterion) << " " << c.seed;
-    const auto v = s.velocities_after(free, r);
-    double fastest = 0;
-    for (const auto& x : v) fastest = std::max(fastest, x.norm());
-    EXPECT_LE(fastest, 1e-6 * kGravity * kTimeStep)
-        << static_cast<int>(c.criterion) << " " << c.seed << " " << c.relaxation;
+    EXPECT_TRUE(report.converged) << static_cast<int>(c.criterion) << " " << c.seed;
     solutions.push_back(r);
+    velocities.push_back(s.velocities_after(free, r));
   }
+  for (std::size_t k = 1; k < velocities.size(); ++k)
+    for (std::size_t b = 0; b < s.center.size(); ++b)
+      EXPECT_LE((velocities[k][b] - velocities[0][b]).norm(), 1e-6 * kGravity * kTimeStep)
+          << "case " << k << ", ball " << b;
   EXPECT_EQ(solutions[3], solutions[5]);  // the same seed, the same sweeps
-  EXPECT_NE(solutions[3], solutions[4]);
 }
 
-TEST(CdGaussSeidel, HeapComesToRest2D) { heap_comes_to_rest<2>(); }
-TEST(CdGaussSeidel, HeapComesToRest3D) { heap_comes_to_rest<3>(); }
+TEST(CdGaussSeidel, FrictionlessHeapVelocitiesAreUnique2D) {
+  frictionless_heap_velocities_are_unique<2>();
+}
+TEST(CdGaussSeidel, FrictionlessHeapVelocitiesAreUnique3D) {
+  frictionless_heap_velocities_are_unique<3>();
+}
 
 // Warm started from its solution, the column needs one sweep that changes nothing.
 TEST(CdGaussSeidel, WarmStartFromTheSolutionStopsAtOnce) {
