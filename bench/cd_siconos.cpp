@@ -17,7 +17,8 @@
 //    closed-form slide and with the general 3D local solver.
 // 2. Convergence: each from r = 0 until the natural-map error (Siconos' fc3d_compute_error;
 //    ours natural_map_error, the same function: both printed for both results) is below
-//    --tolerance, checked after every sweep (Siconos' FULL error evaluation): sweeps, time.
+//    --tolerance, checked after every sweep (Siconos' FULL error evaluation): sweeps, time;
+//    and ours to the same tolerance on Quad, then on Maxm (LMGC90's criteria).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -28,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_timing.h"
 #include "core/errors.h"
 #include "core/packing.h"
 #include "dem/cd_delassus.h"
@@ -39,6 +41,8 @@ namespace {
 
 using namespace forcechain;
 using namespace forcechain::dem;
+using forcechain::bench::median;
+using forcechain::bench::seconds_since;
 
 struct Options {
   std::string packing;
@@ -107,7 +111,8 @@ Step gravity_step(const std::string& path) {
   box.periodic = {true, true, false};
   const Packing<3> packing = io::read_packing_csv<3>(path, box);
   std::vector<BodyMobility> bodies;
-  for (double r : packing.radius) bodies.push_back(ball_mobility<3>(density * ball_volume<3>(r), r));
+  for (double r : packing.radius)
+    bodies.push_back(ball_mobility<3>(density * ball_volume<3>(r), r));
   std::vector<CdContact<3>> contacts;
   for (const ParticlePair& pair : near_pairs(packing, 0.0)) {
     Vec<3> cj = packing.center[pair.j];
@@ -128,20 +133,11 @@ Step gravity_step(const std::string& path) {
     ++step.floor_contacts;
   }
   step.problem.delassus = delassus_operator<3>(contacts, bodies);
-  step.problem.free_velocity = relative_velocities<3>(
-      contacts, std::vector<Vec<3>>(packing.size(), Vec<3>(0, 0, -g * dt)),
-      std::vector<Vec<3>>(packing.size(), Vec<3>::Zero()));
+  step.problem.free_velocity =
+      relative_velocities<3>(contacts, std::vector<Vec<3>>(packing.size(), Vec<3>(0, 0, -g * dt)),
+                             std::vector<Vec<3>>(packing.size(), Vec<3>::Zero()));
   step.problem.friction.assign(contacts.size(), 0.4);
   return step;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double median(std::vector<double> x) {
-  std::sort(x.begin(), x.end());
-  return x[x.size() / 2];
 }
 
 }  // namespace
@@ -151,10 +147,11 @@ int main(int argc, char** argv) try {
   const Step step = gravity_step(o.packing);
   const ContactProblem<3>& problem = step.problem;
   const int n = problem.contacts();
-  std::printf("# %d spheres, %d contacts (%d with the floor), %zu off-diagonal blocks of W "
-              "(%.1f a row)\n",
-              step.spheres, n, step.floor_contacts, problem.delassus.off_diagonal_blocks(),
-              double(problem.delassus.off_diagonal_blocks()) / n);
+  std::printf(
+      "# %d spheres, %d contacts (%d with the floor), %zu off-diagonal blocks of W "
+      "(%.1f a row)\n",
+      step.spheres, n, step.floor_contacts, problem.delassus.off_diagonal_blocks(),
+      double(problem.delassus.off_diagonal_blocks()) / n);
   siconos::Problem<3> oracle(problem);
 
   // 1. Throughput over a fixed number of sweeps from the warmed-up impulses, alternating.
@@ -209,14 +206,26 @@ int main(int argc, char** argv) try {
   const double their_time = seconds_since(start);
   const auto their_r = siconos::blocks<3>(nsgs.reaction);
   std::printf("convergence to a natural-map error of %g (checked every sweep):\n", o.tolerance);
-  std::printf("  forcechain  %s in %6d sweeps, %8.3f s; error %.3e (Siconos' function: %.3e); "
-              "Quad %.2e, Maxm %.2e\n",
-              report.converged ? "converged" : "NOT converged", report.sweeps, our_time,
-              natural_map_error(problem, r), oracle.error(siconos::flat(r)), report.quad,
-              report.maxm);
+  std::printf(
+      "  forcechain  %s in %6d sweeps, %8.3f s; error %.3e (Siconos' function: %.3e); "
+      "Quad %.2e, Maxm %.2e\n",
+      report.converged ? "converged" : "NOT converged", report.sweeps, our_time,
+      natural_map_error(problem, r), oracle.error(siconos::flat(r)), report.quad, report.maxm);
   std::printf("  Siconos     %s in %6d sweeps, %8.3f s; error %.3e (ours: %.3e)\n",
               nsgs.info == 0 ? "converged" : "NOT converged", nsgs.sweeps, their_time,
               oracle.error(nsgs.reaction), natural_map_error(problem, their_r));
+  // What LMGC90's criteria say at the same tolerance (ours only: Siconos has neither).
+  for (const auto criterion : {ConvergenceCriterion::quad, ConvergenceCriterion::maxm}) {
+    GaussSeidelOptions q = g;
+    q.criterion = criterion;
+    std::vector<Vec<3>> x;
+    start = std::chrono::steady_clock::now();
+    const GaussSeidelReport lmgc = solve_gauss_seidel(problem, x, q);
+    std::printf("  forcechain, %s <= %g: %s in %6d sweeps, %8.3f s; natural-map error %.3e\n",
+                criterion == ConvergenceCriterion::quad ? "Quad" : "Maxm", o.tolerance,
+                lmgc.converged ? "converged" : "NOT converged", lmgc.sweeps, seconds_since(start),
+                lmgc.natural_map_error);
+  }
   double largest = 0, difference = 0;
   for (int c = 0; c < n; ++c) {
     largest = std::max(largest, their_r[c].norm());

@@ -11,24 +11,15 @@
 #include <cstdlib>
 #include <vector>
 
+#include "bench/bench_timing.h"
 #include "core/packing_generation.h"
 #include "mesh/phase_labelling.h"
 #include "tests/mesh/cubic_lattice.h"
 
 using namespace forcechain;
 
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double median(std::vector<double> x) {
-  std::sort(x.begin(), x.end());
-  return x[x.size() / 2];
-}
-
-}  // namespace
+using forcechain::bench::median;
+using forcechain::bench::seconds_since;
 
 int main(int argc, char** argv) {
   const int cells = argc > 1 ? std::atoi(argv[1]) : 100;

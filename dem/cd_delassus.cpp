@@ -32,8 +32,8 @@ Eigen::Matrix<double, angular_dim<dim>, dim> lever_operator(const Vec<dim>& l) {
 template <int dim>
 struct ContactSide {
   int contact;
-  Eigen::Matrix<double, dim, dim> translation;                 // s F √(1/m)
-  Eigen::Matrix<double, dim, angular_dim<dim>> rotation;       // s F S(l)ᵀ √(1/I)
+  Eigen::Matrix<double, dim, dim> translation;            // s F √(1/m)
+  Eigen::Matrix<double, dim, angular_dim<dim>> rotation;  // s F S(l)ᵀ √(1/I)
 };
 
 template <int dim>
@@ -42,15 +42,14 @@ void check_contact(const CdContact<dim>& c, std::size_t index, std::size_t bodie
   require_input(c.i >= 0 && static_cast<std::size_t>(c.i) < bodies,
                 name() + ": particle i = " + std::to_string(c.i) + "; expected 0 to " +
                     std::to_string(bodies) + " - 1");
-  require_input(c.j == kObstacle || (c.j >= 0 && static_cast<std::size_t>(c.j) < bodies &&
-                                     c.j != c.i),
-                name() + ": particle j = " + std::to_string(c.j) +
-                    "; expected another particle index or kObstacle (-1)");
+  require_input(
+      c.j == kObstacle || (c.j >= 0 && static_cast<std::size_t>(c.j) < bodies && c.j != c.i),
+      name() + ": particle j = " + std::to_string(c.j) +
+          "; expected another particle index or kObstacle (-1)");
   const double orthonormality =
       (c.frame * c.frame.transpose() - Mat<dim>::Identity()).cwiseAbs().maxCoeff();
-  require_input(orthonormality <= 1e-9,
-                name() + ": frame deviates from orthonormal by " + figure(orthonormality) +
-                    "; expected at most 1e-9");
+  require_input(orthonormality <= 1e-9, name() + ": frame deviates from orthonormal by " +
+                                            figure(orthonormality) + "; expected at most 1e-9");
   require_input(c.lever_i.allFinite() && (c.j == kObstacle || c.lever_j.allFinite()),
                 name() + ": a lever arm is not finite");
 }
@@ -112,8 +111,7 @@ DelassusMatrix<dim> delassus_operator(const std::vector<CdContact<dim>>& contact
   using Block = Mat<dim>;
   for (std::size_t b = 0; b < bodies.size(); ++b)
     require_input(std::isfinite(bodies[b].inverse_mass) && bodies[b].inverse_mass >= 0 &&
-                      std::isfinite(bodies[b].inverse_inertia) &&
-                      bodies[b].inverse_inertia >= 0,
+                      std::isfinite(bodies[b].inverse_inertia) && bodies[b].inverse_inertia >= 0,
                   "particle " + std::to_string(b) + ": inverse mass " +
                       figure(bodies[b].inverse_mass) + ", inverse inertia " +
                       figure(bodies[b].inverse_inertia) + "; expected finite values >= 0");
@@ -135,12 +133,12 @@ DelassusMatrix<dim> delassus_operator(const std::vector<CdContact<dim>>& contact
     };
     const bool i_moves = bodies[contact.i].moves();
     const bool j_moves = contact.j != kObstacle && bodies[contact.j].moves();
-    require_input(i_moves || j_moves, "contact " + std::to_string(c) + " between particle " +
-                                          std::to_string(contact.i) + " and " +
-                                          (contact.j == kObstacle ? std::string("an obstacle")
-                                                                  : "particle " +
-                                                                        std::to_string(contact.j)) +
-                                          ": neither side moves (W_cc would be 0)");
+    require_input(i_moves || j_moves,
+                  "contact " + std::to_string(c) + " between particle " +
+                      std::to_string(contact.i) + " and " +
+                      (contact.j == kObstacle ? std::string("an obstacle")
+                                              : "particle " + std::to_string(contact.j)) +
+                      ": neither side moves (W_cc would be 0)");
     add(contact.i, contact.lever_i, -1);
     if (contact.j != kObstacle) add(contact.j, contact.lever_j, +1);
   }
@@ -212,19 +210,19 @@ void add_contact_impulses(const std::vector<CdContact<dim>>& contacts,
   }
 }
 
-#define FORCECHAIN_CD_DELASSUS(dim)                                                           \
-  template BodyMobility ball_mobility<dim>(double, double);                                   \
-  template Mat<dim> contact_frame<dim>(const Vec<dim>&);                                      \
-  template CdContact<dim> particle_contact<dim>(int, int, const Vec<dim>&, const Vec<dim>&,   \
-                                                const Vec<dim>&, const Vec<dim>&);            \
-  template CdContact<dim> obstacle_contact<dim>(int, const Vec<dim>&, const Vec<dim>&,        \
-                                                const Vec<dim>&);                             \
-  template DelassusMatrix<dim> delassus_operator<dim>(const std::vector<CdContact<dim>>&,     \
-                                                      const std::vector<BodyMobility>&);      \
-  template std::vector<Vec<dim>> relative_velocities<dim>(                                    \
-      const std::vector<CdContact<dim>>&, const std::vector<Vec<dim>>&,                       \
-      const std::vector<AngularVec<dim>>&);                                                   \
-  template void add_contact_impulses<dim>(const std::vector<CdContact<dim>>&,                 \
+#define FORCECHAIN_CD_DELASSUS(dim)                                                             \
+  template BodyMobility ball_mobility<dim>(double, double);                                     \
+  template Mat<dim> contact_frame<dim>(const Vec<dim>&);                                        \
+  template CdContact<dim> particle_contact<dim>(int, int, const Vec<dim>&, const Vec<dim>&,     \
+                                                const Vec<dim>&, const Vec<dim>&);              \
+  template CdContact<dim> obstacle_contact<dim>(int, const Vec<dim>&, const Vec<dim>&,          \
+                                                const Vec<dim>&);                               \
+  template DelassusMatrix<dim> delassus_operator<dim>(const std::vector<CdContact<dim>>&,       \
+                                                      const std::vector<BodyMobility>&);        \
+  template std::vector<Vec<dim>> relative_velocities<dim>(const std::vector<CdContact<dim>>&,   \
+                                                          const std::vector<Vec<dim>>&,         \
+                                                          const std::vector<AngularVec<dim>>&); \
+  template void add_contact_impulses<dim>(const std::vector<CdContact<dim>>&,                   \
                                           const std::vector<Vec<dim>>&, std::vector<Vec<dim>>&, \
                                           std::vector<AngularVec<dim>>&);
 FORCECHAIN_CD_DELASSUS(2)

@@ -14,9 +14,9 @@ namespace forcechain::dem {
 namespace {
 
 void check_options(const GaussSeidelOptions& o) {
-  require_input(std::isfinite(o.tolerance) && o.tolerance >= 0,
-                "Gauss-Seidel tolerance = " + figure(o.tolerance) +
-                    "; expected a finite value >= 0");
+  require_input(
+      std::isfinite(o.tolerance) && o.tolerance >= 0,
+      "Gauss-Seidel tolerance = " + figure(o.tolerance) + "; expected a finite value >= 0");
   require_input(o.max_sweeps >= 1, "Gauss-Seidel sweep cap = " + std::to_string(o.max_sweeps) +
                                        "; expected at least 1");
   require_input(o.relaxation > 0 && o.relaxation < 2,
@@ -51,8 +51,8 @@ GaussSeidelReport solve_gauss_seidel(const ContactProblem<dim>& problem, std::ve
   std::vector<SingleContactSolver<dim>> local(n);
   for (int c = 0; c < n; ++c) {
     try {
-      local[c] = SingleContactSolver<dim>(w.diagonal(c), problem.friction[c],
-                                          options.use_ball_shape);
+      local[c] =
+          SingleContactSolver<dim>(w.diagonal(c), problem.friction[c], options.use_ball_shape);
     } catch (const NumericalError& e) {
       throw NumericalError("contact " + std::to_string(c) + ": " + e.what());
     }
@@ -82,9 +82,9 @@ GaussSeidelReport solve_gauss_seidel(const ContactProblem<dim>& problem, std::ve
       const LocalSolution<dim> s = local[c].solve(q);
       Vec<dim> next = s.reaction;
       if (omega != 1) {
-        next = omega * next + (1 - omega) * (cohesive ? Vec<dim>(r[c] + problem.cohesion[c] *
-                                                                             Vec<dim>::UnitX())
-                                                      : r[c]);
+        next = omega * next +
+               (1 - omega) *
+                   (cohesive ? Vec<dim>(r[c] + problem.cohesion[c] * Vec<dim>::UnitX()) : r[c]);
         if (omega > 1) next = project_on_coulomb_cone<dim>(next, problem.friction[c]);
       }
       if (cohesive) next(0) -= problem.cohesion[c];
@@ -113,8 +113,12 @@ GaussSeidelReport solve_gauss_seidel(const ContactProblem<dim>& problem, std::ve
     report.maxm = measure<dim>(sums, std::sqrt(sums.largest_change_squared));
     double value = 0;
     switch (options.criterion) {
-      case ConvergenceCriterion::quad: value = report.quad; break;
-      case ConvergenceCriterion::maxm: value = report.maxm; break;
+      case ConvergenceCriterion::quad:
+        value = report.quad;
+        break;
+      case ConvergenceCriterion::maxm:
+        value = report.maxm;
+        break;
       case ConvergenceCriterion::natural_map:
         value = error = natural_map_error(problem, r);
         break;
@@ -127,9 +131,9 @@ GaussSeidelReport solve_gauss_seidel(const ContactProblem<dim>& problem, std::ve
   report.active_contacts = sums.active;
   report.sliding_contacts = sums.sliding;
   report.open_contacts = sums.open;
-  report.natural_map_error =
-      options.criterion == ConvergenceCriterion::natural_map ? error
-                                                             : natural_map_error(problem, r);
+  report.natural_map_error = options.criterion == ConvergenceCriterion::natural_map
+                                 ? error
+                                 : natural_map_error(problem, r);
   return report;
 }
 

@@ -56,8 +56,7 @@ struct GaussSeidelReport {
 /// diagonal block that is not positive definite or a non-finite impulse (naming the contact
 /// and the sweep). Not converging within max_sweeps is no error: the report says so.
 template <int dim>
-GaussSeidelReport solve_gauss_seidel(const ContactProblem<dim>& problem,
-                                     std::vector<Vec<dim>>& r,
+GaussSeidelReport solve_gauss_seidel(const ContactProblem<dim>& problem, std::vector<Vec<dim>>& r,
                                      const GaussSeidelOptions& options = {});
 
 }  // namespace forcechain::dem

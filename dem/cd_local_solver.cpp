@@ -96,8 +96,8 @@ struct SlipAngle {
     using C = std::complex<double>;
     const double A0 = 0.5 * (a2(0) - a1(1)), A1 = -a0(1), B1 = a0(0);
     const double A2 = -0.5 * (a2(0) + a1(1)), B2 = 0.5 * (a1(0) - a2(1));
-    const std::array<C, 5> coefficient{C(A2, B2) / 2.0, C(A1, B1) / 2.0, C(A0, 0),
-                                       C(A1, -B1) / 2.0, C(A2, -B2) / 2.0};  // z^0 .. z^4
+    const std::array<C, 5> coefficient{C(A2, B2) / 2.0, C(A1, B1) / 2.0, C(A0, 0), C(A1, -B1) / 2.0,
+                                       C(A2, -B2) / 2.0};  // z^0 .. z^4
     double largest = 0;
     for (const C& x : coefficient) largest = std::max(largest, std::abs(x));
     int degree = 4;
@@ -168,7 +168,8 @@ LocalSolution<dim> SingleContactSolver<dim>::slide(const Vec<dim>& q, const Vec<
     best.offer(w_, q, mu_, project_on_coulomb_cone<2>(stick, mu_), ContactStatus::stick);
     for (const double s : {1.0, -1.0}) {
       const double d = w_(0, 0) - s * mu_ * w_(0, 1);
-      if (d > 0) best.offer(w_, q, mu_, Vec<2>(-q(0) / d, s * mu_ * q(0) / d), ContactStatus::slide);
+      if (d > 0)
+        best.offer(w_, q, mu_, Vec<2>(-q(0) / d, s * mu_ * q(0) / d), ContactStatus::slide);
     }
     return best.best;
   } else {

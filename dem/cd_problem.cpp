@@ -29,20 +29,18 @@ DelassusMatrix<dim>::DelassusMatrix(std::vector<Block> diagonal, std::vector<std
                     row_start_.back() == block_.size() && column_.size() == block_.size(),
                 "Delassus matrix: " + std::to_string(n) + " block rows need " +
                     std::to_string(n + 1) + " row starts from 0 to the block count " +
-                    std::to_string(block_.size()) + " (found " +
-                    std::to_string(row_start_.size()) + " row starts, " +
-                    std::to_string(column_.size()) + " columns)");
+                    std::to_string(block_.size()) + " (found " + std::to_string(row_start_.size()) +
+                    " row starts, " + std::to_string(column_.size()) + " columns)");
   for (std::size_t c = 0; c < n; ++c) {
     require_input(row_start_[c] <= row_start_[c + 1],
                   "Delassus matrix: row starts decrease at block row " + std::to_string(c));
     for (std::size_t k = row_start_[c]; k < row_start_[c + 1]; ++k) {
       const int j = column_[k];
       const bool increasing = k == row_start_[c] || column_[k - 1] < j;
-      require_input(j >= 0 && static_cast<std::size_t>(j) < n && j != static_cast<int>(c) &&
-                        increasing,
-                    "Delassus matrix: block row " + std::to_string(c) + " has column " +
-                        std::to_string(j) + "; expected increasing columns in [0, " +
-                        std::to_string(n) + ") other than the row");
+      require_input(
+          j >= 0 && static_cast<std::size_t>(j) < n && j != static_cast<int>(c) && increasing,
+          "Delassus matrix: block row " + std::to_string(c) + " has column " + std::to_string(j) +
+              "; expected increasing columns in [0, " + std::to_string(n) + ") other than the row");
     }
   }
 }
@@ -77,8 +75,7 @@ DelassusMatrix<dim> DelassusMatrix<dim>::from_dense(const Eigen::MatrixXd& dense
 template <int dim>
 void DelassusMatrix<dim>::multiply_add(const std::vector<Vec<dim>>& r,
                                        std::vector<Vec<dim>>& u) const {
-  for (int c = 0; c < contacts(); ++c)
-    u[c] += diagonal_[c] * r[c] + off_diagonal_product(c, r);
+  for (int c = 0; c < contacts(); ++c) u[c] += diagonal_[c] * r[c] + off_diagonal_product(c, r);
 }
 
 template <int dim>
@@ -93,18 +90,17 @@ void ContactProblem<dim>::validate() const {
                     "; the cohesion may be empty)");
   for (std::size_t c = 0; c < n; ++c) {
     require_input(std::isfinite(friction[c]) && friction[c] >= 0,
-                  "contact problem: friction coefficient of contact " + std::to_string(c) +
-                      " = " + figure(friction[c]) + "; expected a finite mu >= 0");
+                  "contact problem: friction coefficient of contact " + std::to_string(c) + " = " +
+                      figure(friction[c]) + "; expected a finite mu >= 0");
     require_input(cohesion.empty() || (std::isfinite(cohesion[c]) && cohesion[c] >= 0),
                   "contact problem: cohesion of contact " + std::to_string(c) + " = " +
                       (cohesion.empty() ? std::string() : figure(cohesion[c])) +
                       "; expected a finite c >= 0");
-    require_input(free_velocity[c].allFinite(),
-                  "contact problem: free velocity of contact " + std::to_string(c) +
-                      " is not finite");
-    require_input(finite<dim>(delassus.diagonal(c)),
-                  "contact problem: diagonal block of W at contact " + std::to_string(c) +
-                      " is not finite");
+    require_input(free_velocity[c].allFinite(), "contact problem: free velocity of contact " +
+                                                    std::to_string(c) + " is not finite");
+    require_input(
+        finite<dim>(delassus.diagonal(c)),
+        "contact problem: diagonal block of W at contact " + std::to_string(c) + " is not finite");
   }
   for (std::size_t k = 0; k < delassus.off_diagonal_blocks(); ++k)
     require_input(finite<dim>(delassus.block(k)),

@@ -19,8 +19,8 @@
 // Cohesion: a tensile threshold c ≥ 0 per contact [N·s]: r_n ≥ −c, the Coulomb cone's apex
 // shifted to −c e_n (|r_t| ≤ μ (r_n + c): Mohr–Coulomb with a cohesion μc). The law is then
 // the one above for r + c e_n, and while u_n > 0 the contact pulls with r_n = −c.
-#include <cmath>
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 

@@ -2,6 +2,8 @@
 // Contact-dynamics problems with known answers or known properties, shared by the Gauss–Seidel
 // and the Siconos tests: a column of balls on a floor, a heap deposited between walls, each
 // under one step of gravity from rest (free velocity v = g dt).
+#include <gtest/gtest.h>
+
 #include <vector>
 
 #include "core/packing.h"
@@ -9,13 +11,14 @@
 #include "core/progress.h"
 #include "core/random.h"
 #include "dem/cd_delassus.h"
+#include "dem/cd_gauss_seidel.h"
 #include "dem/cd_problem.h"
 
 namespace forcechain::dem::testing {
 
-constexpr double kGravity = 9.81;    // [m/s²]
-constexpr double kTimeStep = 1e-3;   // [s]
-constexpr double kDensity = 2600;    // [kg/m³]
+constexpr double kGravity = 9.81;   // [m/s²]
+constexpr double kTimeStep = 1e-3;  // [s]
+constexpr double kDensity = 2600;   // [kg/m³]
 
 template <int dim>
 Vec<dim> up() {
@@ -61,7 +64,8 @@ struct BallScene {
     std::vector<AngularVec<dim>> l(center.size(), AngularVec<dim>::Zero());
     add_contact_impulses<dim>(contacts, r, p, l);
     std::vector<Vec<dim>> v(center.size());
-    for (std::size_t b = 0; b < v.size(); ++b) v[b] = free_velocity[b] + bodies[b].inverse_mass * p[b];
+    for (std::size_t b = 0; b < v.size(); ++b)
+      v[b] = free_velocity[b] + bodies[b].inverse_mass * p[b];
     return v;
   }
 };
@@ -77,9 +81,9 @@ BallScene<dim> column(int n) {
     s.add_ball((top + r) * up<dim>(), r);
     top += 2 * r;
     const Vec<dim> point = s.center[k] - r * up<dim>();
-    s.contacts.push_back(k == 0 ? obstacle_contact<dim>(0, point, -up<dim>(), s.center[0])
-                                : particle_contact<dim>(k, k - 1, point, -up<dim>(), s.center[k],
-                                                        s.center[k - 1]));
+    s.contacts.push_back(
+        k == 0 ? obstacle_contact<dim>(0, point, -up<dim>(), s.center[0])
+               : particle_contact<dim>(k, k - 1, point, -up<dim>(), s.center[k], s.center[k - 1]));
   }
   return s;
 }
@@ -118,6 +122,29 @@ BallScene<dim> deposited_heap(std::size_t particles, std::uint64_t seed) {
                                                    s.center[b] + s.radius[b] * n, n, s.center[b]));
       }
   return s;
+}
+
+/// Gauss–Seidel stopping on the natural-map error at `tolerance`, without a practical cap.
+inline GaussSeidelOptions natural_map_criterion(double tolerance) {
+  GaussSeidelOptions o;
+  o.criterion = ConvergenceCriterion::natural_map;
+  o.tolerance = tolerance;
+  o.max_sweeps = 200000;
+  return o;
+}
+
+/// Contact k of column(n) carries the weight of balls k … n − 1 for one step, r_n = Σ m g dt,
+/// and no tangential impulse: each to `relative` of its weight.
+template <int dim>
+void expect_column_weights(const BallScene<dim>& s, const std::vector<Vec<dim>>& r,
+                           double relative) {
+  double above = 0;
+  for (int k = static_cast<int>(s.mass.size()) - 1; k >= 0; --k) {
+    above += s.mass[k];
+    const double weight = above * kGravity * kTimeStep;
+    EXPECT_NEAR(r[k](0), weight, relative * weight) << "contact " << k;
+    EXPECT_LE(r[k].template tail<dim - 1>().norm(), relative * weight) << "contact " << k;
+  }
 }
 
 }  // namespace forcechain::dem::testing

@@ -105,11 +105,10 @@ class Problem {
     options->iparam[SICONOS_IPARAM_MAX_ITER] = max_sweeps;
     options->dparam[SICONOS_DPARAM_TOL] = tolerance;
     options->iparam[SICONOS_FRICTION_3D_IPARAM_ERROR_EVALUATION] =
-        evaluation == ErrorEvaluation::full
-            ? SICONOS_FRICTION_3D_NSGS_ERROR_EVALUATION_FULL
-            : evaluation == ErrorEvaluation::light
-                  ? SICONOS_FRICTION_3D_NSGS_ERROR_EVALUATION_LIGHT
-                  : SICONOS_FRICTION_3D_NSGS_ERROR_EVALUATION_LIGHT_WITH_FULL_FINAL;
+        evaluation == ErrorEvaluation::full ? SICONOS_FRICTION_3D_NSGS_ERROR_EVALUATION_FULL
+        : evaluation == ErrorEvaluation::light
+            ? SICONOS_FRICTION_3D_NSGS_ERROR_EVALUATION_LIGHT
+            : SICONOS_FRICTION_3D_NSGS_ERROR_EVALUATION_LIGHT_WITH_FULL_FINAL;
     NsgsResult result;
     result.reaction = start;
     result.reaction.resize(dim * contacts(), 0.0);

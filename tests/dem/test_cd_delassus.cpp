@@ -133,16 +133,15 @@ void isolated_contact_in_closed_form() {
   const Vec<dim> ci = Vec<dim>::Zero(), cj = (ri + rj) * n, point = ri * n;
   const double spin = dim == 2 ? 2.0 : 2.5;
   for (int other : {0, 1, 2}) {  // 0: a moving particle, 1: a wall, 2: a fixed particle
-    const std::vector<BodyMobility> bodies{
-        ball_mobility<dim>(mi, ri), other == 2 ? fixed_body() : ball_mobility<dim>(mj, rj)};
+    const std::vector<BodyMobility> bodies{ball_mobility<dim>(mi, ri),
+                                           other == 2 ? fixed_body() : ball_mobility<dim>(mj, rj)};
     const CdContact<dim> c = other == 1 ? obstacle_contact<dim>(0, point, n, ci)
                                         : particle_contact<dim>(0, 1, point, n, ci, cj);
     const DelassusMatrix<dim> w = delassus_operator<dim>({c}, bodies);
     const double inverse_mass = 1 / mi + (other == 0 ? 1 / mj : 0);
     Mat<dim> expected = Mat<dim>::Identity() * (1 + spin) * inverse_mass;
     expected(0, 0) = inverse_mass;
-    EXPECT_LE((w.diagonal(0) - expected).cwiseAbs().maxCoeff(), 1e-14 * expected.norm())
-        << other;
+    EXPECT_LE((w.diagonal(0) - expected).cwiseAbs().maxCoeff(), 1e-14 * expected.norm()) << other;
     EXPECT_EQ(w.off_diagonal_blocks(), 0u);
   }
 }

@@ -18,10 +18,8 @@ using namespace forcechain::dem::testing;
 namespace {
 
 GaussSeidelOptions tight(ConvergenceCriterion criterion = ConvergenceCriterion::natural_map) {
-  GaussSeidelOptions o;
+  GaussSeidelOptions o = natural_map_criterion(1e-13);
   o.criterion = criterion;
-  o.tolerance = 1e-13;
-  o.max_sweeps = 100000;
   return o;
 }
 
@@ -37,13 +35,7 @@ void column_carries_the_weights(int n) {
   const GaussSeidelReport report = solve_gauss_seidel(problem, r, tight());
   ASSERT_TRUE(report.converged) << report.sweeps << " sweeps, error " << report.natural_map_error;
   EXPECT_LE(report.natural_map_error, 1e-13);
-  double above = 0;
-  for (int k = n - 1; k >= 0; --k) {
-    above += s.mass[k];
-    const double weight = above * kGravity * kTimeStep;
-    EXPECT_NEAR(r[k](0), weight, 1e-10 * weight) << k;
-    EXPECT_LE(r[k].template tail<dim - 1>().norm(), 1e-10 * weight) << k;
-  }
+  expect_column_weights(s, r, 1e-10);
 }
 
 TEST(CdGaussSeidel, BallOnAFloorCarriesItsWeight2D) { column_carries_the_weights<2>(1); }
@@ -72,8 +64,7 @@ void ball_on_an_incline() {
     const double m = s.mass[0], g = kGravity * kTimeStep;
     const bool rolls = theta <= threshold;
     const double friction =
-        rolls ? m * g * std::sin(theta) / (1 + 1 / inertia_ratio)
-              : mu * m * g * std::cos(theta);
+        rolls ? m * g * std::sin(theta) / (1 + 1 / inertia_ratio) : mu * m * g * std::cos(theta);
     Vec<dim> expected = m * g * std::cos(theta) * up<dim>();
     expected(0) = -friction;
     EXPECT_LE((p[0] - expected).norm(), 1e-13 * expected.norm()) << theta;
@@ -103,8 +94,8 @@ void cohesion_holds_or_lets_go() {
   const double weight = s.mass[0] * kGravity * kTimeStep, g = kGravity * kTimeStep, mu = 0.1;
   const double rolling = 1 / (1 + (dim == 2 ? 2.0 : 2.5));  // 1/(1 + m R²/I)
   const auto solve = [&](double c, double theta) {
-    ContactProblem<dim> p = s.gravity_problem(
-        mu, std::sin(theta) * Vec<dim>::UnitX() - std::cos(theta) * up<dim>());
+    ContactProblem<dim> p =
+        s.gravity_problem(mu, std::sin(theta) * Vec<dim>::UnitX() - std::cos(theta) * up<dim>());
     p.cohesion = {c};
     std::vector<Vec<dim>> r;
     EXPECT_TRUE(solve_gauss_seidel(p, r, tight()).converged);

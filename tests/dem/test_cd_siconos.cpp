@@ -19,14 +19,6 @@ using namespace forcechain::dem::testing;
 
 namespace {
 
-GaussSeidelOptions natural_map(double tolerance) {
-  GaussSeidelOptions o;
-  o.criterion = ConvergenceCriterion::natural_map;
-  o.tolerance = tolerance;
-  o.max_sweeps = 100000;
-  return o;
-}
-
 // Both solvers on the column of n balls: contact k carries the weight of balls k … n − 1,
 // no tangential impulse. Tolerance 1e-12 on the natural-map error (Siconos' own criterion
 // for it, ours for us); W is tridiagonal with cond(W) ≈ n² = 100, so each impulse is within
@@ -36,23 +28,15 @@ void both_carry_the_weights(int n) {
   const BallScene<dim> s = column<dim>(n);
   const ContactProblem<dim> problem = s.gravity_problem(0.4);
   std::vector<Vec<dim>> ours;
-  ASSERT_TRUE(solve_gauss_seidel(problem, ours, natural_map(1e-12)).converged);
+  ASSERT_TRUE(solve_gauss_seidel(problem, ours, natural_map_criterion(1e-12)).converged);
   siconos::Problem<dim> oracle(problem);
   // fc2d_nsgs_sbm evaluates only the light error (with a full check at the end).
-  const auto theirs = oracle.nsgs({}, 1e-12, 100000,
-                                  dim == 3 ? siconos::ErrorEvaluation::full
-                                           : siconos::ErrorEvaluation::light_full_final);
+  const auto theirs = oracle.nsgs(
+      {}, 1e-12, 100000,
+      dim == 3 ? siconos::ErrorEvaluation::full : siconos::ErrorEvaluation::light_full_final);
   ASSERT_EQ(theirs.info, 0) << theirs.sweeps << " sweeps, error " << theirs.error;
-  const auto r = siconos::blocks<dim>(theirs.reaction);
-  double above = 0;
-  for (int k = n - 1; k >= 0; --k) {
-    above += s.mass[k];
-    const double weight = above * kGravity * kTimeStep;
-    for (const Vec<dim>* x : {&std::as_const(ours[k]), &r[k]}) {
-      EXPECT_NEAR((*x)(0), weight, 1e-9 * weight) << k;
-      EXPECT_LE(x->template tail<dim - 1>().norm(), 1e-9 * weight) << k;
-    }
-  }
+  expect_column_weights(s, ours, 1e-9);
+  expect_column_weights(s, siconos::blocks<dim>(theirs.reaction), 1e-9);
 }
 
 TEST(CdSiconos, BallOnAFloor2D) { both_carry_the_weights<2>(1); }
@@ -69,9 +53,11 @@ TEST(CdSiconos, ColumnOfTen3D) { both_carry_the_weights<3>(10); }
 // They agree on:
 //  - the errors: ours and Siconos' of the same impulses to 1e-14 (absolute, the error being
 //    relative already: round-off in u = W r + q, summed in another order);
-//  - the impulses: to 1e-6 of the largest. Near convergence the sweeps still move the
-//    impulses by ~1e-10 of their size each (the error's size), and the two solvers' errors,
-//    differing by round-off, cross the tolerance a few sweeps apart: some 1e-9, well inside.
+//  - the impulses: to 1e-6 of the largest. They are tied only by the common sequence of
+//    iterates; near convergence each sweep still moves them by about the error's size or
+//    more (the error measures velocities, the impulses follow through W⁻¹, large on a tall
+//    heap), and the two solvers' errors, differing by round-off, may cross the tolerance a
+//    few sweeps apart: the impulses then differ by a few sweeps' changes, far below 1e-6.
 // Without friction the velocities after the step are unique (dem/test_cd_gauss_seidel.cpp):
 // ours in random order and Siconos' in its order agree on them to 1e-6 of g dt.
 template <int dim>
@@ -84,7 +70,8 @@ void heap_agrees_with_siconos(std::size_t balls) {
     const ContactProblem<dim> problem = s.gravity_problem(0.4);
     ASSERT_GT(problem.contacts(), static_cast<int>(dim * balls / 2));
     std::vector<Vec<dim>> ours;
-    const GaussSeidelReport report = solve_gauss_seidel(problem, ours, natural_map(tolerance));
+    const GaussSeidelReport report =
+        solve_gauss_seidel(problem, ours, natural_map_criterion(tolerance));
     ASSERT_TRUE(report.converged) << report.sweeps;
     siconos::Problem<dim> oracle(problem);
     const auto nsgs = oracle.nsgs({}, tolerance, 100000, evaluation);
@@ -101,14 +88,15 @@ void heap_agrees_with_siconos(std::size_t balls) {
       difference = std::max(difference, (ours[c] - theirs[c]).norm());
     }
     EXPECT_LE(difference, 1e-6 * largest);
-    std::printf("[ heap %dD ] %d balls, %d contacts, mu 0.4: %d sweeps (Siconos %d), "
-                "max |r - r_siconos| / max |r| = %.2e\n",
-                dim, static_cast<int>(balls), problem.contacts(), report.sweeps, nsgs.sweeps,
-                difference / largest);
+    std::printf(
+        "[ heap %dD ] %d balls, %d contacts, mu 0.4: %d sweeps (Siconos %d), "
+        "max |r - r_siconos| / max |r| = %.2e\n",
+        dim, static_cast<int>(balls), problem.contacts(), report.sweeps, nsgs.sweeps,
+        difference / largest);
   }
   const ContactProblem<dim> problem = s.gravity_problem(0.0);
   std::vector<Vec<dim>> ours;
-  GaussSeidelOptions o = natural_map(tolerance);
+  GaussSeidelOptions o = natural_map_criterion(tolerance);
   o.order = SweepOrder::random;
   o.seed = 4;
   ASSERT_TRUE(solve_gauss_seidel(problem, ours, o).converged);
@@ -119,7 +107,8 @@ void heap_agrees_with_siconos(std::size_t balls) {
   const auto v = s.velocities_after(free, ours);
   const auto w = s.velocities_after(free, siconos::blocks<dim>(nsgs.reaction));
   double difference = 0;
-  for (std::size_t b = 0; b < v.size(); ++b) difference = std::max(difference, (v[b] - w[b]).norm());
+  for (std::size_t b = 0; b < v.size(); ++b)
+    difference = std::max(difference, (v[b] - w[b]).norm());
   EXPECT_LE(difference, 1e-6 * kGravity * kTimeStep);
 }
 
