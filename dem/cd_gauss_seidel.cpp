@@ -51,8 +51,9 @@ GaussSeidelReport solve_gauss_seidel(const ContactProblem<dim>& problem, std::ve
   std::vector<SingleContactSolver<dim>> local(n);
   for (int c = 0; c < n; ++c) {
     try {
-      local[c] =
-          SingleContactSolver<dim>(w.diagonal(c), problem.friction[c], options.use_ball_shape);
+      local[c] = SingleContactSolver<dim>(
+          w.diagonal(c), problem.friction[c],
+          options.use_ball_shape ? SlideMethod::ball_closed_form : SlideMethod::general);
     } catch (const NumericalError& e) {
       throw NumericalError("contact " + std::to_string(c) + ": " + e.what());
     }

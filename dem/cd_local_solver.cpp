@@ -120,8 +120,8 @@ struct SlipAngle {
 }  // namespace
 
 template <int dim>
-SingleContactSolver<dim>::SingleContactSolver(const Mat<dim>& w, double mu, bool use_ball_shape)
-    : w_(w), mu_(mu) {
+SingleContactSolver<dim>::SingleContactSolver(const Mat<dim>& w, double mu, SlideMethod method)
+    : w_(w), mu_(mu), method_(method) {
   require_input(std::isfinite(mu) && mu >= 0,
                 "contact friction coefficient = " + figure(mu) + "; expected a finite mu >= 0");
   if (!w.allFinite() || Eigen::LLT<Mat<dim>>(0.5 * (w + w.transpose())).info() != Eigen::Success)
@@ -132,7 +132,8 @@ SingleContactSolver<dim>::SingleContactSolver(const Mat<dim>& w, double mu, bool
     const double size = w.diagonal().cwiseAbs().maxCoeff();
     Mat<3> off = w;
     off.diagonal().setZero();
-    ball_shape_ = use_ball_shape && off.cwiseAbs().maxCoeff() <= 1e-14 * size &&
+    ball_shape_ = method == SlideMethod::ball_closed_form &&
+                  off.cwiseAbs().maxCoeff() <= 1e-14 * size &&
                   std::abs(w(1, 1) - w(2, 2)) <= 1e-14 * size;
   }
 }
@@ -190,10 +191,12 @@ LocalSolution<dim> SingleContactSolver<dim>::slide(const Vec<dim>& q, const Vec<
     // second: the direction opposite to the stick impulse's tangential part.
     const Eigen::Vector2d frictionless_slip =
         q.template tail<2>() - (q(0) / w_(0, 0)) * w_.template block<2, 1>(1, 0);
-    double phi = std::atan2(frictionless_slip(1), frictionless_slip(0));
-    if (slip.newton(phi)) return {slip.reaction(phi), ContactStatus::slide};
-    phi = std::atan2(-stick(2), -stick(1));
-    if (slip.newton(phi)) return {slip.reaction(phi), ContactStatus::slide};
+    if (method_ != SlideMethod::roots) {
+      double phi = std::atan2(frictionless_slip(1), frictionless_slip(0));
+      if (slip.newton(phi)) return {slip.reaction(phi), ContactStatus::slide};
+      phi = std::atan2(-stick(2), -stick(1));
+      if (slip.newton(phi)) return {slip.reaction(phi), ContactStatus::slide};
+    }
     BestCandidate<3> best;
     best.offer(w_, q, mu_, project_on_coulomb_cone<3>(stick, mu_), ContactStatus::stick);
     std::array<double, 4> phis{};
@@ -211,13 +214,14 @@ LocalSolution<dim> SingleContactSolver<dim>::slide(const Vec<dim>& q, const Vec<
 }
 
 template <int dim>
-LocalSolution<dim> solve_single_contact(const Mat<dim>& w, const Vec<dim>& q, double mu) {
-  return SingleContactSolver<dim>(w, mu).solve(q);
+LocalSolution<dim> solve_single_contact(const Mat<dim>& w, const Vec<dim>& q, double mu,
+                                        SlideMethod method) {
+  return SingleContactSolver<dim>(w, mu, method).solve(q);
 }
 
 template class SingleContactSolver<2>;
 template class SingleContactSolver<3>;
-template LocalSolution<2> solve_single_contact(const Mat<2>&, const Vec<2>&, double);
-template LocalSolution<3> solve_single_contact(const Mat<3>&, const Vec<3>&, double);
+template LocalSolution<2> solve_single_contact(const Mat<2>&, const Vec<2>&, double, SlideMethod);
+template LocalSolution<3> solve_single_contact(const Mat<3>&, const Vec<3>&, double, SlideMethod);
 
 }  // namespace forcechain::dem

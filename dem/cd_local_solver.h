@@ -27,6 +27,12 @@ struct LocalSolution {
   ContactStatus status = ContactStatus::open;
 };
 
+/// How the 3D slide is found. `ball_closed_form`: a block diag(a, b, b) in closed form, any
+/// other as `general`; `general`: Newton on the slip angle from two first guesses, then the
+/// quartic's roots; `roots`: the quartic's roots alone (to test that path, and for blocks
+/// where Newton is known to fail).
+enum class SlideMethod { ball_closed_form, general, roots };
+
 /// The exact solver of one contact, set up once for its block W and μ (the inverse of W and
 /// the shape of the block) and called with every new q (each Gauss–Seidel sweep).
 template <int dim>
@@ -35,8 +41,8 @@ class SingleContactSolver {
   SingleContactSolver() = default;
   /// Throws NumericalError when W is not positive definite (its symmetric part's Cholesky
   /// factorization fails) or not finite; InputError for μ < 0 or not finite.
-  /// `use_ball_shape` false: the general 3D slide even for diag(a, b, b) blocks (benchmarks).
-  SingleContactSolver(const Mat<dim>& w, double mu, bool use_ball_shape = true);
+  SingleContactSolver(const Mat<dim>& w, double mu,
+                      SlideMethod method = SlideMethod::ball_closed_form);
 
   LocalSolution<dim> solve(const Vec<dim>& q) const;
 
@@ -49,11 +55,13 @@ class SingleContactSolver {
   Mat<dim> w_ = Mat<dim>::Identity();
   Mat<dim> inverse_ = Mat<dim>::Identity();
   double mu_ = 0;
+  SlideMethod method_ = SlideMethod::ball_closed_form;
   bool ball_shape_ = false;  // W = diag(a, b, b) to round-off (3D)
 };
 
-/// One-off form of SingleContactSolver(w, mu).solve(q).
+/// One-off form of SingleContactSolver(w, mu, method).solve(q).
 template <int dim>
-LocalSolution<dim> solve_single_contact(const Mat<dim>& w, const Vec<dim>& q, double mu);
+LocalSolution<dim> solve_single_contact(const Mat<dim>& w, const Vec<dim>& q, double mu,
+                                        SlideMethod method = SlideMethod::ball_closed_form);
 
 }  // namespace forcechain::dem

@@ -58,13 +58,15 @@ TEST(CdLocalSolver, OpenStickSlideInClosedForm2D) {
 }
 
 // 3D, a ball's block diag(a, b, b): stick r = −W⁻¹ q; slide r_n = −q_n/a, r_t = −μ r_n q̂_t.
-// Checked through the closed form and through the general slide (Newton on the slip angle,
-// the quartic where Newton fails), which must find the same.
+// Checked through the closed form, the general slide (Newton on the slip angle, the quartic
+// where Newton fails) and the quartic's roots alone, which must all find the same.
 TEST(CdLocalSolver, OpenStickSlideInClosedForm3D) {
   const Mat<3> w = Vec<3>(1.0, 3.5, 3.5).asDiagonal();
   const double mu = 0.4;
-  for (const bool ball_shape : {true, false}) {
-    const SingleContactSolver<3> solver(w, mu, ball_shape);
+  for (const SlideMethod method :
+       {SlideMethod::ball_closed_form, SlideMethod::general, SlideMethod::roots}) {
+    const int m = static_cast<int>(method);
+    const SingleContactSolver<3> solver(w, mu, method);
     auto s = solver.solve(Vec<3>(1e-3, 2.0, -1.0));
     EXPECT_EQ(s.status, ContactStatus::open);
     EXPECT_EQ(s.reaction, Vec<3>::Zero());
@@ -78,9 +80,9 @@ TEST(CdLocalSolver, OpenStickSlideInClosedForm3D) {
       const Vec<3> q(-2.0, 5 * std::cos(angle), 5 * std::sin(angle));
       s = solver.solve(q);
       const Vec<3> expected(2.0, -0.8 * std::cos(angle), -0.8 * std::sin(angle));
-      EXPECT_EQ(s.status, ContactStatus::slide) << ball_shape << " " << k;
-      EXPECT_LE((s.reaction - expected).norm(), kExact * 10) << ball_shape << " " << k;
-      EXPECT_LE(relative_law_residual<3>(w, q, mu, s.reaction), kExact) << ball_shape << " " << k;
+      EXPECT_EQ(s.status, ContactStatus::slide) << m << " " << k;
+      EXPECT_LE((s.reaction - expected).norm(), kExact * 10) << m << " " << k;
+      EXPECT_LE(relative_law_residual<3>(w, q, mu, s.reaction), kExact) << m << " " << k;
     }
   }
 }
@@ -107,9 +109,11 @@ TEST(CdLocalSolver, CoupledBlockSlidesOnTheConeSurface3D) {
 // 10^4 random problems per dimension: W = A Aᵀ + 0.05·1 (A uniform in [−1, 1]: condition
 // numbers up to ~10^3), q uniform in [−1, 1]^dim, μ uniform in [0, 1.5]. Each solution
 // satisfies the law to 1e-12 of the problem's scale (round-off of the solve times the
-// conditioning of the block). Every case occurs.
+// conditioning of the block). Every case occurs. In 3D also with the slide found from the
+// quartic's roots alone (Newton finds nearly every slide first, so the roots would
+// otherwise go untested).
 template <int dim>
-void random_blocks_satisfy_the_law() {
+void random_blocks_satisfy_the_law(SlideMethod method = SlideMethod::ball_closed_form) {
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> entry(-1, 1), friction(0, 1.5);
   int count[3] = {0, 0, 0};
@@ -122,7 +126,7 @@ void random_blocks_satisfy_the_law() {
     Vec<dim> q;
     for (int i = 0; i < dim; ++i) q(i) = entry(rng);
     const double mu = friction(rng);
-    const auto s = solve_single_contact<dim>(w, q, mu);
+    const auto s = solve_single_contact<dim>(w, q, mu, method);
     ++count[static_cast<int>(s.status)];
     const double residual = relative_law_residual<dim>(w, q, mu, s.reaction);
     worst = std::max(worst, residual);
@@ -137,6 +141,9 @@ void random_blocks_satisfy_the_law() {
 
 TEST(CdLocalSolver, RandomBlocksSatisfyTheLaw2D) { random_blocks_satisfy_the_law<2>(); }
 TEST(CdLocalSolver, RandomBlocksSatisfyTheLaw3D) { random_blocks_satisfy_the_law<3>(); }
+TEST(CdLocalSolver, RandomBlocksSatisfyTheLawByTheQuarticsRoots3D) {
+  random_blocks_satisfy_the_law<3>(SlideMethod::roots);
+}
 
 TEST(CdLocalSolver, RejectsABlockThatIsNotPositiveDefinite) {
   EXPECT_THROW(SingleContactSolver<3>(Vec<3>(1.0, -1.0, 1.0).asDiagonal(), 0.3), NumericalError);
