@@ -408,8 +408,10 @@ void AnalysisStage<dim>::analyse_particles(RunContext<dim>& ctx, const std::stri
     const auto c =
         an::compare_with_macroscopic_stress(packing, stresses, ctx.lem->mean_stress, {}, volume);
     s.set("analysis.particles.stress_relative_difference", c.relative_difference);
-    s.set("analysis.particles.volume_weighted_stress_yy", c.volume_weighted(dim - 1, dim - 1));
-    s.set("analysis.particles.macroscopic_stress_yy", c.macroscopic(dim - 1, dim - 1));
+    // The loading axis's component: σ_yy in 2D, σ_zz in 3D (as lem.boundary_stress_*).
+    const std::string axis = dim == 2 ? "yy" : "zz";
+    s.set("analysis.particles.volume_weighted_stress_" + axis, c.volume_weighted(dim - 1, dim - 1));
+    s.set("analysis.particles.macroscopic_stress_" + axis, c.macroscopic(dim - 1, dim - 1));
   }
   std::vector<double> loaded;
   for (std::size_t i = 0; i < packing.size(); ++i)

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <regex>
 #include <string>
 
 #include "command_runner.h"
@@ -47,7 +49,37 @@ void expect_the_bridge_carries_the_load(const std::string& scene, int dim) {
   fs::remove_all(out);
 }
 
+// The analysis's particle stresses (physics.md §6) are reported for the loading axis, σ_yy in 2D
+// and σ_zz in 3D: the macroscopic one is the LEM's mean stress of that axis, exactly.
+void expect_particle_stresses_on_the_loading_axis(const std::string& scene, int dim) {
+  const fs::path out = forcechain::test::fresh_test_dir(scene + "-analysis");
+  std::string text = forcechain::test::read_text(fs::path(TEST_SCENES) / (scene + ".prm"));
+  text = std::regex_replace(text, std::regex(R"((set Stages\s*=).*)"),
+                            "$1 packing, lattice, lem, analysis");
+  text = std::regex_replace(text, std::regex(R"((set File\s*=\s*)(\S+))"),
+                            "$1" + std::string(TEST_SCENES) + "/$2");
+  fs::create_directories(out);
+  std::ofstream(out / "scene.prm") << text;
+  const auto r = forcechain::test::run_forcechain("run " + (out / "scene.prm").string() +
+                                                  " --quiet --output " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = forcechain::Summary::from_json(forcechain::test::read_text(out / "summary.json"));
+  const std::string axis = dim == 2 ? "yy" : "zz", other = dim == 2 ? "zz" : "yy";
+  EXPECT_EQ(s.number("analysis.particles.macroscopic_stress_" + axis),
+            s.number("lem.mean_stress." + axis));
+  EXPECT_TRUE(s.contains("analysis.particles.volume_weighted_stress_" + axis));
+  EXPECT_FALSE(s.contains("analysis.particles.macroscopic_stress_" + other));
+  fs::remove_all(out);
+}
+
 }  // namespace
+
+// On the small cemented samples of the MPI tests (the two particles' single contact has no
+// distribution for the analysis to fit).
+TEST(ParticleStresses, AreThoseOfTheLoadingAxis) {
+  expect_particle_stresses_on_the_loading_axis("small-lem", 2);
+  expect_particle_stresses_on_the_loading_axis("small-lem-3d", 3);
+}
 
 TEST(TwoParticles, ContactForceOfTheBridgeEqualsTheAppliedLoad) {
   expect_the_bridge_carries_the_load("two-particles", 2);
