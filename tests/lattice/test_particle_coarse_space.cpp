@@ -62,6 +62,12 @@ class ParticleCoarseSpaceTest : public ::testing::Test {
       for (auto& v : m) v = u(random);
     for (const auto& m : mode_columns) modes.push_back(m.data());
   }
+  Eigen::VectorXd random_vector(std::mt19937& random) const {
+    std::uniform_real_distribution<double> u(-1, 1);
+    Eigen::VectorXd v(rows);
+    for (int i = 0; i < rows; ++i) v[i] = u(random);
+    return v;
+  }
   Eigen::VectorXd q(const ParticleCoarseSpace& space, const Eigen::VectorXd& r) const {
     Eigen::VectorXd y(rows);
     space.apply(r.data(), y.data());
@@ -114,12 +120,7 @@ TEST_F(ParticleCoarseSpaceTest, ProductsThroughAZAreThoseOfA) {
   const ParticleCoarseSpace space(dofs, region, modes, std::size_t(rows), c.row_start.data(),
                                   c.column.data(), c.value.data());
   std::mt19937 random(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::VectorXd r(rows), z(rows);
-  for (int i = 0; i < rows; ++i) {
-    r[i] = u(random);
-    z[i] = u(random);
-  }
+  const Eigen::VectorXd r = random_vector(random), z = random_vector(random);
   Eigen::VectorXd y(rows), a_y(rows);
   space.project(r.data(), y.data(), a_y.data());
   EXPECT_LT((y - q(space, r)).norm(), 1e-14 * y.norm());
@@ -141,12 +142,7 @@ TEST_F(ParticleCoarseSpaceTest, FromNodeBlocksEqualsFromTheScalarRows) {
   const ParticleCoarseSpace blocks_space(region, modes, blocks);
   ASSERT_EQ(blocks_space.dimension(), rows_space.dimension());
   std::mt19937 random(3);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::VectorXd r(rows), z(rows);
-  for (int i = 0; i < rows; ++i) {
-    r[i] = u(random);
-    z[i] = u(random);
-  }
+  const Eigen::VectorXd r = random_vector(random), z = random_vector(random);
   Eigen::VectorXd y1(rows), a1(rows), y2(rows), a2(rows);
   rows_space.project(r.data(), y1.data(), a1.data());
   blocks_space.project(r.data(), y2.data(), a2.data());
