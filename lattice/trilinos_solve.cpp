@@ -683,7 +683,8 @@ LinearSolveResult solve_distributed(DistributedSystem system, const SolverParame
       std::string preconditioner_text;
       // CG's products on node blocks (lattice/detail/fine_level.h; 3 × 3 in 2D, 6 × 6 in 3D):
       // less memory traffic than Tpetra's scalar CSR (bench/README.md, "LEM size series"). The
-      // true residual above stays Tpetra's: an independent check of them.
+      // true residual above is Tpetra's until the scalar matrix is freed below, then the
+      // blocks' (their product is tested against the CSR rows', tests/lattice).
       RCP<OP> fine_blocks;
       RCP<OP> muelu_operator;  // MueLu's own, when its finest level runs on node blocks
       if (parameters.preconditioner == "muelu") {
