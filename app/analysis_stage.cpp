@@ -110,6 +110,14 @@ struct Distribution {
   std::vector<FitRecord> fits;
 };
 
+// A sample with a distribution to describe: two values at least, not all equal (a sample of one
+// value, e.g. the two equal particles of a single contact, has no range to bin).
+bool has_spread(const std::vector<double>& values) {
+  if (values.size() < 2) return false;
+  const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+  return *lo < *hi;
+}
+
 Distribution describe(const std::string& name, const std::vector<double>& values, std::size_t bins,
                       std::optional<double> reference = std::nullopt) {
   Distribution d;
@@ -250,14 +258,14 @@ void AnalysisStage<dim>::analyse_network(RunContext<dim>& ctx, const ContactNetw
   s.set(key + ".normal_force.fraction_tensile", an::fraction_tensile(normal));
   const auto reference =
       force_reference_ > 0 ? std::optional<double>(force_reference_) : std::nullopt;
-  if (split.compressive.size() >= 2) {
+  if (has_spread(split.compressive)) {
     Distribution d = describe("normal_force", split.compressive, bins_, reference);
     // The fits of physics.md §7 are in units of the mean force whatever the plotted reference.
     d.fits = fit_forces(an::normalise_by_mean(split.compressive).values, tail_threshold_);
     record(d, key + ".normal_force", s);
     out.push_back(std::move(d));
   }
-  if (split.tensile.size() >= 2) {
+  if (has_spread(split.tensile)) {
     Distribution d = describe("tensile_force", split.tensile, bins_, reference);
     record(d, key + ".tensile_force", s);
     out.push_back(std::move(d));
@@ -266,7 +274,7 @@ void AnalysisStage<dim>::analyse_network(RunContext<dim>& ctx, const ContactNetw
   const auto all_ft = an::tangential_force_magnitudes(network);
   for (std::size_t c = 0; c < network.size(); ++c)
     if (active[c]) ft.push_back(all_ft[c]);
-  if (std::count_if(ft.begin(), ft.end(), [](double v) { return v > 0; }) >= 2) {
+  if (std::count_if(ft.begin(), ft.end(), [](double v) { return v > 0; }) >= 2 && has_spread(ft)) {
     Distribution d = describe("tangential_force", ft, bins_);
     record(d, key + ".tangential_force", s);
     out.push_back(std::move(d));
@@ -417,7 +425,7 @@ void AnalysisStage<dim>::analyse_particles(RunContext<dim>& ctx, const std::stri
   for (std::size_t i = 0; i < packing.size(); ++i)
     if (stresses.contacts[i] > 0) loaded.push_back(stresses.pressure[i]);
   std::vector<Distribution> out;
-  if (loaded.size() >= 2) {
+  if (has_spread(loaded)) {
     Distribution d = describe("pressure_distribution", loaded, bins_);
     d.figures.emplace_back("fraction_negative", an::fraction_tensile(loaded));
     record(d, "analysis.particles.pressure", s);
@@ -474,7 +482,7 @@ void AnalysisStage<dim>::analyse_node_stress(RunContext<dim>& ctx) const {
     for (std::size_t a = 0; a < lattice.nodes(); ++a)
       if (code < 0 || int(lattice.node_phase[a]) == code) values.push_back(component[a]);
     const std::string key = "analysis.node_stress." + name + "." + stress_component_;
-    if (values.size() < 2) continue;
+    if (!has_spread(values)) continue;
     try {
       Distribution d = describe(name, values, bins_);
       d.figures.emplace_back("fraction_tensile",

@@ -74,11 +74,13 @@ void expect_particle_stresses_on_the_loading_axis(const std::string& scene, int 
 
 }  // namespace
 
-// On the small cemented samples of the MPI tests (the two particles' single contact has no
-// distribution for the analysis to fit).
+// On the small cemented samples of the MPI tests, and on the two particles: a single contact
+// and two equal particle pressures have no distribution to describe, which the analysis skips.
 TEST(ParticleStresses, AreThoseOfTheLoadingAxis) {
   expect_particle_stresses_on_the_loading_axis("small-lem", 2);
   expect_particle_stresses_on_the_loading_axis("small-lem-3d", 3);
+  expect_particle_stresses_on_the_loading_axis("two-particles", 2);
+  expect_particle_stresses_on_the_loading_axis("two-spheres", 3);
 }
 
 TEST(TwoParticles, ContactForceOfTheBridgeEqualsTheAppliedLoad) {
