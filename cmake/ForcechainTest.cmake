@@ -30,8 +30,7 @@ function(forcechain_test)
                      $<TARGET_FILE:${name}>)
     set_tests_properties(${name} PROPERTIES
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1"
-      PROCESSORS ${T_NP})
-    set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT 300)
+      PROCESSORS ${T_NP} LABELS ${T_LABEL} TIMEOUT 300)
   elseif(T_SUITES)
     # Every suite of the sources must be listed, or it would not run at all.
     foreach(source ${T_SOURCES})

@@ -387,22 +387,19 @@ const NodeBlockMatrix* node_block_matrix(const Teuchos::RCP<FineOperator>& block
   return K.is_null() ? nullptr : &K->blocks();
 }
 
-std::vector<std::string> release_muelu_fine_level(const Teuchos::RCP<FineOperator>& muelu) {
-  std::vector<std::string> released;
+void release_muelu_fine_level(const Teuchos::RCP<FineOperator>& muelu) {
   auto op = Teuchos::rcp_dynamic_cast<MueLu::TpetraOperator<SC, LO, GO, NO>>(muelu);
   if (op.is_null() || op->GetHierarchy().is_null() || op->GetHierarchy()->GetNumLevels() < 2)
-    return released;
+    return;
   RCP<MueLu::Level> fine = op->GetHierarchy()->GetLevel(0);
   for (const char* name : {"PreSmoother", "PostSmoother", "Nullspace", "Coordinates", "A"}) {
     if (!fine->IsAvailable(name, MueLu::NoFactory::get())) continue;
     // Level::Delete refuses data still requested or never kept: those stay.
     try {
       fine->Delete(name, MueLu::NoFactory::get());
-      released.emplace_back(name);
     } catch (const MueLu::Exceptions::RuntimeError&) {
     }
   }
-  return released;
 }
 
 }  // namespace forcechain::lattice::detail

@@ -7,7 +7,6 @@
 #include <Tpetra_Operator.hpp>
 
 #include <string>
-#include <vector>
 
 namespace forcechain::lattice {
 class NodeBlockMatrix;
@@ -48,7 +47,7 @@ const NodeBlockMatrix* node_block_matrix(const Teuchos::RCP<FineOperator>& block
 /// and coordinates — which the V-cycle on node blocks never reads (it iterates MueLu's
 /// hierarchy from level 1, and Hierarchy::Iterate reads only the levels from its start). The
 /// caller can then free the scalar CSR matrix, the largest array of the solve (79 entries of
-/// 12 bytes a row in 3D against the blocks' 49 bytes). Returns the names it released.
-std::vector<std::string> release_muelu_fine_level(const Teuchos::RCP<FineOperator>& muelu);
+/// 12 bytes a row in 3D against the blocks' 49 bytes).
+void release_muelu_fine_level(const Teuchos::RCP<FineOperator>& muelu);
 
 }  // namespace forcechain::lattice::detail
